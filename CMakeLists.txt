@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.18)
+# C is enabled too: later parts pull PCL, whose VTK::mpi target needs MPI::MPI_C.
+project(tactile VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(TACTILE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TACTILE_BUILD_BENCH "Build apps/bench (Google Benchmark)" ON)
+option(TACTILE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(TACTILE_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(TactileWarnings)
+include(TactileSanitizers)
+include(TactileTesting)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenCASCADE REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(libgeom)
+add_subdirectory(apps)
+
+if(TACTILE_BUILD_TESTS OR TACTILE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

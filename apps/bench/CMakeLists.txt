@@ -1,0 +1,7 @@
+file(GLOB TACTILE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT TACTILE_BENCH_SOURCES)
+  return()
+endif()
+add_executable(tactile_bench ${TACTILE_BENCH_SOURCES})
+tactile_warnings(tactile_bench)
+target_link_libraries(tactile_bench PRIVATE tactile::geom benchmark::benchmark)

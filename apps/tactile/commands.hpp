@@ -1,0 +1,20 @@
+#pragma once
+// Each cmd_*.cpp adds one subcommand: add_X_command(app) declares its options (kept alive
+// by the returned callback) and returns what to run when the subcommand is chosen.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace tactile::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command add_make_surface_command(CLI::App& parent);
+Command add_reconstruct_command(CLI::App& parent);
+
+void register_commands(CLI::App& app);
+int run_selected(const CLI::App& app);
+
+}  // namespace tactile::cli

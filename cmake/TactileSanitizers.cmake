@@ -1,0 +1,6 @@
+# -DTACTILE_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer on every target.
+if(TACTILE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()

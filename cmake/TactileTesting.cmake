@@ -1,0 +1,19 @@
+# tactile_add_gtest(NAME SOURCES... LIBS ...): one GoogleTest binary, registered with
+# ctest test by test (gtest_discover_tests) so that failures name the behaviour.
+include(GoogleTest OPTIONAL)
+function(tactile_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  tactile_warnings(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TACTILE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    TACTILE_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/testdata"
+    TACTILE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    TACTILE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+endfunction()

@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+
+if(TACTILE_BUILD_TESTS)
+  # One GoogleTest binary per library.
+  file(GLOB TACTILE_GEOM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/geom/*.cpp)
+  tactile_add_gtest(geom_tests SOURCES ${TACTILE_GEOM_TESTS} LIBS tactile::geom)
+
+  # SISL (AGPL, static) is linked into this one test executable only, never into the
+  # toolkit. Without libsisl-dev the test is replaced by one that skips with a message.
+  find_library(SISL_LIBRARY NAMES libsisl.a sisl)
+  find_path(SISL_INCLUDE_DIR sisl.h)
+  if(SISL_LIBRARY AND SISL_INCLUDE_DIR)
+    tactile_add_gtest(geom_sisl_oracle_tests SOURCES geom/sisl/nurbs_vs_sisl_test.cpp
+                      LIBS tactile::geom ${SISL_LIBRARY} m LABELS "unit;oracle")
+    target_include_directories(geom_sisl_oracle_tests SYSTEM PRIVATE ${SISL_INCLUDE_DIR})
+    target_compile_definitions(geom_sisl_oracle_tests PRIVATE TACTILE_HAVE_SISL=1)
+  else()
+    message(STATUS "SISL not found: the NURBS oracle test will skip")
+    tactile_add_gtest(geom_sisl_oracle_tests SOURCES geom/sisl/nurbs_vs_sisl_test.cpp
+                      LIBS tactile::geom LABELS "unit;oracle")
+  endif()
+
+  # End-to-end tests of the `tactile` command (shell scripts, one ctest each).
+  file(GLOB TACTILE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+  foreach(script ${TACTILE_CLI_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli.${name}
+             COMMAND bash ${script} $<TARGET_FILE:tactile> ${CMAKE_SOURCE_DIR}/testdata)
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120)
+  endforeach()
+endif()
+
+if(TACTILE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

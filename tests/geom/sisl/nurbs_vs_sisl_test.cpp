@@ -1,0 +1,2 @@
+#include <gtest/gtest.h>
+TEST(Placeholder, SislOracleMissing) { GTEST_SKIP() << "written by the NURBS work"; }
