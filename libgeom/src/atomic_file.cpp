@@ -14,12 +14,18 @@
 namespace tactile::geom {
 namespace {
 
-// Creates a unique, empty temporary file next to `path` and returns its name.
+// Creates a unique, empty temporary file next to `path` and returns its name:
+// `dir/name.tmp-XXXXXX.ext`, keeping the extension of `path`.
 std::string make_temporary_beside(const std::string& path) {
-  std::string pattern = path + ".tmp-XXXXXX";
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const std::string stem = has_extension ? path.substr(0, dot) : path;
+  const std::string extension = has_extension ? path.substr(dot) : "";
+  std::string pattern = stem + ".tmp-XXXXXX" + extension;
   std::vector<char> buffer(pattern.begin(), pattern.end());
   buffer.push_back('\0');
-  const int fd = ::mkstemp(buffer.data());
+  const int fd = ::mkstemps(buffer.data(), static_cast<int>(extension.size()));
   if (fd < 0) {
     throw Error(path, std::string("cannot create output file: ") + std::strerror(errno));
   }
@@ -27,7 +33,7 @@ std::string make_temporary_beside(const std::string& path) {
   return std::string(buffer.data());
 }
 
-void commit(const std::string& tmp, const std::string& path) {
+void move_into_place(const std::string& tmp, const std::string& path) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(tmp.c_str());
@@ -46,7 +52,7 @@ void write_file_atomically_via_path(const std::string& path,
     std::remove(tmp.c_str());
     throw;
   }
-  commit(tmp, path);
+  move_into_place(tmp, path);
 }
 
 void write_file_atomically(const std::string& path,
@@ -58,6 +64,22 @@ void write_file_atomically(const std::string& path,
     out.flush();
     if (!out) throw Error(path, "write failed (disk full?)");
   });
+}
+
+StagedOutputs::~StagedOutputs() {
+  for (const Staged& s : staged_) std::remove(s.tmp.c_str());
+}
+
+void StagedOutputs::stage(const std::string& path,
+                          const std::function<void(const std::string&)>& write) {
+  const std::string tmp = make_temporary_beside(path);
+  staged_.push_back({tmp, path});  // from here on the destructor cleans it up
+  write(tmp);
+}
+
+void StagedOutputs::commit() {
+  for (const Staged& s : staged_) move_into_place(s.tmp, s.target);
+  staged_.clear();
 }
 
 }  // namespace tactile::geom

@@ -5,6 +5,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace tactile::geom {
 
@@ -18,5 +19,28 @@ void write_file_atomically(const std::string& path,
 // file at tmp_path; it is renamed to `path` when write returns normally.
 void write_file_atomically_via_path(const std::string& path,
                                     const std::function<void(const std::string&)>& write);
+
+// A command that writes several files commits them together: each is written to a
+// temporary file beside its target (same extension, so writers that dispatch on it still
+// work) and renamed into place by commit(). Destroyed without commit(), it removes them.
+class StagedOutputs {
+ public:
+  StagedOutputs() = default;
+  StagedOutputs(const StagedOutputs&) = delete;
+  StagedOutputs& operator=(const StagedOutputs&) = delete;
+  ~StagedOutputs();
+
+  // Calls write(tmp_path), which must create the file at tmp_path.
+  void stage(const std::string& path, const std::function<void(const std::string&)>& write);
+  // Renames every staged file into place.
+  void commit();
+
+ private:
+  struct Staged {
+    std::string tmp;
+    std::string target;
+  };
+  std::vector<Staged> staged_;
+};
 
 }  // namespace tactile::geom

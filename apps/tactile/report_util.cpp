@@ -1,0 +1,89 @@
+#include "report_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "tactile/geom/atomic_file.hpp"
+
+namespace tactile::cli {
+namespace {
+
+// Linear interpolation between closest ranks (numpy's default percentile).
+double percentile(const std::vector<double>& sorted, double q) {
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (position - below) * (sorted[above] - sorted[below]);
+}
+
+}  // namespace
+
+nlohmann::json summarize_values(std::vector<double> values) {
+  nlohmann::json out = {{"count", values.size()}};
+  if (values.empty()) return out;
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  double sum_sq = 0.0;
+  for (double v : values) {
+    sum += v;
+    sum_sq += v * v;
+  }
+  const double n = static_cast<double>(values.size());
+  const double mean = sum / n;
+  double var = 0.0;
+  for (double v : values) var += (v - mean) * (v - mean);
+  out["mean"] = mean;
+  out["std"] = std::sqrt(var / n);
+  out["rms"] = std::sqrt(sum_sq / n);
+  out["min"] = values.front();
+  out["max"] = values.back();
+  out["p50"] = percentile(values, 0.50);
+  out["p95"] = percentile(values, 0.95);
+  out["p99"] = percentile(values, 0.99);
+  return out;
+}
+
+nlohmann::json mesh_summary(const geom::Mesh& mesh) {
+  const geom::BoundingBox box = geom::bounding_box(mesh);
+  const geom::EdgeReport edges = geom::edge_report(mesh);
+  nlohmann::json out = {
+      {"vertices", mesh.vertex_count()},
+      {"triangles", mesh.triangle_count()},
+      {"area_mm2", geom::surface_area(mesh)},
+      {"bbox_min", {box.min.x(), box.min.y(), box.min.z()}},
+      {"bbox_max", {box.max.x(), box.max.y(), box.max.z()}},
+      {"boundary_edges", edges.boundary_edges},
+      {"non_manifold_edges", edges.non_manifold_edges},
+      {"watertight", edges.watertight()},
+  };
+  if (edges.watertight()) out["volume_mm3"] = geom::signed_volume(mesh);
+  return out;
+}
+
+void write_json(const std::string& path, const nlohmann::json& value) {
+  const std::string text = value.dump(2) + "\n";
+  geom::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
+void print_reconstruct_summary(const nlohmann::json& s) {
+  std::printf("reconstructed %d x %d contacts -> %zu %s patches (degree %d)\n",
+              s["grid"]["rows"].get<int>(), s["grid"]["cols"].get<int>(),
+              s["patches"].get<std::size_t>(), s["method"].get<std::string>().c_str(),
+              s["patch_degree"].get<int>());
+  const auto& mesh = s["mesh"];
+  std::printf("mesh: %zu vertices, %zu triangles, %.1f mm^2%s\n",
+              mesh["vertices"].get<std::size_t>(), mesh["triangles"].get<std::size_t>(),
+              mesh["area_mm2"].get<double>(), mesh["watertight"].get<bool>() ? ", watertight" : "");
+  if (s.contains("deviation")) {
+    const auto& d = s["deviation"];
+    std::printf("distance to reference: mean %.4f mm, rms %.4f mm, max %.4f mm (%zu vertices)\n",
+                d["mean"].get<double>(), d["rms"].get<double>(), d["max"].get<double>(),
+                d["count"].get<std::size_t>());
+  }
+  for (const auto& [kind, path] : s["outputs"].items()) {
+    std::printf("wrote %s: %s\n", kind.c_str(), path.get<std::string>().c_str());
+  }
+}
+
+}  // namespace tactile::cli

@@ -1,0 +1,23 @@
+#pragma once
+// Small shared helpers of the subcommands: JSON output, summaries of values and meshes.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tactile/geom/mesh.hpp"
+
+namespace tactile::cli {
+
+// count, mean, population std, rms, min, max, p50, p95, p99 of `values` (mm).
+nlohmann::json summarize_values(std::vector<double> values);
+
+// vertices, triangles, area, volume (closed meshes), bounding box, watertightness.
+nlohmann::json mesh_summary(const geom::Mesh& mesh);
+
+// Pretty JSON, written atomically.
+void write_json(const std::string& path, const nlohmann::json& value);
+
+// The human-readable lines `tactile reconstruct` prints.
+void print_reconstruct_summary(const nlohmann::json& summary);
+
+}  // namespace tactile::cli
