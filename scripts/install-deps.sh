@@ -12,6 +12,10 @@ packages=(
   libocct-data-exchange-dev
   # apps
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  # libeval
+  libnanoflann-dev libpcl-dev libcgal-dev libceres-dev libopencv-dev
+  # oracles: CloudCompare (headless) and the helpers of ../shared/oracles
+  cloudcompare python3-numpy
   # tests, benchmarks and the independent NURBS oracle (SISL, linked into a test only)
   libgtest-dev libgmock-dev libbenchmark-dev libsisl-dev
 )
