@@ -1,5 +1,6 @@
 #include "tactile/geom/atomic_file.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,6 +30,10 @@ std::string make_temporary_beside(const std::string& path) {
   if (fd < 0) {
     throw Error(path, std::string("cannot create output file: ") + std::strerror(errno));
   }
+  // mkstemp creates 0600; outputs get the usual 0666 & ~umask like any other new file.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
   ::close(fd);
   return std::string(buffer.data());
 }
