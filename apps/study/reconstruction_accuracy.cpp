@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "tactile/geom/analytic_surface.hpp"
 #include "tactile/geom/patch_grid.hpp"
+#include "tactile/geom/reference_surfaces.hpp"
 
 namespace {
 
@@ -75,7 +77,7 @@ void convergence_table(const std::vector<Case>& cases) {
         errors.push_back(measure(c.grid(h, 0.0, 1), *c.truth, m).mean);
         std::printf(" %.3g |", errors.back());
       }
-      // Least-squares slope of log(error) against log(spacing).
+      // Order from the last halving (5 -> 2.5 mm), where the asymptotic regime holds.
       const double order = std::log(errors[2] / errors[3]) / std::log(2.0);
       std::printf(" %.2f |\n", order);
     }
@@ -102,6 +104,26 @@ int main() {
          return sample_contact_grid(cylinder, -20, 0, h, rows, cols, noise, seed);
        }},
   };
+  // The thesis surfaces with the thesis' probing layout (reference_surfaces.hpp), normals
+  // perturbed in place.
+  std::vector<std::unique_ptr<HeightField>> fields;
+  std::vector<std::unique_ptr<HeightFieldSurface>> surfaces;
+  for (const char* name : {"1", "2", "3", "4", "5"}) {
+    fields.push_back(reference_height_field(name));
+    surfaces.push_back(std::make_unique<HeightFieldSurface>(*fields.back()));
+    const HeightField& field = *fields.back();
+    const HeightFieldSurface& truth = *surfaces.back();
+    cases.push_back({std::string("thesis surface ") + name, &truth,
+                     [&field, &truth](double h, double noise, unsigned seed) {
+                       const ContactGrid exact = sample_contact_grid(field, h);
+                       if (noise == 0.0) return exact;
+                       // Same positions, normals drawn as for the closed-form cases.
+                       const Contact& first = exact.at(0, 0);
+                       const double step = exact.at(0, 1).position.x() - first.position.x();
+                       return sample_contact_grid(truth, first.position.x(), first.position.y(),
+                                                  step, exact.rows(), exact.cols(), noise, seed);
+                     }});
+  }
   std::printf("## Reconstruction accuracy on closed-form surfaces\n");
   accuracy_table(cases, 20.0);
   convergence_table(cases);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/reference_surfaces.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -47,6 +48,17 @@ Eigen::Vector3d CylinderSurface::normal(double x, double y) const {
 
 double CylinderSurface::distance(const Eigen::Vector3d& p) const {
   return std::abs(std::hypot(p.x() - axis_x_, p.z() - axis_z_) - radius_);
+}
+
+double HeightFieldSurface::height(double x, double y) const { return field_.height(x, y); }
+
+Eigen::Vector3d HeightFieldSurface::normal(double x, double y) const {
+  return field_.normal(x, y);
+}
+
+double HeightFieldSurface::distance(const Eigen::Vector3d& p) const {
+  const Eigen::Vector2d g = field_.gradient(p.x(), p.y());
+  return std::abs(p.z() - field_.height(p.x(), p.y())) / std::sqrt(1.0 + g.squaredNorm());
 }
 
 ContactGrid sample_contact_grid(const AnalyticSurface& surface, double x0, double y0,

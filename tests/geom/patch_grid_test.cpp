@@ -7,6 +7,7 @@
 
 #include "tactile/geom/analytic_surface.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/reference_surfaces.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -189,6 +190,32 @@ TEST(PatchGrid, HermiteHalvesTheThesisErrorOnTheSphere) {
   const ReconstructionError hermite = reconstruction_error(make(sphere_grid(), PatchMethod::Hermite), kSphere);
   EXPECT_LE(hermite.mean, 0.5 * thesis.mean);
   EXPECT_LT(hermite.max, thesis.max);
+}
+
+TEST(PatchGrid, HermiteHalvesTheThesisErrorOnThesisSurfacesOneAndThree) {
+  for (const char* name : {"1", "3"}) {
+    const auto field = reference_height_field(name);
+    const HeightFieldSurface truth(*field);
+    const ContactGrid grid = sample_contact_grid(*field, 20.0);
+    const double thesis = reconstruction_error(make(grid, PatchMethod::Thesis), truth).mean;
+    const double hermite = reconstruction_error(make(grid, PatchMethod::Hermite), truth).mean;
+    EXPECT_LE(hermite, 0.5 * thesis) << "surface " << name;
+  }
+}
+
+TEST(PatchGrid, ConvergenceOrderIsTwoForTheThesisAndAboutFourForHermite) {
+  // Mean error on the sphere as the spacing halves from 5 to 2.5 mm (doc/results.md).
+  const auto error = [](double spacing, PatchMethod method) {
+    const int n = static_cast<int>(std::lround(80.0 / spacing)) + 1;
+    return reconstruction_error(make(sample_contact_grid(kSphere, -40, -40, spacing, n, n), method),
+                                kSphere, 5)
+        .mean;
+  };
+  const double thesis_order = std::log2(error(5.0, PatchMethod::Thesis) / error(2.5, PatchMethod::Thesis));
+  const double hermite_order =
+      std::log2(error(5.0, PatchMethod::Hermite) / error(2.5, PatchMethod::Hermite));
+  EXPECT_NEAR(thesis_order, 2.0, 0.2);
+  EXPECT_GT(hermite_order, 3.2);
 }
 
 TEST(PatchGrid, NonFiniteContactIsAnInputError) {

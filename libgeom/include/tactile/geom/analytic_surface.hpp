@@ -49,6 +49,21 @@ class CylinderSurface : public AnalyticSurface {
   double radius_;
 };
 
+class HeightField;
+
+// A reference height field (reference_surfaces.hpp) seen as an AnalyticSurface; the field
+// must outlive the adapter.
+class HeightFieldSurface : public AnalyticSurface {
+ public:
+  explicit HeightFieldSurface(const HeightField& field) : field_(field) {}
+  double height(double x, double y) const override;
+  Eigen::Vector3d normal(double x, double y) const override;
+  double distance(const Eigen::Vector3d& p) const override;
+
+ private:
+  const HeightField& field_;
+};
+
 // Contacts probed vertically on a rows x cols grid: contact (r, c) above
 // (x0 + c * spacing, y0 + r * spacing), with the exact normal. Optionally a normal error:
 // each normal tilted by a Gaussian angle of `normal_noise_rad` (std) about a random
