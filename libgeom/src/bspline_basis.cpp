@@ -51,6 +51,41 @@ void basis_functions(int span, double u, int p, const double* U, double* N) {
   }
 }
 
+void basis_functions_and_first_derivatives(int span, double u, int p, const double* U, double* N,
+                                           double* dN) {
+  ScratchArray<double, kInlineBasisCount> left(p + 1);
+  ScratchArray<double, kInlineBasisCount> right(p + 1);
+  // A2.2 up to degree p - 1: N[r] = N_{span-p+1+r, p-1}(u).
+  N[0] = 1.0;
+  for (int j = 1; j < p; ++j) {
+    left[j] = u - U[span + 1 - j];
+    right[j] = U[span + j] - u;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      const double temp = N[r] / (right[r + 1] + left[j - r]);
+      N[r] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    N[j] = saved;
+  }
+  // The last step, degree p: quotient_r = N_{i,p-1} / (U[i+p] - U[i]) with
+  // i = span-p+1+r, so N'_{span-p+r, p} = p (quotient_{r-1} - quotient_r), with the
+  // quotients outside 0..p-1 zero (their basis functions vanish on this span).
+  left[p] = u - U[span + 1 - p];
+  right[p] = U[span + p] - u;
+  double saved = 0.0;
+  double previous_quotient = 0.0;
+  for (int r = 0; r < p; ++r) {
+    const double quotient = N[r] / (right[r + 1] + left[p - r]);
+    N[r] = saved + right[r + 1] * quotient;
+    saved = left[p - r] * quotient;
+    dN[r] = p * (previous_quotient - quotient);
+    previous_quotient = quotient;
+  }
+  N[p] = saved;
+  dN[p] = p * previous_quotient;
+}
+
 void basis_function_derivatives(int span, double u, int p, int d, const double* U, double* ders) {
   const int width = p + 1;
   // ndu(r, j), r <= j: N_{span-j+r, j}(u), the basis functions of every degree j <= p;

@@ -4,7 +4,7 @@
 // Private to libgeom.
 #include <array>
 #include <cstddef>
-#include <vector>
+#include <memory>
 
 namespace tactile::geom::detail {
 
@@ -16,12 +16,15 @@ constexpr std::size_t kInlineBasisCount = kInlineDegree + 1;                    
 constexpr std::size_t kInlineBasisTable = kInlineBasisCount * kInlineBasisCount;  // (p + 1)^2
 
 // `size` elements of T, on the stack when size <= kInline, else on the heap. The inline
-// storage is left uninitialised on purpose: every kernel writes before it reads.
+// storage is left uninitialised on purpose: every kernel writes before it reads. (A
+// std::vector member for the fallback made the degree-2 basis three times slower than
+// this unique_ptr: its constructor and destructor do not fold away.)
 template <typename T, std::size_t kInline>
 class ScratchArray {
  public:
   explicit ScratchArray(std::size_t size)
-      : heap_(size > kInline ? size : 0), data_(size > kInline ? heap_.data() : inline_.data()) {}
+      : heap_(size > kInline ? new T[size] : nullptr),
+        data_(heap_ ? heap_.get() : inline_.data()) {}
   ScratchArray(const ScratchArray&) = delete;
   ScratchArray& operator=(const ScratchArray&) = delete;
 
@@ -31,7 +34,7 @@ class ScratchArray {
 
  private:
   std::array<T, kInline> inline_;
-  std::vector<T> heap_;
+  std::unique_ptr<T[]> heap_;
   T* data_;
 };
 
@@ -55,6 +58,13 @@ int find_span(int n, int p, double u, const double* U);
 
 // A2.2: N[j] = N_{span-p+j, p}(u), j = 0..p. N must hold p + 1 values.
 void basis_functions(int span, double u, int p, const double* U, double* N);
+
+// A2.2 extended by one line of Eq. 2.7, N'_{i,p} = p (N_{i,p-1} / (U[i+p] - U[i])
+// - N_{i+1,p-1} / (U[i+p+1] - U[i+1])), whose quotients A2.2 forms anyway in its last
+// step: N[j] and dN[j] (values and first derivatives, j = 0..p) for about the cost of
+// the values alone, where A2.3 would be several times slower. p >= 1.
+void basis_functions_and_first_derivatives(int span, double u, int p, const double* U, double* N,
+                                           double* dN);
 
 // A2.3: ders[k * (p + 1) + j] = k-th derivative of N_{span-p+j, p} at u, k = 0..d, with
 // rows k > p set to zero. ders must hold (d + 1) * (p + 1) values.

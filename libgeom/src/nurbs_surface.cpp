@@ -24,10 +24,25 @@ constexpr int kInlineDerivativeOrder = 3;
 constexpr std::size_t kInlineDerivativeTable =
     (kInlineDerivativeOrder + 1) * (kInlineDerivativeOrder + 1);
 
-// P^w = (w x, w y, w z, w), the homogeneous control point (The NURBS Book Eq. 4.2).
-Eigen::Vector4d homogeneous(const Eigen::Vector3d& p, double w) {
-  return Eigen::Vector4d(w * p.x(), w * p.y(), w * p.z(), w);
-}
+// A linear combination of homogeneous control points P^w = (w P, w) (The NURBS Book
+// Eq. 4.2), kept as its weighted-point part and its weight. Why not an Eigen::Vector4d per
+// control point: GCC assembled it through the stack and stalled on store forwarding,
+// which made point() three times slower.
+struct HomogeneousSum {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double weight = 0.0;
+
+  void add_control_point(double basis, const Eigen::Vector3d& p, double w) {
+    const double basis_w = basis * w;
+    point += basis_w * p;
+    weight += basis_w;
+  }
+  void add(double basis, const HomogeneousSum& other) {
+    point += basis * other.point;
+    weight += basis * other.weight;
+  }
+  Eigen::Vector3d projected() const { return point / weight; }
+};
 
 // [0 x (degree + 1), 1 x (degree + 1)]: the Bezier knot vector.
 std::vector<double> bezier_knots(int degree) {
@@ -87,18 +102,20 @@ Eigen::Vector3d NurbsSurface::point(double u, double v) const {
   detail::basis_functions(span_u, u, p, knots_u_.data(), Nu.data());
   detail::basis_functions(span_v, v, q, knots_v_.data(), Nv.data());
 
-  Eigen::Vector4d Sw = Eigen::Vector4d::Zero();
+  HomogeneousSum Sw;
   for (int a = 0; a <= p; ++a) {
     const std::size_t row = static_cast<std::size_t>(span_u - p + a) * count_v_ + (span_v - q);
-    Eigen::Vector4d along_v = Eigen::Vector4d::Zero();
-    for (int b = 0; b <= q; ++b)
-      along_v += Nv[b] * homogeneous(points_[row + b], weights_[row + b]);
-    Sw += Nu[a] * along_v;
+    HomogeneousSum along_v;
+    for (int b = 0; b <= q; ++b) {
+      along_v.add_control_point(Nv[b], points_[row + b], weights_[row + b]);
+    }
+    Sw.add(Nu[a], along_v);
   }
-  return Sw.head<3>() / Sw.w();
+  return Sw.projected();
 }
 
-// A4.4 specialised to first order: the homogeneous S^w, S^w_u, S^w_v (A3.6), then
+// A4.4 specialised to first order: the homogeneous S^w, S^w_u, S^w_v (A3.6, with the
+// basis derivatives from Eq. 2.7 instead of the general A2.3), then
 // Eq. 4.20: S_u = (A_u - w_u S) / w, S_v = (A_v - w_v S) / w.
 SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
   const int p = degree_u_;
@@ -107,32 +124,34 @@ SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
   v = detail::clamp_parameter(v, v_min(), v_max());
   const int span_u = detail::find_span(count_u_ - 1, p, u, knots_u_.data());
   const int span_v = detail::find_span(count_v_ - 1, q, v, knots_v_.data());
-  // Row 0: values, row 1: first derivatives.
-  detail::ScratchArray<double, 2 * detail::kInlineBasisCount> Nu(2 * (p + 1));
-  detail::ScratchArray<double, 2 * detail::kInlineBasisCount> Nv(2 * (q + 1));
-  detail::basis_function_derivatives(span_u, u, p, 1, knots_u_.data(), Nu.data());
-  detail::basis_function_derivatives(span_v, v, q, 1, knots_v_.data(), Nv.data());
+  detail::ScratchArray<double, detail::kInlineBasisCount> Nu(p + 1);
+  detail::ScratchArray<double, detail::kInlineBasisCount> dNu(p + 1);
+  detail::ScratchArray<double, detail::kInlineBasisCount> Nv(q + 1);
+  detail::ScratchArray<double, detail::kInlineBasisCount> dNv(q + 1);
+  detail::basis_functions_and_first_derivatives(span_u, u, p, knots_u_.data(), Nu.data(),
+                                                dNu.data());
+  detail::basis_functions_and_first_derivatives(span_v, v, q, knots_v_.data(), Nv.data(),
+                                                dNv.data());
 
-  Eigen::Vector4d A = Eigen::Vector4d::Zero();
-  Eigen::Vector4d Au = Eigen::Vector4d::Zero();
-  Eigen::Vector4d Av = Eigen::Vector4d::Zero();
+  HomogeneousSum A;
+  HomogeneousSum Au;
+  HomogeneousSum Av;
   for (int a = 0; a <= p; ++a) {
     const std::size_t row = static_cast<std::size_t>(span_u - p + a) * count_v_ + (span_v - q);
-    Eigen::Vector4d along_v = Eigen::Vector4d::Zero();
-    Eigen::Vector4d along_v_dv = Eigen::Vector4d::Zero();
+    HomogeneousSum along_v;
+    HomogeneousSum along_v_dv;
     for (int b = 0; b <= q; ++b) {
-      const Eigen::Vector4d Pw = homogeneous(points_[row + b], weights_[row + b]);
-      along_v += Nv[b] * Pw;
-      along_v_dv += Nv[q + 1 + b] * Pw;
+      along_v.add_control_point(Nv[b], points_[row + b], weights_[row + b]);
+      along_v_dv.add_control_point(dNv[b], points_[row + b], weights_[row + b]);
     }
-    A += Nu[a] * along_v;
-    Au += Nu[p + 1 + a] * along_v;
-    Av += Nu[a] * along_v_dv;
+    A.add(Nu[a], along_v);
+    Au.add(dNu[a], along_v);
+    Av.add(Nu[a], along_v_dv);
   }
   SurfaceDerivatives result;
-  result.S = A.head<3>() / A.w();
-  result.Su = (Au.head<3>() - Au.w() * result.S) / A.w();
-  result.Sv = (Av.head<3>() - Av.w() * result.S) / A.w();
+  result.S = A.projected();
+  result.Su = (Au.point - Au.weight * result.S) / A.weight;
+  result.Sv = (Av.point - Av.weight * result.S) / A.weight;
   return result;
 }
 
@@ -160,28 +179,29 @@ std::vector<std::vector<Eigen::Vector3d>> NurbsSurface::derivatives(double u, do
 
   // Aw[k * (d + 1) + l] = d^{k+l} S^w / du^k dv^l, zero where k > du or l > dv.
   const std::size_t side = d + 1;
-  detail::ScratchArray<Eigen::Vector4d, kInlineDerivativeTable> Aw(side * side);
-  std::fill(Aw.data(), Aw.data() + side * side, Eigen::Vector4d::Zero());
-  detail::ScratchArray<Eigen::Vector4d, detail::kInlineBasisCount> along_v(dv + 1);
+  detail::ScratchArray<HomogeneousSum, kInlineDerivativeTable> Aw(side * side);
+  std::fill(Aw.data(), Aw.data() + side * side, HomogeneousSum());
+  detail::ScratchArray<HomogeneousSum, detail::kInlineBasisCount> along_v(dv + 1);
   for (int a = 0; a <= p; ++a) {
     const std::size_t row = static_cast<std::size_t>(span_u - p + a) * count_v_ + (span_v - q);
-    for (int l = 0; l <= dv; ++l) along_v[l] = Eigen::Vector4d::Zero();
+    for (int l = 0; l <= dv; ++l) along_v[l] = HomogeneousSum();
     for (int b = 0; b <= q; ++b) {
-      const Eigen::Vector4d Pw = homogeneous(points_[row + b], weights_[row + b]);
-      for (int l = 0; l <= dv; ++l) along_v[l] += Nv[l * width_v + b] * Pw;
+      for (int l = 0; l <= dv; ++l) {
+        along_v[l].add_control_point(Nv[l * width_v + b], points_[row + b], weights_[row + b]);
+      }
     }
     for (int k = 0; k <= du; ++k) {
       const double nu = Nu[k * width_u + a];
-      for (int l = 0; l <= std::min(d - k, dv); ++l) Aw[k * side + l] += nu * along_v[l];
+      for (int l = 0; l <= std::min(d - k, dv); ++l) Aw[k * side + l].add(nu, along_v[l]);
     }
   }
 
-  auto weight = [&](int k, int l) { return Aw[k * side + l].w(); };
+  auto weight = [&](int k, int l) { return Aw[k * side + l].weight; };
   std::vector<std::vector<Eigen::Vector3d>> S(side);
   for (int k = 0; k <= d; ++k) {
     S[k].resize(side - k);
     for (int l = 0; l <= d - k; ++l) {
-      Eigen::Vector3d value = Aw[k * side + l].head<3>();
+      Eigen::Vector3d value = Aw[k * side + l].point;
       for (int j = 1; j <= l; ++j) value -= detail::binomial(l, j) * weight(0, j) * S[k][l - j];
       for (int i = 1; i <= k; ++i) {
         value -= detail::binomial(k, i) * weight(i, 0) * S[k - i][l];
