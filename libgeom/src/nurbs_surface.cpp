@@ -28,6 +28,14 @@ constexpr std::size_t kInlineDerivativeTable =
 // Eq. 4.2), kept as its weighted-point part and its weight. Why not an Eigen::Vector4d per
 // control point: GCC assembled it through the stack and stalled on store forwarding,
 // which made point() three times slower.
+//
+// The points summed are taken relative to a local origin, the first control point of the
+// span: the rational basis sums to 1, so S = origin + sum R_ij (P_ij - origin) and every
+// derivative is the same with or without the origin. Why: far from the world origin
+// (contacts are in the robot base frame, hundreds of mm out) the terms w P would be large
+// and their cancellation in the quotient rule would leave rounding noise of the order of
+// eps |P| in Su and Sv; relative to the span it is of the order of eps times the span's
+// size, and a collapsed edge has Sv exactly 0.
 struct HomogeneousSum {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   double weight = 0.0;
@@ -102,16 +110,17 @@ Eigen::Vector3d NurbsSurface::point(double u, double v) const {
   detail::basis_functions(span_u, u, p, knots_u_.data(), Nu.data());
   detail::basis_functions(span_v, v, q, knots_v_.data(), Nv.data());
 
+  const Eigen::Vector3d& origin = point_at(span_u - p, span_v - q);
   HomogeneousSum Sw;
   for (int a = 0; a <= p; ++a) {
     const std::size_t row = static_cast<std::size_t>(span_u - p + a) * count_v_ + (span_v - q);
     HomogeneousSum along_v;
     for (int b = 0; b <= q; ++b) {
-      along_v.add_control_point(Nv[b], points_[row + b], weights_[row + b]);
+      along_v.add_control_point(Nv[b], points_[row + b] - origin, weights_[row + b]);
     }
     Sw.add(Nu[a], along_v);
   }
-  return Sw.projected();
+  return origin + Sw.projected();
 }
 
 // A4.4 specialised to first order: the homogeneous S^w, S^w_u, S^w_v (A3.6, with the
@@ -133,6 +142,7 @@ SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
   detail::basis_functions_and_first_derivatives(span_v, v, q, knots_v_.data(), Nv.data(),
                                                 dNv.data());
 
+  const Eigen::Vector3d& origin = point_at(span_u - p, span_v - q);
   HomogeneousSum A;
   HomogeneousSum Au;
   HomogeneousSum Av;
@@ -141,17 +151,19 @@ SurfaceDerivatives NurbsSurface::derivatives(double u, double v) const {
     HomogeneousSum along_v;
     HomogeneousSum along_v_dv;
     for (int b = 0; b <= q; ++b) {
-      along_v.add_control_point(Nv[b], points_[row + b], weights_[row + b]);
-      along_v_dv.add_control_point(dNv[b], points_[row + b], weights_[row + b]);
+      const Eigen::Vector3d local = points_[row + b] - origin;
+      along_v.add_control_point(Nv[b], local, weights_[row + b]);
+      along_v_dv.add_control_point(dNv[b], local, weights_[row + b]);
     }
     A.add(Nu[a], along_v);
     Au.add(dNu[a], along_v);
     Av.add(Nu[a], along_v_dv);
   }
   SurfaceDerivatives result;
-  result.S = A.projected();
-  result.Su = (Au.point - Au.weight * result.S) / A.weight;
-  result.Sv = (Av.point - Av.weight * result.S) / A.weight;
+  const Eigen::Vector3d local_S = A.projected();
+  result.S = origin + local_S;
+  result.Su = (Au.point - Au.weight * local_S) / A.weight;
+  result.Sv = (Av.point - Av.weight * local_S) / A.weight;
   return result;
 }
 
@@ -179,6 +191,7 @@ std::vector<std::vector<Eigen::Vector3d>> NurbsSurface::derivatives(double u, do
 
   // Aw[k * (d + 1) + l] = d^{k+l} S^w / du^k dv^l, zero where k > du or l > dv.
   const std::size_t side = d + 1;
+  const Eigen::Vector3d& origin = point_at(span_u - p, span_v - q);
   detail::ScratchArray<HomogeneousSum, kInlineDerivativeTable> Aw(side * side);
   std::fill(Aw.data(), Aw.data() + side * side, HomogeneousSum());
   detail::ScratchArray<HomogeneousSum, detail::kInlineBasisCount> along_v(dv + 1);
@@ -187,7 +200,8 @@ std::vector<std::vector<Eigen::Vector3d>> NurbsSurface::derivatives(double u, do
     for (int l = 0; l <= dv; ++l) along_v[l] = HomogeneousSum();
     for (int b = 0; b <= q; ++b) {
       for (int l = 0; l <= dv; ++l) {
-        along_v[l].add_control_point(Nv[l * width_v + b], points_[row + b], weights_[row + b]);
+        along_v[l].add_control_point(Nv[l * width_v + b], points_[row + b] - origin,
+                                     weights_[row + b]);
       }
     }
     for (int k = 0; k <= du; ++k) {
@@ -214,6 +228,7 @@ std::vector<std::vector<Eigen::Vector3d>> NurbsSurface::derivatives(double u, do
       S[k][l] = value / weight(0, 0);
     }
   }
+  S[0][0] += origin;  // the quotient rule above needs S_00 relative to the origin
   return S;
 }
 

@@ -49,6 +49,21 @@ TEST(NurbsCurve, QuarterCircleHasRadiusOneEverywhere) {
   EXPECT_NEAR((arc.point(0.5) - Vector3d(kHalfSqrt2, kHalfSqrt2, 0)).norm(), 0.0, 1e-15);
 }
 
+TEST(NurbsCurve, QuarterCircleFarFromTheOriginKeepsItsRadius) {
+  // Evaluation relative to the span's first control point: the error scales with the
+  // curve, plus one rounding of the final translation.
+  const Vector3d centre(1e3, -2e3, 5e2);
+  const NurbsCurve arc(
+      2, {0, 0, 0, 1, 1, 1},
+      {centre + Vector3d(1, 0, 0), centre + Vector3d(1, 1, 0), centre + Vector3d(0, 1, 0)},
+      {1, kHalfSqrt2, 1});
+  for (int s = 0; s <= 100; ++s) {
+    EXPECT_NEAR((arc.point(s / 100.0) - centre).norm(), 1.0, 1e-12);
+    const std::vector<Vector3d> d = arc.derivatives(s / 100.0, 1);
+    EXPECT_NEAR((d[0] - centre).dot(d[1]), 0.0, 1e-12);
+  }
+}
+
 TEST(NurbsCurve, QuarterCircleDerivativesAreTangentAndCurvatureIsOne) {
   // |C| = 1 implies C.C' = 0 and C.C'' = -|C'|^2; curvature |C' x C''| / |C'|^3 = 1.
   const NurbsCurve arc = quarter_circle();

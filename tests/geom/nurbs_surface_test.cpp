@@ -193,20 +193,31 @@ TEST(NurbsSurface, PlaneNormalIsSuCrossSv) {
   EXPECT_EQ(flipped.normal(0.3, 0.8), Vector3d(0, 0, -1));
 }
 
-TEST(NurbsSurface, DegenerateNormalIsZero) {
-  // Collapsed edge: the whole u = 0 row is one point, so Sv = 0 there (up to rounding).
-  std::vector<Vector3d> points;
-  std::vector<double> weights;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      points.push_back(i == 0 ? Vector3d(3, 4, 5) : Vector3d(10.0 * i, 10.0 * j, i * j));
-      weights.push_back(1.0 + 0.3 * j - 0.1 * i);
+TEST(NurbsSurface, DegenerateNormalIsZeroAtACollapsedEdgeEvenFarFromTheOrigin) {
+  // The whole u = 0 row is one point, so Sv = 0 there. Evaluated with world coordinates,
+  // rounding noise of order eps |P| in Sv gave random normals 1 m away from the origin.
+  for (const Vector3d& offset :
+       {Vector3d(0, 0, 0), Vector3d(1e3, -7e2, 3e2), Vector3d(0, 0, 1e5)}) {
+    std::vector<Vector3d> points;
+    std::vector<double> weights;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        points.push_back(offset +
+                         (i == 0 ? Vector3d(3, 4, 5) : Vector3d(10.0 * i, 10.0 * j, i * j)));
+        weights.push_back(1.0 + 0.3 * j - 0.1 * i + 0.07 * i * j);
+      }
     }
+    const NurbsSurface pole = NurbsSurface::bezier(2, 2, points, weights);
+    for (int b = 0; b <= 20; ++b) {
+      EXPECT_EQ(pole.normal(0.0, b / 20.0), Vector3d::Zero())
+          << offset.transpose() << ", v " << b / 20.0;
+    }
+    EXPECT_NEAR(pole.normal(0.5, 0.37).norm(), 1.0, 1e-15);
   }
-  const NurbsSurface pole = NurbsSurface::bezier(2, 2, points, weights);
-  for (double v : {0.0, 0.37, 0.5, 1.0}) EXPECT_EQ(pole.normal(0.0, v), Vector3d::Zero()) << v;
-  EXPECT_NEAR(pole.normal(0.5, 0.37).norm(), 1.0, 1e-15);
-  // Collinear control points: Su parallel to Sv everywhere.
+}
+
+TEST(NurbsSurface, DegenerateNormalIsZeroWhereSuIsParallelToSv) {
+  // Collinear control points.
   const NurbsSurface line =
       NurbsSurface::bezier(1, 1, {{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {3, 0, 0}});
   EXPECT_EQ(line.normal(0.5, 0.5), Vector3d::Zero());
