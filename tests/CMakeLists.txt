@@ -11,13 +11,13 @@ if(TACTILE_BUILD_TESTS)
   find_path(SISL_INCLUDE_DIR sisl.h)
   if(SISL_LIBRARY AND SISL_INCLUDE_DIR)
     tactile_add_gtest(geom_sisl_oracle_tests SOURCES geom/sisl/nurbs_vs_sisl_test.cpp
-                      LIBS tactile::geom ${SISL_LIBRARY} m LABELS "unit;oracle")
+                      LIBS tactile::geom ${SISL_LIBRARY} m LABEL oracle)
     target_include_directories(geom_sisl_oracle_tests SYSTEM PRIVATE ${SISL_INCLUDE_DIR})
     target_compile_definitions(geom_sisl_oracle_tests PRIVATE TACTILE_HAVE_SISL=1)
   else()
     message(STATUS "SISL not found: the NURBS oracle test will skip")
     tactile_add_gtest(geom_sisl_oracle_tests SOURCES geom/sisl/nurbs_vs_sisl_test.cpp
-                      LIBS tactile::geom LABELS "unit;oracle")
+                      LIBS tactile::geom LABEL oracle)
   endif()
 
   # End-to-end tests of the `tactile` command (shell scripts, one ctest each).

@@ -95,6 +95,14 @@ Eigen::Vector3d PatchGrid::point(int r, int c, double a, double b) const {
   return uv_swapped_ ? patch(r, c).point(b, a) : patch(r, c).point(a, b);
 }
 
+PatchGrid::Sample PatchGrid::sample(int r, int c, double a, double b) const {
+  const SurfaceDerivatives d =
+      uv_swapped_ ? patch(r, c).derivatives(b, a) : patch(r, c).derivatives(a, b);
+  const Eigen::Vector3d n = d.Su.cross(d.Sv);
+  const double length = n.norm();
+  return {d.S, length > 0.0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero()};
+}
+
 Eigen::Vector3d PatchGrid::normal(int r, int c, double a, double b) const {
   return uv_swapped_ ? patch(r, c).normal(b, a) : patch(r, c).normal(a, b);
 }

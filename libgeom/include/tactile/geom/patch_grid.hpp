@@ -72,6 +72,12 @@ class PatchGrid {
   Eigen::Vector3d point(int r, int c, double a, double b) const;
   // Unit normal there, oriented like the contacts.
   Eigen::Vector3d normal(int r, int c, double a, double b) const;
+  // Both from one evaluation of the patch (what tessellation needs).
+  struct Sample {
+    Eigen::Vector3d point;
+    Eigen::Vector3d normal;
+  };
+  Sample sample(int r, int c, double a, double b) const;
 
  private:
   int rows_ = 0;
