@@ -29,8 +29,14 @@ find_package(OpenCASCADE REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# libeval
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features registration octree)
+find_package(CGAL REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_subdirectory(libgeom)
+add_subdirectory(libeval)
 add_subdirectory(apps)
 
 if(TACTILE_BUILD_TESTS OR TACTILE_FUZZ)

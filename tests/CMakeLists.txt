@@ -5,6 +5,11 @@ if(TACTILE_BUILD_TESTS)
   file(GLOB TACTILE_GEOM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/geom/*.cpp)
   tactile_add_gtest(geom_tests SOURCES ${TACTILE_GEOM_TESTS} LIBS tactile::geom)
 
+  file(GLOB TACTILE_EVAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
+  if(TACTILE_EVAL_TESTS)
+    tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval)
+  endif()
+
   # SISL (AGPL, static) is linked into this one test executable only, never into the
   # toolkit. Without libsisl-dev the test is replaced by one that skips with a message.
   find_library(SISL_LIBRARY NAMES libsisl.a sisl)
