@@ -1,0 +1,521 @@
+#include "tactile/geom/mesh_query.hpp"
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "tactile/geom/error.hpp"
+
+namespace tactile::geom {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Embree rejects query points and rays beyond its FLT_LARGE (1.8e19); stay well inside.
+constexpr double kMaxCoordinate = 1e18;
+
+// Slack that makes float culling conservative for double distances. Rounding a coordinate
+// to float moves it by at most 2^-24 of its magnitude, so the distance from the float query
+// point to the float triangle exceeds the double distance by less than
+// sqrt(3) 2^-24 (|p|max + |v|max) < 2^-22 (|p|max + |v|max); Embree's own float arithmetic
+// on boxes adds a few ulp. 2^-20 (absolute, on the coordinate scale, and relative) leaves
+// a factor of four on top, and costs nothing measurable in culling.
+constexpr double kFloatSlack = 1.0 / (1 << 20);
+
+// A ray passing closer than this (in barycentric units) to an edge of the triangle Embree
+// hit is re-intersected in double with the neighbouring triangles too.
+constexpr double kEdgeBand = 1e-9;
+
+// Rounding of double Moller-Trumbore barycentrics: a ray through a vertex or along an
+// edge misses every incident triangle by ~1e-16; such near-hits count as hits.
+constexpr double kBarycentricTolerance = 1e-10;
+
+// ---------------------------------------------------------------------------------------
+// Embree device and errors
+
+// Embree reports errors through a callback on the thread that caused them; keep the text
+// there and turn it into a tactile::Error after the call (exceptions must not unwind
+// through Embree's C interface).
+thread_local std::string embree_error_text;
+
+void record_embree_error(void*, RTCError, const char* text) {
+  embree_error_text = text ? text : "unknown error";
+}
+
+void throw_on_embree_error(RTCDevice device, const char* step) {
+  if (rtcGetDeviceError(device) == RTC_ERROR_NONE) return;
+  throw Error("embree", std::string(step) + " failed: " + embree_error_text);
+}
+
+// One device for the process: Embree recommends a single device per application, and a
+// device per MeshQuery would cost its setup on every construction. Queries on committed
+// scenes are thread safe. Scenes hold a reference to the device, so it outlives them.
+class SharedDevice {
+ public:
+  SharedDevice() : device_(rtcNewDevice(nullptr)) {
+    if (!device_) {
+      throw Error("embree", "cannot create a device (error " +
+                                std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    }
+    rtcSetDeviceErrorFunction(device_, record_embree_error, nullptr);
+  }
+  ~SharedDevice() { rtcReleaseDevice(device_); }
+  SharedDevice(const SharedDevice&) = delete;
+  SharedDevice& operator=(const SharedDevice&) = delete;
+  RTCDevice get() const { return device_; }
+
+ private:
+  RTCDevice device_;
+};
+
+RTCDevice shared_device() {
+  static const SharedDevice device;
+  return device.get();
+}
+
+// ---------------------------------------------------------------------------------------
+// Float conversions that never lose a double answer
+
+// Smallest float >= x (inf beyond the float range).
+float round_up_to_float(double x) {
+  if (!(x < static_cast<double>(FLT_MAX))) return std::numeric_limits<float>::infinity();
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// Float radius that keeps every triangle within double distance d of the query in reach
+// of Embree's float culling; `scale` is the largest coordinate magnitude involved.
+float conservative_radius(double d, double scale) {
+  if (std::isinf(d)) return std::numeric_limits<float>::infinity();
+  return round_up_to_float((d + kFloatSlack * scale) * (1 + kFloatSlack));
+}
+
+double max_abs(const Vector3d& v) { return v.cwiseAbs().maxCoeff(); }
+
+bool is_valid_coordinate(const Vector3d& v) {
+  return v.allFinite() && max_abs(v) <= kMaxCoordinate;
+}
+
+void require_valid_point(const Vector3d& p, const char* where, const char* what) {
+  if (!is_valid_coordinate(p)) {
+    throw InputError(where, std::string(what) + " is not finite or beyond 1e18 mm");
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Double-precision ray-triangle intersection
+
+// Moller & Trumbore (1997), "Fast, minimum storage ray-triangle intersection", without the
+// early outs: the ray o + t d meets the plane of (v0, v1, v2) at
+// (1 - u - v) v0 + u v1 + v v2. valid is false when the ray is parallel to the plane or the
+// triangle is degenerate.
+struct RayPlaneHit {
+  bool valid = false;
+  double t = kInf, u = 0, v = 0;
+  // Inside the triangle shrunk by `band` (grown by -band when band < 0).
+  bool inside(double band) const { return valid && u >= band && v >= band && u + v <= 1 - band; }
+  // Moves (u, v) onto the nearest point of the triangle's parameter domain.
+  void clamp_to_triangle() {
+    u = std::max(u, 0.0);
+    v = std::max(v, 0.0);
+    if (u + v > 1) {
+      u /= u + v;
+      v = 1 - u;
+    }
+  }
+};
+
+RayPlaneHit moller_trumbore(const Vector3d& o, const Vector3d& d, const Vector3d& v0,
+                            const Vector3d& v1, const Vector3d& v2) {
+  const Vector3d e1 = v1 - v0;
+  const Vector3d e2 = v2 - v0;
+  const Vector3d pvec = d.cross(e2);
+  const double det = e1.dot(pvec);
+  RayPlaneHit h;
+  if (det == 0 || !std::isfinite(det)) return h;
+  const double inv_det = 1.0 / det;
+  const Vector3d tvec = o - v0;
+  const Vector3d qvec = tvec.cross(e1);
+  h.valid = true;
+  h.u = tvec.dot(pvec) * inv_det;
+  h.v = d.dot(qvec) * inv_det;
+  h.t = e2.dot(qvec) * inv_det;
+  return h;
+}
+
+// ---------------------------------------------------------------------------------------
+// Point-query callbacks
+
+struct ClosestPointSearch {
+  const Mesh* mesh = nullptr;
+  Vector3d p;
+  double max_distance = kInf;
+  double scale = 0;  // largest coordinate magnitude of mesh and query
+  double best_d2 = kInf;
+  int best_triangle = -1;
+  TrianglePoint best_point;
+};
+
+// Called by Embree for every triangle whose float bounds meet the query sphere: the exact
+// distance is computed in double, and the sphere shrinks to (a hair above) the best so far.
+bool visit_closest_point_candidate(RTCPointQueryFunctionArguments* args) {
+  auto& search = *static_cast<ClosestPointSearch*>(args->userPtr);
+  const int t = static_cast<int>(args->primID);
+  const Eigen::Vector3i& tri = search.mesh->triangles[t];
+  const auto& vertices = search.mesh->vertices;
+  const TrianglePoint q =
+      closest_point_on_triangle(search.p, vertices[tri[0]], vertices[tri[1]], vertices[tri[2]]);
+  const double d2 = (search.p - q.point).squaredNorm();
+  const bool better = d2 < search.best_d2 || (d2 == search.best_d2 && t < search.best_triangle);
+  if (!better) return false;
+  const double d = std::sqrt(d2);
+  if (!(d <= search.max_distance)) return false;
+  search.best_d2 = d2;
+  search.best_triangle = t;
+  search.best_point = q;
+  const float radius = conservative_radius(d, search.scale);
+  if (!(radius < args->query->radius)) return false;
+  args->query->radius = radius;
+  return true;  // tells Embree the query sphere shrank
+}
+
+bool collect_candidate(RTCPointQueryFunctionArguments* args) {
+  static_cast<std::vector<int>*>(args->userPtr)->push_back(static_cast<int>(args->primID));
+  return false;
+}
+
+// Intersection context that records every triangle a ray crosses (is_inside).
+struct CrossingRecorder {
+  RTCIntersectContext context;  // first member: Embree hands back a pointer to it
+  std::vector<unsigned>* triangles;
+};
+
+void record_crossing(const RTCFilterFunctionNArguments* args) {
+  auto* recorder = reinterpret_cast<CrossingRecorder*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    recorder->triangles->push_back(RTCHitN_primID(args->hit, args->N, i));
+    args->valid[i] = 0;  // reject the hit so that traversal goes on to the next one
+  }
+}
+
+RTCRay make_ray(const Vector3d& origin, const Vector3d& unit_direction, float tfar) {
+  RTCRay ray;
+  ray.org_x = static_cast<float>(origin.x());
+  ray.org_y = static_cast<float>(origin.y());
+  ray.org_z = static_cast<float>(origin.z());
+  ray.tnear = 0.0f;
+  ray.dir_x = static_cast<float>(unit_direction.x());
+  ray.dir_y = static_cast<float>(unit_direction.y());
+  ray.dir_z = static_cast<float>(unit_direction.z());
+  ray.time = 0.0f;
+  ray.tfar = tfar;
+  ray.mask = 0xFFFFFFFFu;
+  ray.id = 0;
+  ray.flags = 0;
+  return ray;
+}
+
+Vector3d unit_direction(const Vector3d& direction, const char* where) {
+  const double length = direction.norm();
+  if (!direction.allFinite() || !(length > 0) || !std::isfinite(length)) {
+    throw InputError(where, "ray direction is zero or not finite");
+  }
+  return direction / length;
+}
+
+void require_valid_ray(const Vector3d& origin, const Vector3d& direction, const char* where) {
+  require_valid_point(origin, where, "ray origin");
+  unit_direction(direction, where);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+struct MeshQuery::Impl {
+  Mesh mesh;         // double geometry (normals dropped)
+  double scale = 0;  // largest vertex coordinate magnitude
+  RTCScene scene = nullptr;
+
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+  }
+
+  void build();
+  RayHit cast(const Vector3d& origin, const Vector3d& direction, double t_max) const;
+  RayHit refine_in_double(const Vector3d& origin, const Vector3d& direction, double t_max,
+                          int embree_triangle, float embree_t) const;
+  ClosestPoint closest(const Vector3d& p, double max_distance) const;
+  int crossing_count(const Vector3d& p, const Vector3d& direction) const;
+  RayPlaneHit intersect(const Vector3d& o, const Vector3d& d, int t) const {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    return moller_trumbore(o, d, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                           mesh.vertices[tri[2]]);
+  }
+};
+
+namespace {
+
+void validate_mesh(const Mesh& mesh) {
+  if (mesh.triangles.empty()) throw InputError("mesh", "has no triangles");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!is_valid_coordinate(mesh.vertices[i])) {
+      throw InputError("mesh", "vertex " + std::to_string(i) + " is not finite or beyond 1e18 mm");
+    }
+  }
+  const auto n = static_cast<long long>(mesh.vertices.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const long long index = mesh.triangles[t][k];
+      if (index < 0 || index >= n) {
+        throw InputError("mesh",
+                         "triangle " + std::to_string(t) + " has a vertex index out of range");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void MeshQuery::Impl::build() {
+  const RTCDevice device = shared_device();
+  scene = rtcNewScene(device);
+  throw_on_embree_error(device, "rtcNewScene");
+  rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST |
+                                                     RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  throw_on_embree_error(device, "rtcNewGeometry");
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh.vertices.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), mesh.triangles.size()));
+  if (!vertices || !indices) {
+    rtcReleaseGeometry(geometry);
+    throw_on_embree_error(device, "rtcSetNewGeometryBuffer");
+    throw Error("embree", "rtcSetNewGeometryBuffer returned no buffer");
+  }
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(mesh.vertices[i][k]);
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(mesh.triangles[t][k]);
+  }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene, geometry);
+  rtcReleaseGeometry(geometry);  // the scene keeps it
+  rtcCommitScene(scene);
+  throw_on_embree_error(device, "building the BVH");
+}
+
+RayHit MeshQuery::Impl::cast(const Vector3d& origin, const Vector3d& direction,
+                             double t_max) const {
+  const double ray_scale = scale + max_abs(origin);
+  RTCRayHit query;
+  query.ray = make_ray(origin, direction, conservative_radius(t_max, ray_scale));
+  query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  query.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcIntersect1(scene, &context, &query);
+  if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return RayHit{};
+  return refine_in_double(origin, direction, t_max, static_cast<int>(query.hit.primID),
+                          query.ray.tfar);
+}
+
+// Embree's float hit names a triangle; the answer is recomputed in double on it. Near its
+// edges (or when the double ray misses it by rounding) the triangles around the float hit
+// point are intersected in double as well; of those hit within kBarycentricTolerance the
+// nearest, then the lowest-index one wins, and its (u, v) are clamped into the triangle.
+RayHit MeshQuery::Impl::refine_in_double(const Vector3d& origin, const Vector3d& direction,
+                                         double t_max, int embree_triangle, float embree_t) const {
+  int triangle = embree_triangle;
+  RayPlaneHit best = intersect(origin, direction, embree_triangle);
+  const bool clear_inside = best.inside(kEdgeBand) && best.t >= 0 && best.t <= t_max;
+  if (!clear_inside) {
+    const Vector3d float_hit = origin + static_cast<double>(embree_t) * direction;
+    RTCPointQuery around;
+    around.x = static_cast<float>(float_hit.x());
+    around.y = static_cast<float>(float_hit.y());
+    around.z = static_cast<float>(float_hit.z());
+    around.time = 0.0f;
+    // Float error of Embree's hit point: a few ulp of the coordinates and of t.
+    around.radius = conservative_radius(0, 16 * (scale + max_abs(origin) + embree_t));
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    std::vector<int> candidates;
+    rtcPointQuery(scene, &around, &context, collect_candidate, &candidates);
+    bool found = false;
+    for (const int c : candidates) {
+      const RayPlaneHit h = intersect(origin, direction, c);
+      if (!h.inside(-kBarycentricTolerance) || !(h.t >= 0 && h.t <= t_max)) continue;
+      if (!found || h.t < best.t || (h.t == best.t && c < triangle)) {
+        best = h;
+        triangle = c;
+        found = true;
+      }
+    }
+    if (!found) {
+      // Double rounding left a crack where float found the surface: keep Embree's
+      // triangle, with its plane intersection in double.
+      triangle = embree_triangle;
+      best = intersect(origin, direction, embree_triangle);
+      if (!best.valid) return RayHit{};
+      best.t = std::max(best.t, 0.0);
+      if (!(best.t <= t_max)) return RayHit{};
+    }
+    best.clamp_to_triangle();
+  }
+  RayHit hit;
+  hit.hit = true;
+  hit.distance = best.t;
+  hit.point = origin + best.t * direction;
+  hit.triangle = triangle;
+  hit.u = best.u;
+  hit.v = best.v;
+  hit.normal = triangle_normal(mesh, static_cast<std::size_t>(triangle));
+  return hit;
+}
+
+ClosestPoint MeshQuery::Impl::closest(const Vector3d& p, double max_distance) const {
+  ClosestPointSearch search;
+  search.mesh = &mesh;
+  search.p = p;
+  search.max_distance = max_distance;
+  search.scale = scale + max_abs(p);
+  RTCPointQuery query;
+  query.x = static_cast<float>(p.x());
+  query.y = static_cast<float>(p.y());
+  query.z = static_cast<float>(p.z());
+  query.time = 0.0f;
+  query.radius = conservative_radius(max_distance, search.scale);
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(scene, &query, &context, visit_closest_point_candidate, &search);
+
+  ClosestPoint result;
+  if (search.best_triangle < 0) return result;
+  result.distance = std::sqrt(search.best_d2);
+  result.point = search.best_point.point;
+  result.triangle = search.best_triangle;
+  result.feature = search.best_point.feature;
+  result.barycentric = search.best_point.barycentric;
+  return result;
+}
+
+int MeshQuery::Impl::crossing_count(const Vector3d& p, const Vector3d& direction) const {
+  std::vector<unsigned> crossed;
+  CrossingRecorder recorder;
+  rtcInitIntersectContext(&recorder.context);
+  recorder.context.filter = record_crossing;
+  recorder.triangles = &crossed;
+  RTCRayHit query;
+  query.ray = make_ray(p, direction, std::numeric_limits<float>::infinity());
+  query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &recorder.context, &query);
+  // A triangle split over several BVH leaves may be reported more than once.
+  std::sort(crossed.begin(), crossed.end());
+  return static_cast<int>(std::unique(crossed.begin(), crossed.end()) - crossed.begin());
+}
+
+// ---------------------------------------------------------------------------------------
+
+MeshQuery::MeshQuery(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+  validate_mesh(mesh);
+  impl_->mesh.vertices = mesh.vertices;
+  impl_->mesh.triangles = mesh.triangles;
+  for (const Vector3d& v : mesh.vertices) impl_->scale = std::max(impl_->scale, max_abs(v));
+  impl_->build();
+}
+
+MeshQuery::~MeshQuery() = default;
+MeshQuery::MeshQuery(MeshQuery&&) noexcept = default;
+MeshQuery& MeshQuery::operator=(MeshQuery&&) noexcept = default;
+
+std::size_t MeshQuery::triangle_count() const { return impl_->mesh.triangles.size(); }
+
+RayHit MeshQuery::cast_ray(const Vector3d& origin, const Vector3d& direction, double t_max) const {
+  require_valid_point(origin, "cast_ray", "ray origin");
+  if (!(t_max >= 0)) throw InputError("cast_ray", "t_max is negative or NaN");
+  return impl_->cast(origin, unit_direction(direction, "cast_ray"), t_max);
+}
+
+std::vector<RayHit> MeshQuery::cast_rays(const std::vector<Vector3d>& origins,
+                                         const std::vector<Vector3d>& directions) const {
+  if (origins.size() != directions.size()) {
+    throw InputError("cast_rays", "origins and directions differ in number");
+  }
+  for (std::size_t i = 0; i < origins.size(); ++i) {
+    require_valid_ray(origins[i], directions[i], "cast_rays");
+  }
+  std::vector<RayHit> hits(origins.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        hits[i] = impl_->cast(origins[i],
+                                              unit_direction(directions[i], "cast_rays"), kInf);
+                      }
+                    });
+  return hits;
+}
+
+ClosestPoint MeshQuery::closest_point(const Vector3d& p, double max_distance) const {
+  require_valid_point(p, "closest_point", "query point");
+  if (!(max_distance >= 0)) throw InputError("closest_point", "max_distance is negative or NaN");
+  return impl_->closest(p, max_distance);
+}
+
+std::vector<ClosestPoint> MeshQuery::closest_points(const std::vector<Vector3d>& points,
+                                                    double max_distance, int threads) const {
+  if (threads < 0) throw InputError("closest_points", "threads is negative");
+  if (!(max_distance >= 0)) {
+    throw InputError("closest_points", "max_distance is negative or NaN");
+  }
+  for (const Vector3d& p : points) require_valid_point(p, "closest_points", "a query point");
+  std::vector<ClosestPoint> results(points.size());
+  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                          results[i] = impl_->closest(points[i], max_distance);
+                        }
+                      });
+  });
+  return results;
+}
+
+bool MeshQuery::is_inside(const Vector3d& p) const {
+  require_valid_point(p, "is_inside", "query point");
+  // Three fixed directions, not parallel to any axis or to each other, so that meshes
+  // built on axis-aligned grids are not crossed exactly through edges and vertices.
+  static const Vector3d directions[3] = {Vector3d(0.5773, 0.3141, 0.7539).normalized(),
+                                         Vector3d(-0.6931, 0.6180, 0.3713).normalized(),
+                                         Vector3d(0.2718, -0.8660, -0.4142).normalized()};
+  int inside_votes = 0;
+  for (const Vector3d& d : directions) inside_votes += impl_->crossing_count(p, d) % 2;
+  return inside_votes >= 2;
+}
+
+}  // namespace tactile::geom
