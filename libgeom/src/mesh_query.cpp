@@ -3,12 +3,15 @@
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -35,6 +38,9 @@ constexpr double kFloatSlack = 1.0 / (1 << 20);
 // A ray passing closer than this (in barycentric units) to an edge of the triangle Embree
 // hit is re-intersected in double with the neighbouring triangles too.
 constexpr double kEdgeBand = 1e-9;
+
+// How many queries ahead closest_points prefetches its scattered inputs and outputs.
+constexpr std::size_t kPrefetchDistance = 8;
 
 // Rounding of double Moller-Trumbore barycentrics: a ray through a vertex or along an
 // edge misses every incident triangle by ~1e-16; such near-hits count as hits.
@@ -157,34 +163,85 @@ RayPlaneHit moller_trumbore(const Vector3d& o, const Vector3d& d, const Vector3d
 // ---------------------------------------------------------------------------------------
 // Point-query callbacks
 
-struct ClosestPointSearch {
-  const Mesh* mesh = nullptr;
-  Vector3d p;
-  double max_distance = kInf;
-  double scale = 0;  // largest coordinate magnitude of mesh and query
-  double best_d2 = kInf;
-  int best_triangle = -1;
-  TrianglePoint best_point;
+using TriangleCorners = std::array<Vector3d, 3>;
+
+// Squared distance beyond which a triangle's double bounding box proves that the triangle
+// cannot beat (or tie) a candidate at distance d: the box distance is a lower bound of the
+// triangle distance, and the slack covers the rounding of both computations (relative
+// 1e-12, absolute 64 ulp of the coordinate scale), so no exact answer is ever culled.
+double box_cull_d2(double d, double scale) {
+  if (std::isinf(d)) return kInf;
+  const double bound = d * (1 + 1e-12) + 64 * std::numeric_limits<double>::epsilon() * scale;
+  return bound * bound;
+}
+
+// State of one closest-point search: the best candidate so far under the order
+// (double squared distance, triangle index), which makes the answer the unique minimum
+// over all triangles whatever order they are visited in.
+class ClosestPointSearch {
+ public:
+  ClosestPointSearch(const TriangleCorners* corners, const Vector3d& p, double max_distance,
+                     double scale)
+      : corners_(corners),
+        p_(p),
+        max_distance_(max_distance),
+        scale_(scale),
+        cull_d2_(box_cull_d2(max_distance, scale)) {}
+
+  // Evaluates triangle t in double; true when it became the best candidate.
+  bool consider(int t) {
+    const TriangleCorners& c = corners_[t];
+    // Embree culls whole leaves in float; this rejects most of a leaf's triangles cheaply.
+    const Vector3d lo = c[0].cwiseMin(c[1]).cwiseMin(c[2]);
+    const Vector3d hi = c[0].cwiseMax(c[1]).cwiseMax(c[2]);
+    const Vector3d gap = (lo - p_).cwiseMax(p_ - hi).cwiseMax(0.0);
+    if (gap.squaredNorm() > cull_d2_) return false;
+    const TrianglePoint q = closest_point_on_triangle(p_, c[0], c[1], c[2]);
+    const double d2 = (p_ - q.point).squaredNorm();
+    const bool better = d2 < best_d2_ || (d2 == best_d2_ && t < best_triangle_);
+    if (!better) return false;
+    const double d = std::sqrt(d2);
+    if (!(d <= max_distance_)) return false;
+    best_d2_ = d2;
+    cull_d2_ = box_cull_d2(d, scale_);
+    best_triangle_ = t;
+    best_point_ = q;
+    return true;
+  }
+
+  // Float radius of Embree's query sphere that still reaches every possible winner.
+  float radius() const {
+    return conservative_radius(best_triangle_ < 0 ? max_distance_ : std::sqrt(best_d2_), scale_);
+  }
+
+  ClosestPoint result() const {
+    ClosestPoint r;
+    if (best_triangle_ < 0) return r;
+    r.distance = std::sqrt(best_d2_);
+    r.point = best_point_.point;
+    r.triangle = best_triangle_;
+    r.feature = best_point_.feature;
+    r.barycentric = best_point_.barycentric;
+    return r;
+  }
+
+ private:
+  const TriangleCorners* corners_;
+  Vector3d p_;
+  double max_distance_;
+  double scale_;  // largest coordinate magnitude of mesh and query
+  double cull_d2_;
+  double best_d2_ = kInf;
+  int best_triangle_ = -1;
+  TrianglePoint best_point_;
 };
 
 // Called by Embree for every triangle whose float bounds meet the query sphere: the exact
 // distance is computed in double, and the sphere shrinks to (a hair above) the best so far.
 bool visit_closest_point_candidate(RTCPointQueryFunctionArguments* args) {
   auto& search = *static_cast<ClosestPointSearch*>(args->userPtr);
-  const int t = static_cast<int>(args->primID);
-  const Eigen::Vector3i& tri = search.mesh->triangles[t];
-  const auto& vertices = search.mesh->vertices;
-  const TrianglePoint q =
-      closest_point_on_triangle(search.p, vertices[tri[0]], vertices[tri[1]], vertices[tri[2]]);
-  const double d2 = (search.p - q.point).squaredNorm();
-  const bool better = d2 < search.best_d2 || (d2 == search.best_d2 && t < search.best_triangle);
-  if (!better) return false;
-  const double d = std::sqrt(d2);
-  if (!(d <= search.max_distance)) return false;
-  search.best_d2 = d2;
-  search.best_triangle = t;
-  search.best_point = q;
-  const float radius = conservative_radius(d, search.scale);
+  if (!search.consider(static_cast<int>(args->primID))) return false;
+  const float radius = search.radius();
   if (!(radius < args->query->radius)) return false;
   args->query->radius = radius;
   return true;  // tells Embree the query sphere shrank
@@ -208,6 +265,49 @@ void record_crossing(const RTCFilterFunctionNArguments* args) {
     recorder->triangles->push_back(RTCHitN_primID(args->hit, args->N, i));
     args->valid[i] = 0;  // reject the hit so that traversal goes on to the next one
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// Spatial order of a batch of query points
+
+// Spreads the low 21 bits of x apart so that two zero bits follow each (Morton coding).
+std::uint64_t spread_bits(std::uint64_t x) {
+  x &= 0x1fffffu;
+  x = (x | x << 32) & 0x1f00000000ffffu;
+  x = (x | x << 16) & 0x1f0000ff0000ffu;
+  x = (x | x << 8) & 0x100f00f00f00f00fu;
+  x = (x | x << 4) & 0x10c30c30c30c30c3u;
+  x = (x | x << 2) & 0x1249249249249249u;
+  return x;
+}
+
+// Indices of `points` along a Morton (Z-order) curve over their bounding box. Queries in
+// this order touch the same BVH nodes and triangles one after the other (cache reuse), and
+// each can start from the previous answer. Results do not depend on the order.
+std::vector<std::uint32_t> morton_order(const std::vector<Vector3d>& points) {
+  Vector3d lo = Vector3d::Constant(kInf), hi = Vector3d::Constant(-kInf);
+  for (const Vector3d& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double cells = (1 << 21) - 1;
+  const Vector3d extent = (hi - lo).cwiseMax(std::numeric_limits<double>::min());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        std::uint64_t key = 0;
+                        for (int k = 0; k < 3; ++k) {
+                          const double cell = (points[i][k] - lo[k]) / extent[k] * cells;
+                          key |= spread_bits(static_cast<std::uint64_t>(cell)) << k;
+                        }
+                        keyed[i] = {key, static_cast<std::uint32_t>(i)};
+                      }
+                    });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order(points.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
 }
 
 RTCRay make_ray(const Vector3d& origin, const Vector3d& unit_direction, float tfar) {
@@ -245,8 +345,9 @@ void require_valid_ray(const Vector3d& origin, const Vector3d& direction, const 
 // ---------------------------------------------------------------------------------------
 
 struct MeshQuery::Impl {
-  Mesh mesh;         // double geometry (normals dropped)
-  double scale = 0;  // largest vertex coordinate magnitude
+  Mesh mesh;                             // double geometry (normals dropped)
+  std::vector<TriangleCorners> corners;  // the same, per triangle, for cache locality
+  double scale = 0;                      // largest vertex coordinate magnitude
   RTCScene scene = nullptr;
 
   Impl() = default;
@@ -260,7 +361,7 @@ struct MeshQuery::Impl {
   RayHit cast(const Vector3d& origin, const Vector3d& direction, double t_max) const;
   RayHit refine_in_double(const Vector3d& origin, const Vector3d& direction, double t_max,
                           int embree_triangle, float embree_t) const;
-  ClosestPoint closest(const Vector3d& p, double max_distance) const;
+  ClosestPoint closest(const Vector3d& p, double max_distance, int seed_triangle = -1) const;
   int crossing_count(const Vector3d& p, const Vector3d& direction) const;
   RayPlaneHit intersect(const Vector3d& o, const Vector3d& d, int t) const {
     const Eigen::Vector3i& tri = mesh.triangles[t];
@@ -397,30 +498,22 @@ RayHit MeshQuery::Impl::refine_in_double(const Vector3d& origin, const Vector3d&
   return hit;
 }
 
-ClosestPoint MeshQuery::Impl::closest(const Vector3d& p, double max_distance) const {
-  ClosestPointSearch search;
-  search.mesh = &mesh;
-  search.p = p;
-  search.max_distance = max_distance;
-  search.scale = scale + max_abs(p);
+// A seed triangle (e.g. the answer for a nearby point) only shrinks the initial sphere;
+// the answer is the same with or without it.
+ClosestPoint MeshQuery::Impl::closest(const Vector3d& p, double max_distance,
+                                      int seed_triangle) const {
+  ClosestPointSearch search(corners.data(), p, max_distance, scale + max_abs(p));
+  if (seed_triangle >= 0) search.consider(seed_triangle);
   RTCPointQuery query;
   query.x = static_cast<float>(p.x());
   query.y = static_cast<float>(p.y());
   query.z = static_cast<float>(p.z());
   query.time = 0.0f;
-  query.radius = conservative_radius(max_distance, search.scale);
+  query.radius = search.radius();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   rtcPointQuery(scene, &query, &context, visit_closest_point_candidate, &search);
-
-  ClosestPoint result;
-  if (search.best_triangle < 0) return result;
-  result.distance = std::sqrt(search.best_d2);
-  result.point = search.best_point.point;
-  result.triangle = search.best_triangle;
-  result.feature = search.best_point.feature;
-  result.barycentric = search.best_point.barycentric;
-  return result;
+  return search.result();
 }
 
 int MeshQuery::Impl::crossing_count(const Vector3d& p, const Vector3d& direction) const {
@@ -446,6 +539,10 @@ MeshQuery::MeshQuery(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   impl_->mesh.vertices = mesh.vertices;
   impl_->mesh.triangles = mesh.triangles;
   for (const Vector3d& v : mesh.vertices) impl_->scale = std::max(impl_->scale, max_abs(v));
+  impl_->corners.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    impl_->corners.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+  }
   impl_->build();
 }
 
@@ -493,13 +590,27 @@ std::vector<ClosestPoint> MeshQuery::closest_points(const std::vector<Vector3d>&
     throw InputError("closest_points", "max_distance is negative or NaN");
   }
   for (const Vector3d& p : points) require_valid_point(p, "closest_points", "a query point");
+  if (points.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("closest_points", "more than 2^32 - 1 points");
+  }
   std::vector<ClosestPoint> results(points.size());
   tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
+    const std::vector<std::uint32_t> order = morton_order(points);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1024),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                          results[i] = impl_->closest(points[i], max_distance);
+                        int seed = -1;  // answer for the previous, nearby point
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          // The Morton order scatters the accesses to points and results:
+                          // fetch a few iterations ahead.
+                          if (k + kPrefetchDistance < range.end()) {
+                            const std::uint32_t ahead = order[k + kPrefetchDistance];
+                            __builtin_prefetch(&points[ahead]);
+                            __builtin_prefetch(&results[ahead], 1);
+                          }
+                          const std::uint32_t i = order[k];
+                          results[i] = impl_->closest(points[i], max_distance, seed);
+                          if (results[i].triangle >= 0) seed = results[i].triangle;
                         }
                       });
   });
