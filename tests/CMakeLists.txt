@@ -7,7 +7,8 @@ if(TACTILE_BUILD_TESTS)
 
   file(GLOB TACTILE_EVAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
   if(TACTILE_EVAL_TESTS)
-    tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval)
+    # CGAL: tests/eval/cgal_hausdorff.cpp cross-checks the Hausdorff distances.
+    tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval CGAL::CGAL)
   endif()
 
   # SISL (AGPL, static) is linked into this one test executable only, never into the

@@ -1,0 +1,67 @@
+#pragma once
+// Exact nearest-neighbour search over a fixed 3-D point set: a k-d tree built once and
+// queried many times (C2C distances, Hausdorff distances, ICP correspondences, normal
+// estimation). All distances are computed in double from the original coordinates, so the
+// answers are exact: the nearest point is the minimum over all points under the order
+// (squared distance, index), i.e. among equidistant points the LOWEST index wins, whatever
+// the tree layout, the query order or the thread count. See doc/metrics.md.
+#include <Eigen/Core>
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace tactile::eval {
+
+class NearestNeighbors {
+ public:
+  // "No neighbour" (e.g. none within a max distance).
+  static constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+
+  struct Neighbor {
+    std::size_t index = npos;  // into the points given to the constructor
+    double squared_distance = std::numeric_limits<double>::infinity();  // mm^2
+  };
+
+  // Builds the tree over a copy of `points` (mm), so the vector may change afterwards.
+  // Throws InputError("nearest neighbors", ...) when `points` is empty, holds a non-finite
+  // coordinate, or has 2^32 points or more.
+  explicit NearestNeighbors(const std::vector<Eigen::Vector3d>& points);
+  ~NearestNeighbors();
+  NearestNeighbors(NearestNeighbors&&) noexcept;
+  NearestNeighbors& operator=(NearestNeighbors&&) noexcept;  // a moved-from object may only
+  NearestNeighbors(const NearestNeighbors&) = delete;        // be destroyed or assigned to
+  NearestNeighbors& operator=(const NearestNeighbors&) = delete;
+
+  std::size_t size() const;
+  const Eigen::Vector3d& point(std::size_t index) const;  // the indexed point, as given
+
+  // Nearest point to `query`. Throws InputError("nearest", ...) for a non-finite query.
+  Neighbor nearest(const Eigen::Vector3d& query) const;
+
+  // Nearest point to each query, in parallel on `threads` TBB threads (0 = all). Result i
+  // equals nearest(queries[i]) bit for bit, except that a neighbour farther than
+  // max_distance (mm, inclusive: sqrt(squared_distance) <= max_distance is kept) is
+  // reported as {npos, inf}. Queries are processed along a Morton curve so that each
+  // answer seeds the next search; the answers do not depend on it. Throws
+  // InputError("nearest", ...) for a non-finite query, max_distance < 0 or NaN, or
+  // threads < 0.
+  std::vector<Neighbor> nearest(const std::vector<Eigen::Vector3d>& queries,
+                                double max_distance = std::numeric_limits<double>::infinity(),
+                                int threads = 0) const;
+
+  // The k nearest points (all points when k >= size()), sorted by (squared distance,
+  // index). Throws InputError("knn", ...) for a non-finite query.
+  std::vector<Neighbor> knn(const Eigen::Vector3d& query, std::size_t k) const;
+
+  // Every point with squared distance <= radius^2 (computed in double), sorted by
+  // (squared distance, index). Throws InputError("radius_search", ...) for a non-finite
+  // query or a negative / NaN radius.
+  std::vector<Neighbor> radius_search(const Eigen::Vector3d& query, double radius) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tactile::eval

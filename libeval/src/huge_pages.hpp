@@ -1,0 +1,40 @@
+#pragma once
+// Private helper of libeval: large buffers backed by transparent huge pages.
+//
+// Why: on the virtual machines this project runs on, the first touch of fresh memory costs
+// about 6 ms per MiB with 4 KiB pages (a 1M-point distance field and its temporaries are
+// ~150 MiB, i.e. most of a second), and about 0.2 ms per MiB with 2 MiB pages. The kernel
+// gives huge pages to anonymous memory only where asked (transparent_hugepage=madvise), so
+// every large vector is reserved first, advised, and only then filled.
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace tactile::eval::detail {
+
+// Below this a buffer is not worth a system call.
+constexpr std::size_t kHugePageMinBytes = std::size_t{4} << 20;
+
+inline void advise_huge_pages(void* data, std::size_t bytes) {
+  if (bytes < kHugePageMinBytes) return;
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHugePage - 1);
+  // Advice only: where the kernel declines, the memory simply stays on small pages.
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+// Makes `v` hold n copies of `value`, with fresh storage on huge pages when it must grow.
+template <class T, class A>
+void assign_on_huge_pages(std::vector<T, A>& v, std::size_t n, const T& value) {
+  if (v.capacity() < n) {
+    std::vector<T, A>().swap(v);
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+  }
+  v.assign(n, value);
+}
+
+}  // namespace tactile::eval::detail

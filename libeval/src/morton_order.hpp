@@ -1,0 +1,27 @@
+#pragma once
+// Private helper of libeval: a Z-order (Morton) traversal of a point set. Batched nearest
+// neighbour and closest-point queries visit their points in this order so that consecutive
+// queries are close in space (the answer of one is a tight first guess for the next, and
+// the tree nodes they touch stay in cache), and the k-d tree is built from it.
+#include <Eigen/Core>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace tactile::eval::detail {
+
+using MortonCode = std::pair<std::uint64_t, std::uint32_t>;  // (code, point index)
+
+// The 63-bit Morton code of each point on a 2^21 grid over the cube that has the points'
+// bounding box's largest side and its minimum corner (bit 3 k + d is bit k of the cell
+// index along axis d), sorted by (code, index). LSD radix sort: O(n), stable. Points must be
+// finite; fewer than 2^32 of them.
+std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& points);
+
+// Indices 0..points.size()-1 in the order of sorted_morton_codes.
+std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& points);
+
+// Spreads the low 21 bits of v so that bit i moves to bit 3 i.
+std::uint64_t spread_bits_3d(std::uint64_t v);
+
+}  // namespace tactile::eval::detail

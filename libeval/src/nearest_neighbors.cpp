@@ -1,0 +1,326 @@
+#include "tactile/eval/nearest_neighbors.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+#include "huge_pages.hpp"
+#include "morton_order.hpp"
+#include "tactile/geom/error.hpp"
+
+namespace tactile::eval {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// Points per leaf: small leaves prune well, large ones amortise the descent; 8..16 were
+// within a few percent of each other on 1M-point clouds, 10 was the fastest.
+constexpr std::size_t kLeafSize = 10;
+
+// Queries per parallel task of the batched search: large enough that the Morton-order
+// seeds pay, small enough to balance two to sixteen threads.
+constexpr std::size_t kQueryGrain = 1024;
+
+// How many points ahead scattered reads and writes are prefetched.
+constexpr std::size_t kPrefetchDistance = 16;
+
+// Pruning slack. A subtree is skipped only when the squared distance from the query to its
+// box exceeds the best squared distance by more than this relative margin. Both quantities
+// are sums of three exactly rounded squares of exactly rounded differences, so each is
+// within 4 ulp (relative 1e-15) of its real value: the margin is 1000 times that, and no
+// point that could beat or tie the best (under the (distance, index) order) is ever pruned.
+constexpr double kPruneSlack = 1e-12;
+
+double pruning_bound(double squared_distance) {
+  return squared_distance + squared_distance * kPruneSlack;
+}
+
+// A k-d tree node. Inner nodes split along `dim`: every point of the left child has
+// coordinate <= lo there, every point of the right child >= hi (lo < hi).
+struct Node {
+  double lo = 0;
+  double hi = 0;
+  std::uint32_t first = 0;  // leaf: first point (tree order); inner: index of the right child
+  std::uint32_t last = 0;   // leaf: one past its last point
+  std::int32_t dim = -1;    // split axis 0..2; -1 for a leaf. The left child is node + 1.
+};
+
+void require_finite(const Vector3d& p, const char* where, const char* what) {
+  if (!p.allFinite()) throw InputError(where, std::string(what) + " has a non-finite coordinate");
+}
+
+}  // namespace
+
+struct NearestNeighbors::Impl {
+  std::vector<Vector3d> points;      // tree order
+  std::vector<std::uint32_t> ids;    // tree order -> index given by the caller
+  std::vector<std::uint32_t> where;  // index given by the caller -> tree order
+  std::vector<Node> nodes;           // node 0 is the root
+
+  void build(const std::vector<Vector3d>& input);
+  struct Box {
+    Vector3d min, max;
+  };
+  Box build_subtree(const std::vector<detail::MortonCode>& codes, std::size_t begin,
+                    std::size_t end);
+
+  template <class Result>
+  void descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset, Result& result) const;
+};
+
+namespace {
+
+// The best candidate under the order (squared distance, caller's index).
+struct BestResult {
+  const std::uint32_t* ids;
+  double d2 = kInf;
+  std::uint32_t position = kNone;  // tree order
+  std::uint32_t id = kNone;
+
+  double bound() const { return pruning_bound(d2); }
+  void offer(double candidate_d2, std::uint32_t candidate_position) {
+    const std::uint32_t candidate_id = ids[candidate_position];
+    if (candidate_d2 < d2 || (candidate_d2 == d2 && candidate_id < id)) {
+      d2 = candidate_d2;
+      position = candidate_position;
+      id = candidate_id;
+    }
+  }
+};
+
+// The k best candidates, sorted by (squared distance, index).
+struct KnnResult {
+  const std::uint32_t* ids;
+  std::size_t k;
+  std::vector<std::pair<double, std::uint32_t>> best;  // (d2, caller's index)
+
+  double bound() const { return best.size() < k ? kInf : pruning_bound(best.back().first); }
+  void offer(double candidate_d2, std::uint32_t candidate_position) {
+    const std::pair<double, std::uint32_t> candidate(candidate_d2, ids[candidate_position]);
+    if (best.size() == k) {
+      if (!(candidate < best.back())) return;
+      best.pop_back();
+    }
+    best.insert(std::upper_bound(best.begin(), best.end(), candidate), candidate);
+  }
+};
+
+// Every candidate within a squared radius.
+struct RadiusResult {
+  const std::uint32_t* ids;
+  double r2;
+  std::vector<std::pair<double, std::uint32_t>> found;
+
+  double bound() const { return pruning_bound(r2); }
+  void offer(double candidate_d2, std::uint32_t candidate_position) {
+    if (candidate_d2 <= r2) found.emplace_back(candidate_d2, ids[candidate_position]);
+  }
+};
+
+}  // namespace
+
+// The tree is the binary radix tree of the points' Morton codes: the points are sorted
+// along the Z curve (radix sort, O(n)), and each node splits its run at the highest bit in
+// which the run's codes differ, i.e. at a power-of-two plane of the grid along axis
+// bit % 3. The shape adapts to the data (empty space costs no nodes), the build is O(n)
+// after the sort, and the points of every subtree are contiguous in memory. The split
+// bounds lo / hi come from the actual coordinates, so pruning stays exact.
+void NearestNeighbors::Impl::build(const std::vector<Vector3d>& input) {
+  const std::vector<detail::MortonCode> codes = detail::sorted_morton_codes(input);
+  detail::assign_on_huge_pages(points, codes.size(), Vector3d::Zero().eval());
+  detail::assign_on_huge_pages(ids, codes.size(), std::uint32_t{0});
+  detail::assign_on_huge_pages(where, codes.size(), std::uint32_t{0});
+  for (std::size_t i = 0; i < codes.size(); ++i) {
+    // A gather from scattered memory: fetch ahead so that the misses overlap.
+    if (i + kPrefetchDistance < codes.size()) {
+      __builtin_prefetch(&input[codes[i + kPrefetchDistance].second]);
+    }
+    points[i] = input[codes[i].second];
+    ids[i] = codes[i].second;
+    where[codes[i].second] = static_cast<std::uint32_t>(i);
+  }
+  nodes.reserve(4 * codes.size() / kLeafSize + 16);
+  detail::advise_huge_pages(nodes.data(), nodes.capacity() * sizeof(Node));
+  build_subtree(codes, 0, codes.size());
+}
+
+// Appends the subtree over [begin, end) in pre-order (left child right after its parent)
+// and returns the bounding box of its points.
+NearestNeighbors::Impl::Box NearestNeighbors::Impl::build_subtree(
+    const std::vector<detail::MortonCode>& codes, std::size_t begin, std::size_t end) {
+  const std::uint32_t index = static_cast<std::uint32_t>(nodes.size());
+  nodes.emplace_back();
+  const std::uint64_t differing = codes[begin].first ^ codes[end - 1].first;
+  if (end - begin <= kLeafSize || differing == 0) {  // equal codes: (nearly) equal points
+    Box box{points[begin], points[begin]};
+    for (std::size_t i = begin + 1; i < end; ++i) {
+      box.min = box.min.cwiseMin(points[i]);
+      box.max = box.max.cwiseMax(points[i]);
+    }
+    nodes[index].first = static_cast<std::uint32_t>(begin);
+    nodes[index].last = static_cast<std::uint32_t>(end);
+    nodes[index].dim = -1;
+    return box;
+  }
+  const int bit = 63 - __builtin_clzll(differing);
+  const std::uint64_t mask = std::uint64_t{1} << bit;
+  // The run shares every bit above `bit`, so `bit` is 0 then 1 along it.
+  const std::size_t split = static_cast<std::size_t>(
+      std::partition_point(codes.begin() + begin, codes.begin() + end,
+                           [mask](const detail::MortonCode& c) { return (c.first & mask) == 0; }) -
+      codes.begin());
+  const int dim = bit % 3;
+  const Box left = build_subtree(codes, begin, split);
+  const std::uint32_t right_index = static_cast<std::uint32_t>(nodes.size());
+  const Box right = build_subtree(codes, split, end);
+  Node& node = nodes[index];
+  node.lo = left.max[dim];
+  node.hi = right.min[dim];
+  node.first = right_index;
+  node.dim = dim;
+  return {left.min.cwiseMin(right.min), left.max.cwiseMax(right.max)};
+}
+
+// Depth-first search, nearer child first. `offset` holds, per axis, a lower bound of the
+// distance from q to the current node's region; its squared norm bounds the distance to
+// every point below.
+template <class Result>
+void NearestNeighbors::Impl::descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset,
+                                     Result& result) const {
+  const Node& node = nodes[node_index];
+#ifdef TACTILE_COUNT_VISITS
+  ++g_nodes;
+  if (node.dim < 0) {
+    ++g_leaves;
+    g_points += node.last - node.first;
+  }
+#endif
+  if (node.dim < 0) {
+    for (std::uint32_t i = node.first; i < node.last; ++i) {
+      result.offer((points[i] - q).squaredNorm(), i);
+    }
+    return;
+  }
+  const int d = node.dim;
+  const double beyond_left = q[d] - node.lo;   // > 0: q lies past the left child's points
+  const double before_right = node.hi - q[d];  // > 0: q lies short of the right child's points
+  const double saved = offset[d];
+  const auto visit = [&](std::uint32_t child, double axis_offset) {
+    offset[d] = std::max(saved, axis_offset);
+    if (offset.squaredNorm() <= result.bound()) descend(child, q, offset, result);
+  };
+  if (beyond_left < before_right) {
+    visit(node_index + 1, beyond_left);
+    visit(node.first, before_right);
+  } else {
+    visit(node.first, before_right);
+    visit(node_index + 1, beyond_left);
+  }
+  offset[d] = saved;
+}
+
+NearestNeighbors::NearestNeighbors(const std::vector<Vector3d>& points)
+    : impl_(std::make_unique<Impl>()) {
+  if (points.empty()) throw InputError("nearest neighbors", "no points");
+  if (points.size() >= kNone) throw InputError("nearest neighbors", "2^32 points or more");
+  for (const Vector3d& p : points) require_finite(p, "nearest neighbors", "a point");
+  impl_->build(points);
+}
+
+NearestNeighbors::~NearestNeighbors() = default;
+NearestNeighbors::NearestNeighbors(NearestNeighbors&&) noexcept = default;
+NearestNeighbors& NearestNeighbors::operator=(NearestNeighbors&&) noexcept = default;
+
+std::size_t NearestNeighbors::size() const { return impl_->points.size(); }
+
+const Vector3d& NearestNeighbors::point(std::size_t index) const {
+  return impl_->points[impl_->where.at(index)];
+}
+
+NearestNeighbors::Neighbor NearestNeighbors::nearest(const Vector3d& query) const {
+  require_finite(query, "nearest", "the query point");
+  BestResult best{impl_->ids.data()};
+  Vector3d offset = Vector3d::Zero();
+  impl_->descend(0, query, offset, best);
+  return {best.id, best.d2};
+}
+
+std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
+    const std::vector<Vector3d>& queries, double max_distance, int threads) const {
+  if (threads < 0) throw InputError("nearest", "threads is negative");
+  if (!(max_distance >= 0)) throw InputError("nearest", "max_distance is negative or NaN");
+  if (queries.size() >= kNone) throw InputError("nearest", "2^32 queries or more");
+  for (const Vector3d& q : queries) require_finite(q, "nearest", "a query point");
+  // Nothing beyond max_distance can be the answer: start from a ball a hair larger (so
+  // that rounding cannot drop a point at exactly max_distance) and filter exactly below.
+  const double limit_d2 = pruning_bound(pruning_bound(max_distance * max_distance));
+  std::vector<Neighbor> results;
+  detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
+  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+  arena.execute([&] {
+    const std::vector<std::uint32_t> order = detail::morton_order(queries);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), kQueryGrain),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        std::uint32_t seed = kNone;  // tree position of the previous query's answer
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          if (k + kPrefetchDistance < range.end()) {
+                            const std::uint32_t ahead = order[k + kPrefetchDistance];
+                            __builtin_prefetch(&queries[ahead]);
+                            __builtin_prefetch(&results[ahead], 1);
+                          }
+                          const std::uint32_t i = order[k];
+                          const Vector3d& q = queries[i];
+                          BestResult best{impl_->ids.data()};
+                          best.d2 = limit_d2;
+                          // A seed only shrinks the first ball; the minimum is the same without it.
+                          if (seed != kNone)
+                            best.offer((impl_->points[seed] - q).squaredNorm(), seed);
+                          Vector3d offset = Vector3d::Zero();
+                          impl_->descend(0, q, offset, best);
+                          if (best.id != kNone && std::sqrt(best.d2) <= max_distance) {
+                            results[i] = {best.id, best.d2};
+                            seed = best.position;
+                          }
+                        }
+                      });
+  });
+  return results;
+}
+
+std::vector<NearestNeighbors::Neighbor> NearestNeighbors::knn(const Vector3d& query,
+                                                              std::size_t k) const {
+  require_finite(query, "knn", "the query point");
+  KnnResult result{impl_->ids.data(), std::min(k, size()), {}};
+  std::vector<Neighbor> out;
+  if (result.k == 0) return out;
+  result.best.reserve(result.k + 1);
+  Vector3d offset = Vector3d::Zero();
+  impl_->descend(0, query, offset, result);
+  out.reserve(result.best.size());
+  for (const auto& [d2, id] : result.best) out.push_back({id, d2});
+  return out;
+}
+
+std::vector<NearestNeighbors::Neighbor> NearestNeighbors::radius_search(const Vector3d& query,
+                                                                        double radius) const {
+  require_finite(query, "radius_search", "the query point");
+  if (!(radius >= 0)) throw InputError("radius_search", "radius is negative or NaN");
+  RadiusResult result{impl_->ids.data(), radius * radius, {}};
+  Vector3d offset = Vector3d::Zero();
+  impl_->descend(0, query, offset, result);
+  std::sort(result.found.begin(), result.found.end());
+  std::vector<Neighbor> out;
+  out.reserve(result.found.size());
+  for (const auto& [d2, id] : result.found) out.push_back({id, d2});
+  return out;
+}
+
+}  // namespace tactile::eval
