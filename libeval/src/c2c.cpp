@@ -23,11 +23,11 @@ void validate(const std::vector<Eigen::Vector3d>& compared, const C2COptions& op
 void c2c_distances(const std::vector<Eigen::Vector3d>& compared, const NearestNeighbors& reference,
                    const C2COptions& options, DistanceField& out) {
   validate(compared, options);
+  // The matched points land in c2c_delta and become deltas in place: one buffer less.
   const std::vector<NearestNeighbors::Neighbor> nearest =
-      reference.nearest(compared, options.max_distance, options.threads);
+      reference.nearest(compared, options.max_distance, options.threads, &out.c2c_delta);
   const std::size_t n = compared.size();
   detail::assign_on_huge_pages(out.c2c, n, 0.0);
-  detail::assign_on_huge_pages(out.c2c_delta, n, Eigen::Vector3d::Zero().eval());
   detail::assign_on_huge_pages(out.c2c_valid, n, std::uint8_t{0});
   tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
   arena.execute([&] {
@@ -37,7 +37,7 @@ void c2c_distances(const std::vector<Eigen::Vector3d>& compared, const NearestNe
                           const NearestNeighbors::Neighbor& m = nearest[i];
                           if (m.index == NearestNeighbors::npos) continue;
                           out.c2c[i] = std::sqrt(m.squared_distance);
-                          out.c2c_delta[i] = compared[i] - reference.point(m.index);
+                          out.c2c_delta[i] = compared[i] - out.c2c_delta[i];
                           out.c2c_valid[i] = 1;
                         }
                       });

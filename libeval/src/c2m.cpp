@@ -2,7 +2,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
@@ -10,7 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <tuple>
+#include <cstring>
 #include <utility>
 
 #include "huge_pages.hpp"
@@ -50,24 +49,52 @@ double angle_between(const Vector3d& u, const Vector3d& v) {
   return std::atan2(u.cross(v).norm(), u.dot(v));
 }
 
-bool lexicographic_less(const Vector3d& a, const Vector3d& b) {
-  return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
+std::uint64_t mix_bits(std::uint64_t x) {  // splitmix64 finaliser
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
 }
 
-// Ids that are equal exactly for vertices at the same position (-0 equals +0).
+std::uint64_t position_hash(const Vector3d& v) {
+  std::uint64_t h = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double c = v[d] + 0.0;  // -0 becomes +0, so equal positions hash equally
+    std::uint64_t bits;
+    std::memcpy(&bits, &c, sizeof bits);
+    h = mix_bits(h ^ bits) + static_cast<std::uint64_t>(d);
+  }
+  return h;
+}
+
+// For each vertex, the lowest index of a vertex at exactly the same position (-0 equals
+// +0): equal exactly for coinciding vertices. Radix sort by a hash of the coordinates,
+// then exact comparison inside each (tiny) run of equal hashes.
 std::vector<std::uint32_t> position_ids(const std::vector<Vector3d>& vertices) {
-  std::vector<std::uint32_t> order(vertices.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
-  tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    if (lexicographic_less(vertices[a], vertices[b])) return true;
-    if (lexicographic_less(vertices[b], vertices[a])) return false;
-    return a < b;
-  });
+  std::vector<detail::MortonCode> keys(vertices.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 8192),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        keys[i] = {position_hash(vertices[i]), static_cast<std::uint32_t>(i)};
+                      }
+                    });
+  detail::radix_sort_by_key(keys);  // stable: ascending index inside a run
   std::vector<std::uint32_t> id(vertices.size());
-  std::uint32_t next = 0;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (k > 0 && lexicographic_less(vertices[order[k - 1]], vertices[order[k]])) ++next;
-    id[order[k]] = next;
+  for (std::size_t begin = 0; begin < keys.size();) {
+    std::size_t end = begin + 1;
+    while (end < keys.size() && keys[end].first == keys[begin].first) ++end;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t v = keys[k].second;
+      id[v] = v;
+      for (std::size_t j = begin; j < k; ++j) {
+        if (vertices[keys[j].second] == vertices[v]) {
+          id[v] = id[keys[j].second];
+          break;
+        }
+      }
+    }
+    begin = end;
   }
   return id;
 }
@@ -97,48 +124,69 @@ struct C2MReference::Impl {
 void C2MReference::Impl::build(const geom::Mesh& mesh) {
   const std::size_t triangle_count = mesh.triangles.size();
   const std::vector<std::uint32_t> vertex_id = position_ids(mesh.vertices);
-  const std::uint32_t vertex_count =
-      vertex_id.empty() ? 0 : *std::max_element(vertex_id.begin(), vertex_id.end()) + 1;
+  const std::size_t vertex_count = mesh.vertices.size();  // normals indexed by position id
 
   face_normals.resize(triangle_count);
   corner_vertex.resize(triangle_count);
   side_edge.resize(triangle_count);
   std::vector<std::uint8_t> contributes(triangle_count, 0);  // to pseudo-normal sums
-  for (std::size_t t = 0; t < triangle_count; ++t) {
-    const Eigen::Vector3i& tri = mesh.triangles[t];
-    const Vector3d ab = mesh.vertices[tri[1]] - mesh.vertices[tri[0]];
-    const Vector3d ac = mesh.vertices[tri[2]] - mesh.vertices[tri[0]];
-    face_normals[t] = unit_or_zero(ab.cross(ac), 0.0);
-    contributes[t] = !is_degenerate(ab, ac);
-    for (int k = 0; k < 3; ++k) corner_vertex[t][k] = vertex_id[tri[k]];
-  }
+  std::vector<Vector3d> corner_angles(triangle_count);       // angle at v0, v1, v2
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangle_count, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                        const Eigen::Vector3i& tri = mesh.triangles[t];
+                        const Vector3d& a = mesh.vertices[tri[0]];
+                        const Vector3d& b = mesh.vertices[tri[1]];
+                        const Vector3d& c = mesh.vertices[tri[2]];
+                        face_normals[t] = unit_or_zero((b - a).cross(c - a), 0.0);
+                        contributes[t] = !is_degenerate(b - a, c - a);
+                        corner_angles[t] =
+                            Vector3d(angle_between(b - a, c - a), angle_between(c - b, a - b),
+                                     angle_between(a - c, b - c));
+                        for (int k = 0; k < 3; ++k) corner_vertex[t][k] = vertex_id[tri[k]];
+                      }
+                    });
 
-  // Duplicates: same three positions as a lower-index triangle.
+  // Duplicates: same three positions as a lower-index triangle. Sorted by the two smaller
+  // position ids (radix, stable), then the third compared inside each run.
   {
-    std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> keys(triangle_count);
+    std::vector<detail::MortonCode> keys(triangle_count);
+    std::vector<std::uint32_t> largest(triangle_count);
     for (std::size_t t = 0; t < triangle_count; ++t) {
-      std::array<std::uint32_t, 3> key = corner_vertex[t];
-      std::sort(key.begin(), key.end());
-      keys[t] = {key, static_cast<std::uint32_t>(t)};
+      std::array<std::uint32_t, 3> v = corner_vertex[t];
+      std::sort(v.begin(), v.end());
+      keys[t] = {(static_cast<std::uint64_t>(v[0]) << 32) | v[1], static_cast<std::uint32_t>(t)};
+      largest[t] = v[2];
     }
-    tbb::parallel_sort(keys.begin(), keys.end());
+    detail::radix_sort_by_key(keys);
     primary.resize(triangle_count);
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      const bool duplicate = k > 0 && keys[k].first == keys[k - 1].first;
-      primary[keys[k].second] = duplicate ? primary[keys[k - 1].second] : keys[k].second;
-      if (duplicate) contributes[keys[k].second] = 0;
+    for (std::size_t begin = 0; begin < keys.size();) {
+      std::size_t end = begin + 1;
+      while (end < keys.size() && keys[end].first == keys[begin].first) ++end;
+      for (std::size_t k = begin; k < end; ++k) {
+        const std::uint32_t t = keys[k].second;
+        primary[t] = t;
+        for (std::size_t j = begin; j < k; ++j) {
+          if (largest[keys[j].second] == largest[t]) {
+            primary[t] = primary[keys[j].second];
+            contributes[t] = 0;
+            break;
+          }
+        }
+      }
+      begin = end;
     }
   }
 
   // Edge ids: unordered pairs of position ids.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> sides(3 * triangle_count);
+  std::vector<detail::MortonCode> sides(3 * triangle_count);
   for (std::size_t t = 0; t < triangle_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       sides[3 * t + k] = {edge_key(corner_vertex[t][k], corner_vertex[t][(k + 1) % 3]),
                           static_cast<std::uint32_t>(3 * t + k)};
     }
   }
-  tbb::parallel_sort(sides.begin(), sides.end());
+  detail::radix_sort_by_key(sides);
   std::uint32_t edge_count = 0;
   for (std::size_t k = 0; k < sides.size(); ++k) {
     if (k > 0 && sides[k].first != sides[k - 1].first) ++edge_count;
@@ -150,13 +198,9 @@ void C2MReference::Impl::build(const geom::Mesh& mesh) {
   std::vector<Vector3d> vertex_sums(vertex_count, Vector3d::Zero());
   for (std::size_t t = 0; t < triangle_count; ++t) {
     if (!contributes[t]) continue;
-    const Eigen::Vector3i& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       edge_sums[side_edge[t][k]] += face_normals[t];
-      const Vector3d& corner = mesh.vertices[tri[k]];
-      const double angle = angle_between(mesh.vertices[tri[(k + 1) % 3]] - corner,
-                                         mesh.vertices[tri[(k + 2) % 3]] - corner);
-      vertex_sums[corner_vertex[t][k]] += angle * face_normals[t];
+      vertex_sums[corner_vertex[t][k]] += corner_angles[t][k] * face_normals[t];
     }
   }
   edge_normals.resize(edge_count);
@@ -280,7 +324,9 @@ void c2m_distances(const std::vector<Vector3d>& compared, const C2MReference& re
 void c2m_distances(const std::vector<Vector3d>& compared, const geom::Mesh& reference,
                    const C2MOptions& options, DistanceField& out) {
   if (compared.empty()) throw InputError("c2m", "the compared cloud is empty");
-  const C2MReference prepared(reference);
+  if (options.threads < 0) throw InputError("c2m", "threads is negative");
+  tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
+  const C2MReference prepared = arena.execute([&] { return C2MReference(reference); });
   c2m_distances(compared, prepared, options, out);
 }
 

@@ -16,14 +16,16 @@ constexpr int kGridBits = 21;
 constexpr int kRadixBits = 11;
 constexpr std::size_t kBuckets = std::size_t{1} << kRadixBits;
 
-// Stable LSD radix sort on the code, 11 bits a pass (2048 buckets keep the scatter in
-// cache); passes where every code has the same
-// digit are skipped.
-void radix_sort(std::vector<MortonCode>& codes) {
+}  // namespace
+
+// 11 bits a pass (2048 buckets keep the scatter in cache); passes where every key has the
+// same digit are skipped.
+void radix_sort_by_key(std::vector<MortonCode>& codes) {
+  if (codes.empty()) return;
   std::vector<MortonCode> buffer;
   assign_on_huge_pages(buffer, codes.size(), MortonCode{});
   std::vector<std::size_t> offsets(kBuckets);
-  for (int shift = 0; shift < 3 * kGridBits; shift += kRadixBits) {
+  for (int shift = 0; shift < 64; shift += kRadixBits) {
     std::fill(offsets.begin(), offsets.end(), 0);
     for (const MortonCode& c : codes) ++offsets[(c.first >> shift) & (kBuckets - 1)];
     if (offsets[(codes[0].first >> shift) & (kBuckets - 1)] == codes.size()) continue;
@@ -37,8 +39,6 @@ void radix_sort(std::vector<MortonCode>& codes) {
     codes.swap(buffer);
   }
 }
-
-}  // namespace
 
 std::uint64_t spread_bits_3d(std::uint64_t v) {
   v &= 0x1fffffULL;
@@ -76,7 +76,7 @@ std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& 
           codes[i] = {code, static_cast<std::uint32_t>(i)};
         }
       });
-  radix_sort(codes);
+  radix_sort_by_key(codes);
   return codes;
 }
 

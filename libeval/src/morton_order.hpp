@@ -18,6 +18,10 @@ using MortonCode = std::pair<std::uint64_t, std::uint32_t>;  // (code, point ind
 // finite; fewer than 2^32 of them.
 std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& points);
 
+// Stable LSD radix sort of (key, index) pairs by the full 64-bit key: O(n). Used for the
+// Morton codes and for other integer keys (edges, triangles) of libeval.
+void radix_sort_by_key(std::vector<MortonCode>& items);
+
 // Indices 0..points.size()-1 in the order of sorted_morton_codes.
 std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& points);
 

@@ -196,13 +196,6 @@ template <class Result>
 void NearestNeighbors::Impl::descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset,
                                      Result& result) const {
   const Node& node = nodes[node_index];
-#ifdef TACTILE_COUNT_VISITS
-  ++g_nodes;
-  if (node.dim < 0) {
-    ++g_leaves;
-    g_points += node.last - node.first;
-  }
-#endif
   if (node.dim < 0) {
     for (std::uint32_t i = node.first; i < node.last; ++i) {
       result.offer((points[i] - q).squaredNorm(), i);
@@ -254,7 +247,8 @@ NearestNeighbors::Neighbor NearestNeighbors::nearest(const Vector3d& query) cons
 }
 
 std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
-    const std::vector<Vector3d>& queries, double max_distance, int threads) const {
+    const std::vector<Vector3d>& queries, double max_distance, int threads,
+    std::vector<Vector3d>* matched) const {
   if (threads < 0) throw InputError("nearest", "threads is negative");
   if (!(max_distance >= 0)) throw InputError("nearest", "max_distance is negative or NaN");
   if (queries.size() >= kNone) throw InputError("nearest", "2^32 queries or more");
@@ -264,6 +258,7 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
   const double limit_d2 = pruning_bound(pruning_bound(max_distance * max_distance));
   std::vector<Neighbor> results;
   detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
+  if (matched) detail::assign_on_huge_pages(*matched, queries.size(), Vector3d::Zero().eval());
   tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
   arena.execute([&] {
     const std::vector<std::uint32_t> order = detail::morton_order(queries);
@@ -275,6 +270,7 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
                             const std::uint32_t ahead = order[k + kPrefetchDistance];
                             __builtin_prefetch(&queries[ahead]);
                             __builtin_prefetch(&results[ahead], 1);
+                            if (matched) __builtin_prefetch(&(*matched)[ahead], 1);
                           }
                           const std::uint32_t i = order[k];
                           const Vector3d& q = queries[i];
@@ -287,6 +283,7 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
                           impl_->descend(0, q, offset, best);
                           if (best.id != kNone && std::sqrt(best.d2) <= max_distance) {
                             results[i] = {best.id, best.d2};
+                            if (matched) (*matched)[i] = impl_->points[best.position];
                             seed = best.position;
                           }
                         }

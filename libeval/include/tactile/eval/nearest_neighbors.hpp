@@ -43,12 +43,15 @@ class NearestNeighbors {
   // equals nearest(queries[i]) bit for bit, except that a neighbour farther than
   // max_distance (mm, inclusive: sqrt(squared_distance) <= max_distance is kept) is
   // reported as {npos, inf}. Queries are processed along a Morton curve so that each
-  // answer seeds the next search; the answers do not depend on it. Throws
+  // answer seeds the next search; the answers do not depend on it. When `matched` is given
+  // it receives, per query, the neighbour's coordinates (zero where there is none), read
+  // while they are in cache: cheaper than point(index) afterwards. Throws
   // InputError("nearest", ...) for a non-finite query, max_distance < 0 or NaN, or
   // threads < 0.
   std::vector<Neighbor> nearest(const std::vector<Eigen::Vector3d>& queries,
                                 double max_distance = std::numeric_limits<double>::infinity(),
-                                int threads = 0) const;
+                                int threads = 0,
+                                std::vector<Eigen::Vector3d>* matched = nullptr) const;
 
   // The k nearest points (all points when k >= size()), sorted by (squared distance,
   // index). Throws InputError("knn", ...) for a non-finite query.
