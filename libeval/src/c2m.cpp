@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <utility>
 
 #include "huge_pages.hpp"
@@ -106,9 +108,7 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 }  // namespace
 
 struct C2MReference::Impl {
-  explicit Impl(const geom::Mesh& mesh) : query(mesh) {}
-
-  geom::MeshQuery query;               // validates the mesh first
+  std::unique_ptr<geom::MeshQuery> query;
   std::vector<Vector3d> face_normals;  // unit, from the winding (zero if none)
   std::vector<std::uint32_t> primary;  // lowest-index triangle on the same positions
   std::vector<std::array<std::uint32_t, 3>> corner_vertex;  // position id of v0, v1, v2
@@ -126,11 +126,14 @@ void C2MReference::Impl::build(const geom::Mesh& mesh) {
   const std::vector<std::uint32_t> vertex_id = position_ids(mesh.vertices);
   const std::size_t vertex_count = mesh.vertices.size();  // normals indexed by position id
 
-  face_normals.resize(triangle_count);
-  corner_vertex.resize(triangle_count);
-  side_edge.resize(triangle_count);
+  // Fresh memory is costly to fault in (see huge_pages.hpp): every array of ~200k+
+  // entries goes on huge pages.
+  detail::assign_on_huge_pages(face_normals, triangle_count, Vector3d::Zero().eval());
+  detail::assign_on_huge_pages(corner_vertex, triangle_count, std::array<std::uint32_t, 3>{});
+  detail::assign_on_huge_pages(side_edge, triangle_count, std::array<std::uint32_t, 3>{});
   std::vector<std::uint8_t> contributes(triangle_count, 0);  // to pseudo-normal sums
-  std::vector<Vector3d> corner_angles(triangle_count);       // angle at v0, v1, v2
+  std::vector<Vector3d> corner_angles =                      // angle at v0, v1, v2
+      detail::huge_vector(triangle_count, Vector3d::Zero().eval());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangle_count, 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t t = range.begin(); t != range.end(); ++t) {
@@ -150,7 +153,8 @@ void C2MReference::Impl::build(const geom::Mesh& mesh) {
   // Duplicates: same three positions as a lower-index triangle. Sorted by the two smaller
   // position ids (radix, stable), then the third compared inside each run.
   {
-    std::vector<detail::MortonCode> keys(triangle_count);
+    std::vector<detail::MortonCode> keys =
+        detail::huge_vector(triangle_count, detail::MortonCode{});
     std::vector<std::uint32_t> largest(triangle_count);
     for (std::size_t t = 0; t < triangle_count; ++t) {
       std::array<std::uint32_t, 3> v = corner_vertex[t];
@@ -179,7 +183,8 @@ void C2MReference::Impl::build(const geom::Mesh& mesh) {
   }
 
   // Edge ids: unordered pairs of position ids.
-  std::vector<detail::MortonCode> sides(3 * triangle_count);
+  std::vector<detail::MortonCode> sides =
+      detail::huge_vector(3 * triangle_count, detail::MortonCode{});
   for (std::size_t t = 0; t < triangle_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       sides[3 * t + k] = {edge_key(corner_vertex[t][k], corner_vertex[t][(k + 1) % 3]),
@@ -194,23 +199,18 @@ void C2MReference::Impl::build(const geom::Mesh& mesh) {
   }
   if (!sides.empty()) ++edge_count;
 
-  std::vector<Vector3d> edge_sums(edge_count, Vector3d::Zero());
-  std::vector<Vector3d> vertex_sums(vertex_count, Vector3d::Zero());
+  // The sums are normalised in place.
+  detail::assign_on_huge_pages(edge_normals, edge_count, Vector3d::Zero().eval());
+  detail::assign_on_huge_pages(vertex_normals, vertex_count, Vector3d::Zero().eval());
   for (std::size_t t = 0; t < triangle_count; ++t) {
     if (!contributes[t]) continue;
     for (int k = 0; k < 3; ++k) {
-      edge_sums[side_edge[t][k]] += face_normals[t];
-      vertex_sums[corner_vertex[t][k]] += corner_angles[t][k] * face_normals[t];
+      edge_normals[side_edge[t][k]] += face_normals[t];
+      vertex_normals[corner_vertex[t][k]] += corner_angles[t][k] * face_normals[t];
     }
   }
-  edge_normals.resize(edge_count);
-  for (std::size_t e = 0; e < edge_count; ++e) {
-    edge_normals[e] = unit_or_zero(edge_sums[e], kVanishedSum);
-  }
-  vertex_normals.resize(vertex_count);
-  for (std::size_t v = 0; v < vertex_count; ++v) {
-    vertex_normals[v] = unit_or_zero(vertex_sums[v], kVanishedSum);
-  }
+  for (Vector3d& n : edge_normals) n = unit_or_zero(n, kVanishedSum);
+  for (Vector3d& n : vertex_normals) n = unit_or_zero(n, kVanishedSum);
 }
 
 Vector3d C2MReference::Impl::vertex_pseudo_normal(int t, int corner) const {
@@ -227,15 +227,28 @@ Vector3d C2MReference::Impl::edge_pseudo_normal(int t, int side) const {
   return ends.isZero() ? face_normals[t] : ends;
 }
 
-C2MReference::C2MReference(const geom::Mesh& mesh) : impl_(std::make_unique<Impl>(mesh)) {
-  impl_->build(mesh);
+// The Embree BVH and the pseudo-normals are independent: built side by side. The mesh is
+// checked first (as MeshQuery would) so that the pseudo-normal pass may index freely.
+C2MReference::C2MReference(const geom::Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+  if (mesh.triangles.empty()) throw InputError("mesh", "no triangles");
+  for (const Vector3d& v : mesh.vertices) {
+    if (!v.allFinite()) throw InputError("mesh", "a vertex has a non-finite coordinate");
+  }
+  const int vertex_count = static_cast<int>(mesh.vertices.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    if ((t.array() < 0).any() || (t.array() >= vertex_count).any()) {
+      throw InputError("mesh", "a triangle has a vertex index out of range");
+    }
+  }
+  tbb::parallel_invoke([&] { impl_->query = std::make_unique<geom::MeshQuery>(mesh); },
+                       [&] { impl_->build(mesh); });
 }
 
 C2MReference::~C2MReference() = default;
 C2MReference::C2MReference(C2MReference&&) noexcept = default;
 C2MReference& C2MReference::operator=(C2MReference&&) noexcept = default;
 
-const geom::MeshQuery& C2MReference::query() const { return impl_->query; }
+const geom::MeshQuery& C2MReference::query() const { return *impl_->query; }
 
 std::size_t C2MReference::triangle_count() const { return impl_->face_normals.size(); }
 

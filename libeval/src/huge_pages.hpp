@@ -37,4 +37,12 @@ void assign_on_huge_pages(std::vector<T, A>& v, std::size_t n, const T& value) {
   v.assign(n, value);
 }
 
+// A vector of n copies of `value` on huge pages (when large enough).
+template <class T>
+std::vector<T> huge_vector(std::size_t n, const T& value) {
+  std::vector<T> v;
+  assign_on_huge_pages(v, n, value);
+  return v;
+}
+
 }  // namespace tactile::eval::detail

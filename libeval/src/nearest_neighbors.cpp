@@ -21,9 +21,9 @@ using Eigen::Vector3d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-// Points per leaf: small leaves prune well, large ones amortise the descent; 8..16 were
-// within a few percent of each other on 1M-point clouds, 10 was the fastest.
-constexpr std::size_t kLeafSize = 10;
+// Points per leaf (at most: radix splits are uneven): small leaves prune well, large ones
+// amortise the descent; 16..32 were the fastest on 1M-point clouds, 6 and 10 10-20% slower.
+constexpr std::size_t kLeafSize = 16;
 
 // Queries per parallel task of the batched search: large enough that the Morton-order
 // seeds pay, small enough to balance two to sixteen threads.
@@ -73,7 +73,8 @@ struct NearestNeighbors::Impl {
                     std::size_t end);
 
   template <class Result>
-  void descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset, Result& result) const;
+  void descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset, double bound,
+               Result& result) const;
 };
 
 namespace {
@@ -87,8 +88,9 @@ struct BestResult {
 
   double bound() const { return pruning_bound(d2); }
   void offer(double candidate_d2, std::uint32_t candidate_position) {
+    if (candidate_d2 > d2) return;  // the common case: no index needed
     const std::uint32_t candidate_id = ids[candidate_position];
-    if (candidate_d2 < d2 || (candidate_d2 == d2 && candidate_id < id)) {
+    if (candidate_d2 < d2 || candidate_id < id) {
       d2 = candidate_d2;
       position = candidate_position;
       id = candidate_id;
@@ -190,11 +192,14 @@ NearestNeighbors::Impl::Box NearestNeighbors::Impl::build_subtree(
 }
 
 // Depth-first search, nearer child first. `offset` holds, per axis, a lower bound of the
-// distance from q to the current node's region; its squared norm bounds the distance to
-// every point below.
+// distance from q to the current node's region, and `bound` its squared norm, a lower
+// bound of the squared distance to every point below. Offsets only grow on the way down,
+// so `bound` is updated by adding (new^2 - old^2) = (new - old)(new + old) >= 0: no
+// cancellation, and no reload of the offset vector just written (which stalled on store
+// forwarding when the norm was recomputed).
 template <class Result>
 void NearestNeighbors::Impl::descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset,
-                                     Result& result) const {
+                                     double bound, Result& result) const {
   const Node& node = nodes[node_index];
   if (node.dim < 0) {
     for (std::uint32_t i = node.first; i < node.last; ++i) {
@@ -207,8 +212,13 @@ void NearestNeighbors::Impl::descend(std::uint32_t node_index, const Vector3d& q
   const double before_right = node.hi - q[d];  // > 0: q lies short of the right child's points
   const double saved = offset[d];
   const auto visit = [&](std::uint32_t child, double axis_offset) {
-    offset[d] = std::max(saved, axis_offset);
-    if (offset.squaredNorm() <= result.bound()) descend(child, q, offset, result);
+    const double grown = std::max(saved, axis_offset);
+    const double child_bound = bound + (grown - saved) * (grown + saved);
+    if (child_bound <= result.bound()) {
+      offset[d] = grown;
+      descend(child, q, offset, child_bound, result);
+      offset[d] = saved;
+    }
   };
   if (beyond_left < before_right) {
     visit(node_index + 1, beyond_left);
@@ -217,7 +227,6 @@ void NearestNeighbors::Impl::descend(std::uint32_t node_index, const Vector3d& q
     visit(node.first, before_right);
     visit(node_index + 1, beyond_left);
   }
-  offset[d] = saved;
 }
 
 NearestNeighbors::NearestNeighbors(const std::vector<Vector3d>& points)
@@ -242,7 +251,7 @@ NearestNeighbors::Neighbor NearestNeighbors::nearest(const Vector3d& query) cons
   require_finite(query, "nearest", "the query point");
   BestResult best{impl_->ids.data()};
   Vector3d offset = Vector3d::Zero();
-  impl_->descend(0, query, offset, best);
+  impl_->descend(0, query, offset, 0.0, best);
   return {best.id, best.d2};
 }
 
@@ -280,7 +289,7 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
                           if (seed != kNone)
                             best.offer((impl_->points[seed] - q).squaredNorm(), seed);
                           Vector3d offset = Vector3d::Zero();
-                          impl_->descend(0, q, offset, best);
+                          impl_->descend(0, q, offset, 0.0, best);
                           if (best.id != kNone && std::sqrt(best.d2) <= max_distance) {
                             results[i] = {best.id, best.d2};
                             if (matched) (*matched)[i] = impl_->points[best.position];
@@ -300,7 +309,7 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::knn(const Vector3d& qu
   if (result.k == 0) return out;
   result.best.reserve(result.k + 1);
   Vector3d offset = Vector3d::Zero();
-  impl_->descend(0, query, offset, result);
+  impl_->descend(0, query, offset, 0.0, result);
   out.reserve(result.best.size());
   for (const auto& [d2, id] : result.best) out.push_back({id, d2});
   return out;
@@ -312,7 +321,7 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::radius_search(const Ve
   if (!(radius >= 0)) throw InputError("radius_search", "radius is negative or NaN");
   RadiusResult result{impl_->ids.data(), radius * radius, {}};
   Vector3d offset = Vector3d::Zero();
-  impl_->descend(0, query, offset, result);
+  impl_->descend(0, query, offset, 0.0, result);
   std::sort(result.found.begin(), result.found.end());
   std::vector<Neighbor> out;
   out.reserve(result.found.size());
