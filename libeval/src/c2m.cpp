@@ -285,9 +285,12 @@ Vector3d C2MReference::pseudo_normal(int triangle, TriangleFeature feature) cons
 double C2MReference::signed_distance(const Vector3d& p, const geom::ClosestPoint& closest,
                                      SignRule rule) const {
   if (!(closest.distance > 0)) return 0.0;  // on the surface: +0
-  const Vector3d normal = rule == SignRule::Robust
-                              ? pseudo_normal(closest.triangle, closest.feature)
-                              : face_normal(closest.triangle);
+  if (closest.triangle < 0 || static_cast<std::size_t>(closest.triangle) >= triangle_count()) {
+    throw InputError("signed_distance", "the closest point has no triangle of this mesh");
+  }
+  const Vector3d& normal = rule == SignRule::Robust
+                               ? pseudo_normal(closest.triangle, closest.feature)
+                               : impl_->face_normals[closest.triangle];
   return (p - closest.point).dot(normal) < 0 ? -closest.distance : closest.distance;
 }
 

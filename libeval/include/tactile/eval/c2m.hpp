@@ -79,7 +79,8 @@ class C2MReference {
 
   // Signed distance (mm) of p whose closest mesh point is `closest` (from query()):
   // +distance or -distance by `rule`; a point on the surface (distance 0) gives +0.
-  // `closest` must have a triangle (>= 0).
+  // Throws InputError("signed_distance", ...) when `closest` (with distance > 0) has no
+  // triangle of this mesh.
   double signed_distance(const Eigen::Vector3d& p, const geom::ClosestPoint& closest,
                          SignRule rule) const;
 
