@@ -40,9 +40,9 @@ std::optional<std::string> unit_mismatch_warning(const geom::BoundingBox& refere
   const bool compared_large = 1.0 / ratio >= kLowRatio && 1.0 / ratio <= kHighRatio;
   if (!compared_small && !compared_large) return std::nullopt;
   std::ostringstream out;
-  out.precision(3);
+  out.precision(4);
   out << "bounding boxes differ by a factor of ~"
-      << std::round(compared_small ? ratio : 1.0 / ratio) << " (diagonals: reference " << ref
+      << std::llround(compared_small ? ratio : 1.0 / ratio) << " (diagonals: reference " << ref
       << ", compared " << cmp << "): ";
   if (compared_small) {
     out << "the compared data may be in metres and the reference in mm; use --scale 1000 on the "

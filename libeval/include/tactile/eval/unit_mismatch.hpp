@@ -15,8 +15,9 @@ geom::BoundingBox bounding_box(const geom::PointCloud& cloud);
 
 // A one-line warning when the bounding-box diagonals of `reference` and `compared` differ
 // by a factor in [300, 3000] (either way), e.g. "bounding boxes differ by a factor of ~1000
-// (reference 120 mm, compared 0.12): the compared data may be in metres; use --scale 1000
-// on it"; std::nullopt otherwise, and when either box is empty or has a zero diagonal.
+// (diagonals: reference 187.5, compared 0.1875): the compared data may be in metres and the
+// reference in mm; use --scale 1000 on the compared data"; std::nullopt otherwise, and
+// when either box is empty or has a zero (or non-finite) diagonal.
 std::optional<std::string> unit_mismatch_warning(const geom::BoundingBox& reference,
                                                  const geom::BoundingBox& compared);
 std::optional<std::string> unit_mismatch_warning(const geom::PointCloud& reference,
