@@ -8,6 +8,10 @@ if(TACTILE_BUILD_TESTS)
   file(GLOB TACTILE_EVAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
   if(TACTILE_EVAL_TESTS)
     tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval)
+    # Test helpers may use the libraries libeval hides (OpenCV to read images back, CGAL
+    # and PCL as independent references).
+    target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)
+    target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
   endif()
 
   # SISL (AGPL, static) is linked into this one test executable only, never into the
