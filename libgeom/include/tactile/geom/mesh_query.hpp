@@ -60,13 +60,17 @@ class MeshQuery {
   MeshQuery(const MeshQuery&) = delete;        // destroyed or assigned to
   MeshQuery& operator=(const MeshQuery&) = delete;
 
-  // First hit of the ray origin + t * unit(direction), 0 <= t <= t_max (t in mm).
-  // Embree finds the hit triangle in float; the intersection is then recomputed in double
-  // (Moller-Trumbore) on that triangle, and on its neighbours within float rounding when
-  // the ray passes within 1e-9 (barycentric) of an edge, so the lowest-index triangle hit
-  // in double wins on shared edges. An origin lying on the surface gives distance 0 or the
-  // next hit, depending on rounding. Throws InputError("cast_ray", ...) for a non-finite
-  // origin, a zero or non-finite direction, or t_max < 0 / NaN.
+  // First hit of the ray origin + t * unit(direction), 0 <= t <= t_max (t in mm,
+  // inclusive). Embree finds the hit triangle in float; the intersection is then
+  // recomputed in double (Moller-Trumbore) on that triangle. When the ray passes within
+  // 1e-9 (barycentric) of its edges, the triangles around the float hit point are
+  // intersected in double too; of those hit within 1e-10 (barycentric) the nearest, then
+  // the lowest-index, wins, and its (u, v) are clamped into the triangle. So rays through
+  // shared edges and vertices report a triangle that contains the hit point.
+  // Limits: a ray grazing a silhouette edge within float rounding (~1e-7 relative) may hit
+  // or miss; an origin on the surface gives distance 0 or the next hit. Throws
+  // InputError("cast_ray", ...) for a non-finite origin, a zero or non-finite direction,
+  // or t_max < 0 / NaN.
   RayHit cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                   double t_max = std::numeric_limits<double>::infinity()) const;
 
@@ -84,8 +88,9 @@ class MeshQuery {
 
   // closest_point for every point, in parallel on `threads` TBB threads (0 = all);
   // result i equals closest_point(points[i], max_distance) bit for bit whatever the
-  // thread count. Throws InputError("closest_points", ...) for invalid input or
-  // threads < 0.
+  // thread count. The points are visited in Morton (Z-curve) order, each query seeded with
+  // its predecessor's triangle: this only speeds the search up. Throws
+  // InputError("closest_points", ...) for invalid input or threads < 0.
   std::vector<ClosestPoint> closest_points(
       const std::vector<Eigen::Vector3d>& points,
       double max_distance = std::numeric_limits<double>::infinity(), int threads = 0) const;
