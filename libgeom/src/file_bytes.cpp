@@ -1,0 +1,48 @@
+#include "file_bytes.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <system_error>
+
+#include "tactile/geom/error.hpp"
+
+namespace tactile::geom::detail {
+
+std::string read_file_bytes(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw InputError(path, "file not found");
+  // An ifstream opens a directory without complaint and then reads nothing.
+  if (fs::is_directory(status)) throw InputError(path, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::string("cannot open file: ") + std::strerror(errno));
+  std::string bytes;
+  if (fs::is_regular_file(status)) {
+    // One read of the known size: several times faster than an istreambuf_iterator.
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw InputError(path, "cannot determine file size: " + ec.message());
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (in.bad()) throw InputError(path, "read error");
+  return bytes;
+}
+
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace tactile::geom::detail
