@@ -14,15 +14,39 @@
 
 namespace tactile::geom::detail {
 
-std::string read_file_bytes(const std::string& path) {
-  namespace fs = std::filesystem;
+namespace {
+
+namespace fs = std::filesystem;
+
+// Status of an existing, non-directory path, or InputError.
+fs::file_status status_of_file(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw InputError(path, "file not found");
+  if (status.type() == fs::file_type::not_found) throw InputError(path, "file not found");
+  if (ec) throw InputError(path, "cannot access file: " + ec.message());
   // An ifstream opens a directory without complaint and then reads nothing.
   if (fs::is_directory(status)) throw InputError(path, "is a directory, not a file");
+  return status;
+}
+
+std::ifstream open_for_reading(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot open file: ") + std::strerror(errno));
+  return in;
+}
+
+}  // namespace
+
+void check_readable_file(const std::string& path) {
+  status_of_file(path);
+  std::ifstream in = open_for_reading(path);
+  if (in.peek() == std::ifstream::traits_type::eof()) throw InputError(path, "empty file");
+}
+
+std::string read_file_bytes(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = status_of_file(path);
+  std::ifstream in = open_for_reading(path);
   std::string bytes;
   if (fs::is_regular_file(status)) {
     // One read of the known size: several times faster than an istreambuf_iterator.
@@ -39,7 +63,7 @@ std::string read_file_bytes(const std::string& path) {
 }
 
 std::string lowercase_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+  std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;

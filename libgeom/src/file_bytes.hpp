@@ -9,6 +9,9 @@ namespace tactile::geom::detail {
 // or cannot be read.
 std::string read_file_bytes(const std::string& path);
 
+// Throws as read_file_bytes would, or InputError(path, "empty file"), without reading it.
+void check_readable_file(const std::string& path);
+
 // Lower-case extension of `path` including the dot (".stl"), or "" when there is none.
 std::string lowercase_extension(const std::string& path);
 

@@ -301,11 +301,12 @@ struct FloatTriangle {
 
 float to_stl_float(double value, std::size_t vertex, const std::string& where) {
   if (!std::isfinite(value)) {
-    throw InputError(where, "vertex " + std::to_string(vertex) + " has a non-finite coordinate");
+    throw InputError(where,
+                     "vertex index " + std::to_string(vertex) + " has a non-finite coordinate");
   }
   // Converting a double beyond the float range is undefined behaviour, not infinity.
   if (std::fabs(value) > FLT_MAX) {
-    throw InputError(where, "vertex " + std::to_string(vertex) +
+    throw InputError(where, "vertex index " + std::to_string(vertex) +
                                 " has a coordinate outside the float range of STL");
   }
   return static_cast<float>(value);
@@ -317,7 +318,7 @@ FloatTriangle float_triangle(const Mesh& mesh, std::size_t t, const std::string&
   for (int k = 0; k < 3; ++k) {
     const int index = mesh.triangles[t][k];
     if (index < 0 || static_cast<std::size_t>(index) >= mesh.vertices.size()) {
-      throw InputError(where, "triangle " + std::to_string(t + 1) + " refers to vertex " +
+      throw InputError(where, "triangle index " + std::to_string(t) + " refers to vertex index " +
                                   std::to_string(index) + ", but the mesh has " +
                                   std::to_string(mesh.vertices.size()) + " vertices");
     }

@@ -235,13 +235,14 @@ TEST(StlWrite, RejectedMeshLeavesNoFileAndKeepsTheOldOne) {
   write_bytes(path, "old content");
   Mesh bad = unit_cube();
   bad.vertices[3].x() = std::numeric_limits<double>::quiet_NaN();
-  expect_input_error([&] { write_stl(path, bad); }, path, "vertex 3 has a non-finite coordinate");
+  expect_input_error([&] { write_stl(path, bad); }, path,
+                     "vertex index 3 has a non-finite coordinate");
   bad.vertices[3].x() = 1e39;
   expect_input_error([&] { write_stl(path, bad); }, path, "outside the float range");
   bad = unit_cube();
   bad.triangles[5][1] = 8;
   expect_input_error([&] { write_stl(path, bad, StlFormat::Ascii); }, path,
-                     "triangle 6 refers to vertex 8, but the mesh has 8 vertices");
+                     "triangle index 5 refers to vertex index 8, but the mesh has 8 vertices");
   expect_input_error([&] { write_stl(path, Mesh{}); }, path, "mesh has no triangles");
   EXPECT_EQ(read_bytes(path), "old content");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.stl"});
