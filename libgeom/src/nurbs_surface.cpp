@@ -15,8 +15,8 @@ const char* const kWhere = "NURBS surface";
 
 // |Su x Sv| below this fraction of |Su|^2 + |Sv|^2 counts as a degenerate normal. The
 // bound is scale-free (|Su x Sv| <= (|Su|^2 + |Sv|^2) / 2) and catches both a vanishing
-// derivative (collapsed edge, pole) and parallel derivatives; 1e-14 sits a few hundred
-// ulps above the rounding noise of the evaluation.
+// derivative (collapsed edge, pole) and parallel derivatives; 1e-14 is about 50 times the
+// rounding noise of the ratio (of the order of eps = 2.2e-16).
 constexpr double kDegenerateNormal = 1e-14;
 
 // Mixed partials up to this total order use stack scratch only.
