@@ -464,6 +464,11 @@ class BodyReader {
         throw InputError(
             where_, "vertex index " + std::to_string(item.index) + " has a non-finite coordinate");
       }
+      if (with_normals &&
+          (!std::isfinite(value[3]) || !std::isfinite(value[4]) || !std::isfinite(value[5]))) {
+        throw InputError(where_,
+                         "vertex index " + std::to_string(item.index) + " has a non-finite normal");
+      }
       mesh.vertices.emplace_back(value[0], value[1], value[2]);
       if (with_normals) mesh.normals.emplace_back(value[3], value[4], value[5]);
     }

@@ -17,7 +17,7 @@ namespace tactile::geom::detail {
 // elements and properties are skipped. Polygons are fan-triangulated (exact for convex
 // polygons). Vertices are kept as in the file (no merging): PLY is already indexed.
 // Throws InputError(where, reason) for any malformed, truncated or inconsistent file, a
-// non-finite coordinate, an out-of-range index, or a file without faces.
+// non-finite coordinate or normal, an out-of-range index, or a file without faces.
 Mesh parse_ply(const std::string& bytes, const std::string& where);
 
 // Binary little-endian PLY: double x, y, z (and nx, ny, nz when the mesh has one normal per

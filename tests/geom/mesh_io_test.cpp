@@ -204,6 +204,11 @@ TEST_F(MeshIo, PlyErrorsNameTheProblem) {
       {"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n",
        "element 'vertex' has no property 'y'"},
       {"empty.ply", "", "empty file"},
+      {"normal.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+       "end_header\n0 0 0 inf 0 0\n",
+       "vertex index 0 has a non-finite normal"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
