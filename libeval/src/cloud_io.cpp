@@ -12,6 +12,7 @@
 #include "cloud_io_common.hpp"
 #include "ply_header.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/mesh_io.hpp"
 
 namespace tactile::eval {
 namespace detail {
@@ -119,14 +120,8 @@ bool ply_has_faces(const std::string& bytes, const std::string& path) {
   return face != nullptr && face->count > 0;
 }
 
-geom::Mesh read_mesh_file(const std::string& path) {
-  // TODO(meshio): return geom::read_mesh(path) (tactile/geom/mesh_io.hpp) once branch
-  // `meshio` is in main; until then meshes cannot be loaded here.
-  throw Error(path, "reading meshes needs geom::read_mesh, which is not in this build yet");
-}
-
 Geometry mesh_geometry(const std::string& path, double scale) {
-  geom::Mesh mesh = read_mesh_file(path);
+  geom::Mesh mesh = geom::read_mesh(path);
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     mesh.vertices[i] *= scale;
     if (!mesh.vertices[i].allFinite()) {

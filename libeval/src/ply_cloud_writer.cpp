@@ -50,31 +50,38 @@ void for_each_value(const geom::PointCloud& cloud, std::size_t i, Append append)
 
 }  // namespace
 
+namespace detail {
+
+void write_ply_cloud(std::ostream& out, const geom::PointCloud& cloud, bool binary) {
+  const std::string header = ply_header(cloud, binary);
+  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  std::string chunk;  // written in ~64 KiB pieces: a 1M-point cloud never sits in memory twice
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (binary) {
+      for_each_value(cloud, i, [&](double v) { append_le_double(&chunk, v); });
+    } else {
+      bool first = true;
+      for_each_value(cloud, i, [&](double v) {
+        if (!first) chunk += ' ';
+        first = false;
+        append_ascii_double(&chunk, v);
+      });
+      chunk += '\n';
+    }
+    if (chunk.size() >= (1u << 16)) {
+      out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      chunk.clear();
+    }
+  }
+  out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+}
+
+}  // namespace detail
+
 void write_cloud_ply(const std::string& path, const geom::PointCloud& cloud, bool binary) {
   detail::check_cloud_for_writing(cloud, path);
-  const std::string header = ply_header(cloud, binary);
-  geom::write_file_atomically(path, [&](std::ostream& out) {
-    out.write(header.data(), static_cast<std::streamsize>(header.size()));
-    std::string chunk;
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (binary) {
-        for_each_value(cloud, i, [&](double v) { append_le_double(&chunk, v); });
-      } else {
-        bool first = true;
-        for_each_value(cloud, i, [&](double v) {
-          if (!first) chunk += ' ';
-          first = false;
-          append_ascii_double(&chunk, v);
-        });
-        chunk += '\n';
-      }
-      if (chunk.size() > (1u << 16)) {
-        out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-        chunk.clear();
-      }
-    }
-    out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-  });
+  geom::write_file_atomically(
+      path, [&](std::ostream& out) { detail::write_ply_cloud(out, cloud, binary); });
 }
 
 }  // namespace tactile::eval

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/mesh_io.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -346,6 +347,13 @@ TEST_F(CloudIoTest, Read_MissingFileAndUnknownExtension) {
   EXPECT_EQ(reason_of([&] { read_cloud(path("dir.ply")); }), "is a directory");
 }
 
+TEST_F(CloudIoTest, Read_EmptyFilesAreNamedPerFormat) {
+  EXPECT_EQ(reason_of([&] { read_cloud(write("e.ply", "")); }),
+            "bad header: not a PLY file (no 'ply' first line)");
+  EXPECT_EQ(reason_of([&] { read_cloud(write("e.pcd", "")); }), "bad header: no DATA line");
+  EXPECT_EQ(reason_of([&] { read_cloud(write("e.xyz", "")); }), "no points");
+}
+
 TEST_F(CloudIoTest, Read_ExtensionIsCaseInsensitive) {
   const geom::PointCloud c = read_cloud(write("UP.XYZ", "1 2 3\n"));
   EXPECT_EQ(c.points[0], Eigen::Vector3d(1, 2, 3));
@@ -599,6 +607,56 @@ TEST_F(CloudIoTest, ReadGeometry_CloudFilesHaveNoMesh) {
   const Geometry p = read_geometry(write("c.ply", ply), {2.0});
   EXPECT_FALSE(p.mesh.has_value());
   EXPECT_EQ(p.cloud.points[0], Eigen::Vector3d(2, 4, 6));
+}
+
+TEST_F(CloudIoTest, ReadGeometry_MeshFilesAndPlyWithFacesAreMeshes) {
+  geom::Mesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  for (const char* name : {"m.ply", "m.obj", "m.stl"}) {
+    SCOPED_TRACE(name);
+    geom::write_mesh(path(name), mesh);
+    const Geometry g = read_geometry(path(name), {1000.0});
+    ASSERT_TRUE(g.mesh.has_value());
+    EXPECT_EQ(g.mesh->triangle_count(), 4u);
+    ASSERT_EQ(g.cloud.size(), g.mesh->vertex_count());
+    const geom::BoundingBox box = geom::bounding_box(*g.mesh);
+    EXPECT_EQ(box.max, Eigen::Vector3d(1000, 1000, 1000));
+    EXPECT_EQ(g.cloud.points, g.mesh->vertices);
+  }
+}
+
+// The fuzzers' seed corpora are meant to be valid files: each must parse to a cloud.
+TEST_F(CloudIoTest, FuzzSeeds_AreValidClouds) {
+  std::size_t seeds = 0;
+  for (const char* corpus : {"cloud_ply", "pcd"}) {
+    for (const auto& entry :
+         fs::directory_iterator(std::string(TACTILE_TESTDATA_DIR) + "/fuzz/" + corpus)) {
+      SCOPED_TRACE(entry.path().string());
+      std::ifstream in(entry.path(), std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+      const geom::PointCloud c = entry.path().extension() == ".ply"
+                                     ? parse_ply_cloud(bytes, entry.path().string())
+                                     : parse_pcd_cloud(bytes, entry.path().string());
+      EXPECT_GE(c.size(), 2u);
+      ++seeds;
+    }
+  }
+  EXPECT_GE(seeds, 8u);
+}
+
+TEST_F(CloudIoTest, Pcd_OrganizedWithPackedColourPaddingAndArrayField) {
+  const geom::PointCloud c = read_cloud(
+      std::string(TACTILE_TESTDATA_DIR) + "/fuzz/pcd/organized_rgba_padding.pcd", {1.0, true});
+  ASSERT_EQ(c.size(), 3u);  // the NaN pixel is dropped
+  EXPECT_EQ(c.points[2], Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(c.scalars.at("red"), (std::vector<double>{0x10, 0x10, 0x10}));
+  EXPECT_EQ(c.scalars.at("green"), (std::vector<double>{0x20, 0x20, 0x20}));
+  EXPECT_EQ(c.scalars.at("blue"), (std::vector<double>{0x30, 0x31, 0x33}));
+  EXPECT_EQ(c.scalars.at("alpha"), (std::vector<double>{255, 255, 255}));
+  EXPECT_EQ(c.scalars.at("h_2"), (std::vector<double>{0, 3, 9}));
+  EXPECT_EQ(c.scalars.count("_"), 0u);
+  EXPECT_EQ(c.scalars.size(), 7u);  // red green blue alpha h_0 h_1 h_2
 }
 
 // ---- CloudCompare interoperability ----

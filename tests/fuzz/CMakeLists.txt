@@ -50,3 +50,26 @@ tactile_add_fuzzer(fuzz_ply ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_ply.cpp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/ply)
 # The PLY parser is private to libgeom (read_mesh dispatches to it by extension).
 target_include_directories(fuzz_ply PRIVATE ${CMAKE_SOURCE_DIR}/libgeom/src)
+
+# libeval's cloud readers, instrumented like libgeom above. Only the cloud I/O sources: the
+# rest of libeval (PCL registration, CGAL, Ceres) is not needed by these parsers and would
+# cost minutes to compile a second time.
+set(_cloud_io_sources cloud_io.cpp ply_header.cpp ply_reader.cpp ply_cloud_writer.cpp
+                      pcd_header.cpp pcd_io.cpp xyz_io.cpp)
+list(TRANSFORM _cloud_io_sources PREPEND ${CMAKE_SOURCE_DIR}/libeval/src/)
+add_library(tactile_cloud_io_fuzz STATIC EXCLUDE_FROM_ALL ${_cloud_io_sources})
+target_include_directories(tactile_cloud_io_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/libeval/include
+                                                        ${CMAKE_SOURCE_DIR}/libeval/src)
+target_include_directories(tactile_cloud_io_fuzz SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(tactile_cloud_io_fuzz PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(tactile_cloud_io_fuzz PUBLIC tactile_geom_fuzz ${PCL_LIBRARIES})
+target_compile_options(tactile_cloud_io_fuzz PRIVATE
+  -fsanitize=fuzzer-no-link,${TACTILE_FUZZ_SANITIZERS} ${TACTILE_FUZZ_COMPILE_FLAGS})
+tactile_warnings(tactile_cloud_io_fuzz)
+
+tactile_add_fuzzer(fuzz_cloud_ply ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cloud_ply.cpp
+                   ${CMAKE_SOURCE_DIR}/testdata/fuzz/cloud_ply)
+target_link_libraries(fuzz_cloud_ply PRIVATE tactile_cloud_io_fuzz)
+tactile_add_fuzzer(fuzz_pcd ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_pcd.cpp
+                   ${CMAKE_SOURCE_DIR}/testdata/fuzz/pcd)
+target_link_libraries(fuzz_pcd PRIVATE tactile_cloud_io_fuzz)

@@ -32,7 +32,8 @@ struct CloudReadReport {
 //                         vertex property becomes a scalar field named like the property
 //                         without a leading "scalar_" (CloudCompare's export convention);
 //                         list properties, faces and other elements are skipped;
-//   .pcd                  PCL (ascii, binary, binary_compressed; any field types); x y z
+//   .pcd                  own strict validation, then PCL's decoder (ascii, binary,
+//                         binary_compressed; any field types); x y z
 //                         required, normal_x normal_y normal_z optional, rgb/rgba unpacked
 //                         into scalars red, green, blue (alpha), other fields -> scalars
 //                         (a field with COUNT n > 1 -> name_0 .. name_{n-1});
@@ -40,6 +41,7 @@ struct CloudReadReport {
 //                         (column names, may start with "//" or "#"); columns 1-3 are
 //                         x y z, columns 4-6 are normals when named nx ny nz, any other
 //                         column is a scalar named by the header or "col<k>" (1-based).
+// Full rules and messages: doc/cloud_formats.md.
 // Output: points (mm after scaling; normals and scalar fields are not scaled). Scalar
 // fields may hold NaN (CloudCompare's "invalid value"); coordinates and normals never do.
 // `report`, when given, receives what drop_non_finite removed.
@@ -75,8 +77,10 @@ struct Geometry {
 
 // Reads a mesh or a cloud by extension: .stl .obj .off, and .ply with a non-empty face
 // element, are meshes; .pcd .xyz .asc .txt .pts, and .ply without faces, are clouds.
+// Meshes are read by geom::read_mesh (tactile/geom/mesh_io.hpp, doc/formats.md).
 // options.scale applies to mesh vertices too (drop_non_finite does not: a mesh with a
-// non-finite vertex is rejected). Throws what read_cloud (or geom::read_mesh) throws.
+// non-finite vertex is rejected). Throws what read_cloud or geom::read_mesh throws, and
+// InputError(path, "vertex K overflows when scaled by S").
 Geometry read_geometry(const std::string& path, const CloudReadOptions& options = {});
 
 // Writes `cloud` as PLY through write_file_atomically: binary_little_endian (or ascii
