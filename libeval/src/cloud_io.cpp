@@ -22,14 +22,16 @@ std::string read_file_bytes(const std::string& path) {
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) throw InputError(path, "file not found");
   if (std::filesystem::is_directory(status)) throw InputError(path, "is a directory");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  if (!in || !(bytes << in.rdbuf())) {
-    // An empty file makes operator<< fail too: report it as what it is.
-    if (in && std::filesystem::file_size(path, ec) == 0 && !ec) return {};
-    throw InputError(path, "cannot read the file");
-  }
-  return std::move(bytes).str();
+  // One allocation of the file's size and one read: clouds of 10^6 points are tens of MB,
+  // and growing a buffer (or copying a stringstream) would cost as much as parsing.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(path, "cannot read the file");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw InputError(path, "cannot read the file");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), size)) throw InputError(path, "cannot read the file");
+  return bytes;
 }
 
 std::string lower_case_extension(const std::string& path) {

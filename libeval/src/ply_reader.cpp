@@ -29,6 +29,9 @@ struct VertexLayout {
   std::size_t normal[3] = {kNone, kNone, kNone};
   std::vector<std::string> scalar_names;  // of the scalar properties, in property order
   std::vector<std::size_t> scalar_of;     // per property: index into scalar_names or kNone
+  // Per property, where its value goes: 0-2 point, 3-5 normal, 6 + k scalar field k,
+  // -1 nowhere (a list). Precomputed so that each value costs one switch.
+  std::vector<int> target;
 };
 
 // CloudCompare exports scalar field F as "scalar_F"; reading it back gives F again.
@@ -84,6 +87,14 @@ VertexLayout vertex_layout(const PlyElement& vertex, const std::string& name) {
     layout.scalar_of[i] = layout.scalar_names.size();
     layout.scalar_names.push_back(field);
   }
+  layout.target.assign(vertex.properties.size(), -1);
+  for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (layout.xyz[k] == i) layout.target[i] = k;
+      if (layout.normal[k] == i) layout.target[i] = 3 + k;
+    }
+    if (layout.scalar_of[i] != kNone) layout.target[i] = 6 + static_cast<int>(layout.scalar_of[i]);
+  }
   return layout;
 }
 
@@ -104,12 +115,14 @@ class VertexSink {
     normal_.setZero();
   }
   void set(std::size_t property, double value) {
-    for (int k = 0; k < 3; ++k) {
-      if (layout_.xyz[k] == property) point_[k] = value;
-      if (layout_.normal[k] == property) normal_[k] = value;
+    const int target = layout_.target[property];
+    if (target >= 6) {
+      columns_[static_cast<std::size_t>(target - 6)]->push_back(value);
+    } else if (target >= 3) {
+      normal_[target - 3] = value;
+    } else if (target >= 0) {
+      point_[target] = value;
     }
-    if (layout_.scalar_of[property] != kNone)
-      columns_[layout_.scalar_of[property]]->push_back(value);
   }
   void end_vertex() {
     cloud_->points.push_back(point_);
@@ -126,6 +139,56 @@ class VertexSink {
 
 // ---- binary ---------------------------------------------------------------------------
 
+bool host_is_little_endian() {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+template <typename Bits>
+Bits load_bits(const unsigned char* p, bool swap) {
+  Bits bits;
+  std::memcpy(&bits, p, sizeof bits);
+  if (swap) {
+    if constexpr (sizeof(Bits) == 2) bits = static_cast<Bits>(__builtin_bswap16(bits));
+    if constexpr (sizeof(Bits) == 4) bits = __builtin_bswap32(bits);
+    if constexpr (sizeof(Bits) == 8) bits = __builtin_bswap64(bits);
+  }
+  return bits;
+}
+
+template <typename Value, typename Bits>
+double load_as(const unsigned char* p, bool swap) {
+  const Bits bits = load_bits<Bits>(p, swap);
+  Value value;
+  std::memcpy(&value, &bits, sizeof value);
+  return static_cast<double>(value);
+}
+
+// One value of `type` at p, in the file's byte order (swap: it differs from the host's).
+double load_value(const unsigned char* p, PlyType type, bool swap) {
+  switch (type) {
+    case PlyType::kInt8:
+      return static_cast<std::int8_t>(p[0]);
+    case PlyType::kUInt8:
+      return p[0];
+    case PlyType::kInt16:
+      return load_as<std::int16_t, std::uint16_t>(p, swap);
+    case PlyType::kUInt16:
+      return load_as<std::uint16_t, std::uint16_t>(p, swap);
+    case PlyType::kInt32:
+      return load_as<std::int32_t, std::uint32_t>(p, swap);
+    case PlyType::kUInt32:
+      return load_as<std::uint32_t, std::uint32_t>(p, swap);
+    case PlyType::kFloat32:
+      return load_as<float, std::uint32_t>(p, swap);
+    case PlyType::kFloat64:
+      return load_as<double, std::uint64_t>(p, swap);
+  }
+  return 0.0;
+}
+
 // Reads binary values in the file's byte order whatever the host's.
 class BinaryCursor {
  public:
@@ -133,7 +196,7 @@ class BinaryCursor {
       : data_(reinterpret_cast<const unsigned char*>(bytes.data())),
         size_(bytes.size()),
         pos_(offset),
-        big_endian_(big_endian) {}
+        swap_(big_endian == host_is_little_endian()) {}
 
   std::size_t remaining() const { return size_ - pos_; }
   bool skip(std::size_t n) {
@@ -145,50 +208,16 @@ class BinaryCursor {
   bool read(PlyType type, double* value) {
     const std::size_t n = detail::ply_type_size(type);
     if (n > remaining()) return false;
-    std::uint64_t bits = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t shift = big_endian_ ? 8 * (n - 1 - i) : 8 * i;
-      bits |= static_cast<std::uint64_t>(data_[pos_ + i]) << shift;
-    }
+    *value = load_value(data_ + pos_, type, swap_);
     pos_ += n;
-    *value = decode(type, bits);
     return true;
   }
 
  private:
-  static double decode(PlyType type, std::uint64_t bits) {
-    switch (type) {
-      case PlyType::kInt8:
-        return static_cast<std::int8_t>(bits);
-      case PlyType::kUInt8:
-        return static_cast<std::uint8_t>(bits);
-      case PlyType::kInt16:
-        return static_cast<std::int16_t>(bits);
-      case PlyType::kUInt16:
-        return static_cast<std::uint16_t>(bits);
-      case PlyType::kInt32:
-        return static_cast<std::int32_t>(bits);
-      case PlyType::kUInt32:
-        return static_cast<std::uint32_t>(bits);
-      case PlyType::kFloat32: {
-        const auto b32 = static_cast<std::uint32_t>(bits);
-        float f;
-        std::memcpy(&f, &b32, sizeof f);
-        return f;
-      }
-      case PlyType::kFloat64: {
-        double d;
-        std::memcpy(&d, &bits, sizeof d);
-        return d;
-      }
-    }
-    return 0.0;
-  }
-
   const unsigned char* data_;
   std::size_t size_;
   std::size_t pos_;
-  bool big_endian_;
+  bool swap_;
 };
 
 // Reads a list's item count; false at the end of the file or for a negative count.
