@@ -9,7 +9,8 @@
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
-#include "tactile/geom/stl_binary_writer_tmp.hpp"
+#include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/stl_io.hpp"
 
 namespace tactile::cli {
 namespace {
@@ -30,22 +31,6 @@ void print_catalogue() {
   for (const std::string& name : geom::reference_surface_names()) {
     std::printf("%-8s %s\n", name.c_str(), geom::reference_surface_description(name).c_str());
   }
-}
-
-// Contacts CSV (doc/formats.md): header row,col,x,y,z,nx,ny,nz, mm, 17 significant digits
-// so that every double survives the round trip.
-// TODO(merge): use the contacts CSV writer of libgeom once there is one.
-void write_contacts_csv(const std::string& path, const geom::ContactGrid& grid) {
-  geom::write_file_atomically(path, [&grid](std::ostream& out) {
-    out << "row,col,x,y,z,nx,ny,nz\n";
-    char line[512];
-    for (const geom::Contact& c : grid.contacts()) {
-      std::snprintf(line, sizeof line, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", c.row, c.col,
-                    c.position.x(), c.position.y(), c.position.z(), c.normal.x(), c.normal.y(),
-                    c.normal.z());
-      out << line;
-    }
-  });
 }
 
 // Library input errors are reported as `make-surface: REASON`.
@@ -84,9 +69,15 @@ int run_make_surface(const MakeSurfaceOptions& options) {
           geom::sample_contact_grid(*field, options.spacing, options.margin));
     });
   }
-  // TODO(merge): replace by geom::write_stl(path, mesh, StlFormat::Binary, header).
-  geom::write_binary_stl_for_now(options.output, mesh, "tactile make-surface " + options.name);
-  if (contacts) write_contacts_csv(options.contacts, *contacts);
+  geom::StagedOutputs outputs;  // both files appear together or not at all
+  outputs.stage(options.output, [&](const std::string& tmp) {
+    geom::write_stl(tmp, mesh, geom::StlFormat::Binary, "tactile make-surface " + options.name);
+  });
+  if (contacts) {
+    outputs.stage(options.contacts,
+                  [&](const std::string& tmp) { geom::write_contacts_csv(tmp, *contacts); });
+  }
+  outputs.commit();
   return 0;
 }
 

@@ -13,7 +13,7 @@ std::vector<Command>& registry() {
 void register_commands(CLI::App& app) {
   registry() = {
       add_make_surface_command(app),
-      // add_reconstruct_command(app),
+      add_reconstruct_command(app),
   };
 }
 

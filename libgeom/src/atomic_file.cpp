@@ -28,7 +28,8 @@ std::string make_temporary_beside(const std::string& path) {
   buffer.push_back('\0');
   const int fd = ::mkstemps(buffer.data(), static_cast<int>(extension.size()));
   if (fd < 0) {
-    throw Error(path, std::string("cannot create output file: ") + std::strerror(errno));
+    // A path the user gave that cannot be created is bad input (exit 2), not a crash.
+    throw InputError(path, std::string("cannot create output file: ") + std::strerror(errno));
   }
   // mkstemp creates 0600; outputs get the usual 0666 & ~umask like any other new file.
   const mode_t mask = ::umask(0);

@@ -50,3 +50,8 @@ tactile_add_fuzzer(fuzz_ply ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_ply.cpp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/ply)
 # The PLY parser is private to libgeom (read_mesh dispatches to it by extension).
 target_include_directories(fuzz_ply PRIVATE ${CMAKE_SOURCE_DIR}/libgeom/src)
+tactile_add_fuzzer(fuzz_contacts_csv ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contacts_csv.cpp
+                   ${CMAKE_SOURCE_DIR}/testdata/fuzz/contacts)
+
+# `cmake --build build-fuzz --target fuzzers` builds them all (make fuzz).
+add_custom_target(fuzzers DEPENDS fuzz_stl fuzz_ply fuzz_contacts_csv)

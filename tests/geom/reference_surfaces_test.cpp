@@ -10,7 +10,8 @@
 #include <string>
 
 #include "tactile/geom/error.hpp"
-#include "tactile/geom/stl_binary_writer_tmp.hpp"
+#include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/stl_io.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -401,7 +402,7 @@ TEST(ReferenceSurfaces, CommittedStlsAreRegeneratedByteForByte) {
     const std::string committed = read_bytes(path);
     ASSERT_FALSE(committed.empty()) << path;
     const std::string regenerated =
-        binary_stl_bytes_for_now(make(name, kCommittedResolution), "tactile make-surface " + name);
+        stl_to_bytes(make(name, kCommittedResolution), StlFormat::Binary, "tactile make-surface " + name);
     ASSERT_EQ(regenerated.size(), committed.size()) << path;
     EXPECT_TRUE(regenerated == committed) << path << " differs from the regenerated mesh";
   }
@@ -411,26 +412,14 @@ TEST(ReferenceSurfaces, CommittedContactsAreTheExactTwentyMillimetreGrids) {
   for (const std::string name : {"1", "2", "3", "4", "5"}) {
     const std::string path =
         std::string(TACTILE_TESTDATA_DIR) + "/contacts/surface" + name + ".csv";
-    std::ifstream in(path);
-    std::string line;
-    ASSERT_TRUE(std::getline(in, line)) << path;
-    EXPECT_EQ(line, "row,col,x,y,z,nx,ny,nz");
     const ContactGrid grid = sample_contact_grid(*reference_height_field(name), 20.0);
-    std::size_t count = 0;
-    while (std::getline(in, line)) {
-      std::istringstream fields(line);
-      std::string field;
-      std::vector<double> values;
-      while (std::getline(fields, field, ',')) values.push_back(std::stod(field));
-      ASSERT_EQ(values.size(), 8u) << path << ": " << line;
-      ASSERT_LT(count, grid.contacts().size());
-      const Contact& c = grid.contacts()[count++];
-      EXPECT_EQ(values[0], c.row);
-      EXPECT_EQ(values[1], c.col);
-      EXPECT_EQ(Eigen::Vector3d(values[2], values[3], values[4]), c.position) << line;
-      EXPECT_EQ(Eigen::Vector3d(values[5], values[6], values[7]), c.normal) << line;
+    EXPECT_EQ(read_bytes(path), contacts_to_csv(grid)) << path << " differs from the exact grid";
+    const ContactGrid committed = read_contacts_csv(path);
+    ASSERT_EQ(committed.contacts().size(), grid.contacts().size());
+    for (std::size_t i = 0; i < grid.contacts().size(); ++i) {
+      EXPECT_EQ(committed.contacts()[i].position, grid.contacts()[i].position) << path;
+      EXPECT_EQ(committed.contacts()[i].normal, grid.contacts()[i].normal) << path;
     }
-    EXPECT_EQ(count, grid.contacts().size()) << path;
   }
 }
 

@@ -1,0 +1,136 @@
+// tactile reconstruct: contacts CSV -> NURBS patch grid -> STL (+ IGES / STEP, summary).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "report_util.hpp"
+#include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/cad_export.hpp"
+#include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/mesh_io.hpp"
+#include "tactile/geom/mesh_query.hpp"
+#include "tactile/geom/patch_grid.hpp"
+#include "tactile/geom/tessellate.hpp"
+
+namespace tactile::cli {
+namespace {
+
+struct ReconstructOptions {
+  std::string contacts;
+  std::string output;
+  std::string method = "hermite";
+  std::string iges;
+  std::string step;
+  std::string summary;
+  std::string reference;
+  int samples = 16;
+  bool solid = false;
+  double base_thickness = 2.0;
+};
+
+// Distances from the reconstruction's vertices to the reference mesh (mm): a quick
+// accuracy figure for the summary; `tactile eval` is the full metrology.
+nlohmann::json deviation_from_reference(const geom::Mesh& mesh, const std::string& path) {
+  const geom::Mesh reference = geom::read_mesh(path);
+  const geom::MeshQuery query(reference);
+  const std::vector<geom::ClosestPoint> closest = query.closest_points(mesh.vertices);
+  std::vector<double> distances;
+  distances.reserve(closest.size());
+  for (const geom::ClosestPoint& c : closest) distances.push_back(c.distance);
+  nlohmann::json out = summarize_values(distances);
+  out["reference"] = path;
+  out["what"] = "unsigned distance of the reconstruction's vertices to the reference mesh";
+  return out;
+}
+
+nlohmann::json control_point_report(const geom::PatchGridReport& r) {
+  return {{"total", r.control_points},      {"regular", r.regular},
+          {"parallel_planes", r.parallel_planes}, {"coincident_contacts", r.coincident_contacts},
+          {"opposing_normals", r.opposing_normals}, {"corrected_by_algorithm_1", r.corrected},
+          {"vertical_unprojected", r.unprojected}};
+}
+
+int run_reconstruct(const ReconstructOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const geom::ContactGrid contacts = geom::read_contacts_csv(o.contacts);
+  geom::PatchGridOptions grid_options;
+  grid_options.method = geom::parse_patch_method(o.method);
+  const geom::PatchGrid patches(contacts, grid_options);
+
+  geom::TessellationOptions tess;
+  tess.samples_per_side = o.samples;
+  tess.solid = o.solid;
+  tess.base_thickness = o.base_thickness;
+  const geom::Mesh mesh = geom::tessellate(patches, tess);
+
+  nlohmann::json summary = {
+      {"contacts", o.contacts},
+      {"grid", {{"rows", contacts.rows()}, {"cols", contacts.cols()}}},
+      {"method", geom::to_string(patches.method())},
+      {"patches", patches.patches().size()},
+      {"patch_degree", patches.patches().front().degree_u()},
+      {"samples_per_side", o.samples},
+      {"solid", o.solid},
+      {"mesh", mesh_summary(mesh)},
+  };
+  if (patches.method() != geom::PatchMethod::Hermite) {
+    summary["control_points"] = control_point_report(patches.report());
+  }
+  if (!o.reference.empty()) summary["deviation"] = deviation_from_reference(mesh, o.reference);
+
+  // All outputs are staged and appear together: a failure in any leaves none behind.
+  geom::StagedOutputs outputs;
+  outputs.stage(o.output, [&](const std::string& tmp) { geom::write_mesh(tmp, mesh); });
+  summary["outputs"]["mesh"] = o.output;
+  if (!o.iges.empty()) {
+    outputs.stage(o.iges, [&](const std::string& tmp) { geom::write_iges(tmp, patches.patches()); });
+    summary["outputs"]["iges"] = o.iges;
+  }
+  if (!o.step.empty()) {
+    outputs.stage(o.step, [&](const std::string& tmp) { geom::write_step(tmp, patches.patches()); });
+    summary["outputs"]["step"] = o.step;
+  }
+  if (!o.summary.empty()) summary["outputs"]["summary"] = o.summary;
+  summary["seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!o.summary.empty()) {
+    outputs.stage(o.summary, [&](const std::string& tmp) { write_json(tmp, summary); });
+  }
+  outputs.commit();
+  print_reconstruct_summary(summary);
+  return 0;
+}
+
+}  // namespace
+
+Command add_reconstruct_command(CLI::App& parent) {
+  auto options = std::make_shared<ReconstructOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "reconstruct", "Contact grid -> NURBS patches -> mesh (STL/PLY/OBJ), IGES, STEP");
+  app->add_option("--contacts", options->contacts, "contacts CSV (doc/formats.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app->add_option("-o,--output", options->output, "output mesh (.stl, .ply or .obj)")->required();
+  app->add_option("--method", options->method,
+                  "patch method: hermite (C1 bicubic, default), thesis (exactly the thesis: "
+                  "biquadratic, averaged centre), coons (biquadratic, Coons centre)")
+      ->check(CLI::IsMember({"hermite", "thesis", "coons"}));
+  app->add_option("--iges", options->iges, "also write the patches as IGES (entity 128)");
+  app->add_option("--step", options->step, "also write the patches as STEP");
+  app->add_option("--samples", options->samples, "samples per patch side (uniform in u, v)")
+      ->check(CLI::Range(2, 1000));
+  app->add_flag("--solid", options->solid, "close into a solid (walls + base) for 3D printing");
+  app->add_option("--base-thickness", options->base_thickness,
+                  "solid only: mm from the lowest point to the base")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--reference", options->reference,
+                  "ground-truth mesh: report the vertices' distances to it in the summary")
+      ->check(CLI::ExistingFile);
+  app->add_option("--summary", options->summary, "write a JSON summary here");
+  return {app, [options] { return run_reconstruct(*options); }};
+}
+
+}  // namespace tactile::cli
