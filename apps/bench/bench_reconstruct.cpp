@@ -12,9 +12,7 @@ namespace {
 
 using namespace tactile::geom;
 
-ContactGrid surface5_contacts() {
-  return sample_contact_grid(*reference_height_field("5"), 20.0);
-}
+ContactGrid surface5_contacts() { return sample_contact_grid(*reference_height_field("5"), 20.0); }
 
 void run_pipeline(benchmark::State& state, PatchMethod method) {
   const ContactGrid contacts = surface5_contacts();
@@ -31,7 +29,9 @@ void run_pipeline(benchmark::State& state, PatchMethod method) {
   state.counters["patches"] = static_cast<double>((contacts.rows() - 1) * (contacts.cols() - 1));
 }
 
-void BM_Surface5_Hermite_ToStl(benchmark::State& state) { run_pipeline(state, PatchMethod::Hermite); }
+void BM_Surface5_Hermite_ToStl(benchmark::State& state) {
+  run_pipeline(state, PatchMethod::Hermite);
+}
 void BM_Surface5_Thesis_ToStl(benchmark::State& state) { run_pipeline(state, PatchMethod::Thesis); }
 BENCHMARK(BM_Surface5_Hermite_ToStl)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Surface5_Thesis_ToStl)->Unit(benchmark::kMillisecond);

@@ -7,9 +7,9 @@
 
 #include "commands.hpp"
 #include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
-#include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/stl_io.hpp"
 
 namespace tactile::cli {

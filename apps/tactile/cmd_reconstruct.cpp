@@ -47,9 +47,12 @@ nlohmann::json deviation_from_reference(const geom::Mesh& mesh, const std::strin
 }
 
 nlohmann::json control_point_report(const geom::PatchGridReport& r) {
-  return {{"total", r.control_points},      {"regular", r.regular},
-          {"parallel_planes", r.parallel_planes}, {"coincident_contacts", r.coincident_contacts},
-          {"opposing_normals", r.opposing_normals}, {"corrected_by_algorithm_1", r.corrected},
+  return {{"total", r.control_points},
+          {"regular", r.regular},
+          {"parallel_planes", r.parallel_planes},
+          {"coincident_contacts", r.coincident_contacts},
+          {"opposing_normals", r.opposing_normals},
+          {"corrected_by_algorithm_1", r.corrected},
           {"vertical_unprojected", r.unprojected}};
 }
 
@@ -86,11 +89,13 @@ int run_reconstruct(const ReconstructOptions& o) {
   outputs.stage(o.output, [&](const std::string& tmp) { geom::write_mesh(tmp, mesh); });
   summary["outputs"]["mesh"] = o.output;
   if (!o.iges.empty()) {
-    outputs.stage(o.iges, [&](const std::string& tmp) { geom::write_iges(tmp, patches.patches()); });
+    outputs.stage(o.iges,
+                  [&](const std::string& tmp) { geom::write_iges(tmp, patches.patches()); });
     summary["outputs"]["iges"] = o.iges;
   }
   if (!o.step.empty()) {
-    outputs.stage(o.step, [&](const std::string& tmp) { geom::write_step(tmp, patches.patches()); });
+    outputs.stage(o.step,
+                  [&](const std::string& tmp) { geom::write_step(tmp, patches.patches()); });
     summary["outputs"]["step"] = o.step;
   }
   if (!o.summary.empty()) summary["outputs"]["summary"] = o.summary;

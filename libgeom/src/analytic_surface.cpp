@@ -52,9 +52,7 @@ double CylinderSurface::distance(const Eigen::Vector3d& p) const {
 
 double HeightFieldSurface::height(double x, double y) const { return field_.height(x, y); }
 
-Eigen::Vector3d HeightFieldSurface::normal(double x, double y) const {
-  return field_.normal(x, y);
-}
+Eigen::Vector3d HeightFieldSurface::normal(double x, double y) const { return field_.normal(x, y); }
 
 double HeightFieldSurface::distance(const Eigen::Vector3d& p) const {
   const Eigen::Vector2d g = field_.gradient(p.x(), p.y());
@@ -95,8 +93,8 @@ ReconstructionError reconstruction_error(const PatchGrid& patches, const Analyti
     for (int c = 0; c < patches.cols(); ++c) {
       for (int i = 0; i < k; ++i) {
         for (int j = 0; j < k; ++j) {
-          const double d = truth.distance(
-              patches.point(r, c, static_cast<double>(i) / (k - 1), static_cast<double>(j) / (k - 1)));
+          const double d = truth.distance(patches.point(r, c, static_cast<double>(i) / (k - 1),
+                                                        static_cast<double>(j) / (k - 1)));
           sum += d;
           sum_sq += d * d;
           error.max = std::max(error.max, d);

@@ -101,8 +101,7 @@ class LineParser {
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < 0 ||
         value > 100000) {
-      fail(std::string("column ") + column + ": '" + text +
-           "' is not a grid index (0..100000)");
+      fail(std::string("column ") + column + ": '" + text + "' is not a grid index (0..100000)");
     }
     return static_cast<int>(value);
   }
@@ -158,8 +157,8 @@ ContactGrid assemble_grid(std::vector<Contact> contacts, const std::string& name
   for (Contact& c : contacts) {
     auto& slot = slots[static_cast<std::size_t>(c.row) * cols + c.col];
     if (slot) {
-      throw InputError(name, "contact (" + std::to_string(c.row) + ", " +
-                                 std::to_string(c.col) + ") appears twice");
+      throw InputError(name, "contact (" + std::to_string(c.row) + ", " + std::to_string(c.col) +
+                                 ") appears twice");
     }
     slot = std::move(c);
   }
@@ -209,8 +208,8 @@ ContactGrid read_contacts_csv(const std::string& path) {
 std::string contacts_to_csv(const ContactGrid& grid) {
   bool quaternions = true;
   for (const Contact& c : grid.contacts()) quaternions = quaternions && c.orientation.has_value();
-  std::string out = quaternions ? "row,col,x,y,z,nx,ny,nz,qw,qx,qy,qz,flags\n"
-                                : "row,col,x,y,z,nx,ny,nz,flags\n";
+  std::string out =
+      quaternions ? "row,col,x,y,z,nx,ny,nz,qw,qx,qy,qz,flags\n" : "row,col,x,y,z,nx,ny,nz,flags\n";
   char buffer[64];
   const auto append = [&](double v) {
     std::snprintf(buffer, sizeof buffer, ",%.17g", v);

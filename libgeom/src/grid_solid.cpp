@@ -89,10 +89,10 @@ UpwardTop upward_top(const GridSurface& top, const Eigen::Vector3d& up) {
 
 }  // namespace
 
-Mesh triangulate_grid(const GridSurface& grid, bool flip) {
+Mesh triangulate_grid(GridSurface grid, bool flip) {
   check_lattice_shape(grid);
   Mesh mesh;
-  mesh.vertices = grid.vertices;
+  mesh.vertices = std::move(grid.vertices);
   mesh.triangles.reserve(2 * static_cast<std::size_t>(grid.rows - 1) * (grid.cols - 1));
   for (int r = 0; r + 1 < grid.rows; ++r) {
     for (int c = 0; c + 1 < grid.cols; ++c) {

@@ -112,8 +112,8 @@ std::vector<ControlNet> hermite_nets(const ContactGrid& grid) {
           q[bi * 4 + bj] = p;
           q[ii * 4 + bj] = p + si * h.along_rows / 3.0;
           q[bi * 4 + jj] = p + sj * h.along_cols / 3.0;
-          q[ii * 4 + jj] = p + si * h.along_rows / 3.0 + sj * h.along_cols / 3.0 +
-                           si * sj * h.twist / 9.0;
+          q[ii * 4 + jj] =
+              p + si * h.along_rows / 3.0 + sj * h.along_cols / 3.0 + si * sj * h.twist / 9.0;
         }
       }
       nets.push_back(std::move(q));

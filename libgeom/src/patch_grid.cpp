@@ -28,8 +28,7 @@ bool rows_then_cols_agree_with_normals(const ContactGrid& grid) {
       const Eigen::Vector3d along_rows = grid.at(r + 1, c).position - p;
       const Eigen::Vector3d along_cols = grid.at(r, c + 1).position - p;
       const Eigen::Vector3d mean_normal = grid.at(r, c).normal + grid.at(r + 1, c).normal +
-                                          grid.at(r, c + 1).normal +
-                                          grid.at(r + 1, c + 1).normal;
+                                          grid.at(r, c + 1).normal + grid.at(r + 1, c + 1).normal;
       agreement += along_rows.cross(along_cols).dot(mean_normal);
     }
   }
@@ -54,8 +53,8 @@ PatchMethod parse_patch_method(const std::string& name) {
   if (name == "thesis") return PatchMethod::Thesis;
   if (name == "coons") return PatchMethod::Coons;
   if (name == "hermite") return PatchMethod::Hermite;
-  throw InputError("--method", "unknown patch method '" + name +
-                                   "' (valid: hermite, thesis, coons)");
+  throw InputError("--method",
+                   "unknown patch method '" + name + "' (valid: hermite, thesis, coons)");
 }
 
 const char* to_string(PatchMethod method) {
@@ -79,8 +78,8 @@ PatchGrid::PatchGrid(const ContactGrid& contacts, const PatchGridOptions& option
   switch (method_) {
     case PatchMethod::Thesis:
     case PatchMethod::Coons:
-      nets = detail::quadratic_nets(contacts, method_ == PatchMethod::Coons,
-                                    options.control_points, report_);
+      nets = detail::quadratic_nets(contacts, method_ == PatchMethod::Coons, options.control_points,
+                                    report_);
       break;
     case PatchMethod::Hermite:
       nets = detail::hermite_nets(contacts);

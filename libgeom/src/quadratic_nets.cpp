@@ -42,7 +42,8 @@ std::vector<ControlNet> quadratic_nets(const ContactGrid& grid, bool coons_centr
   std::vector<Eigen::Vector3d> along_rows((m - 1) * n);  // between (r, c) and (r + 1, c)
   std::vector<Eigen::Vector3d> along_cols(m * (n - 1));  // between (r, c) and (r, c + 1)
   for (int r = 0; r + 1 < m; ++r) {
-    for (int c = 0; c < n; ++c) along_rows[r * n + c] = edge_point(grid.at(r, c), grid.at(r + 1, c));
+    for (int c = 0; c < n; ++c)
+      along_rows[r * n + c] = edge_point(grid.at(r, c), grid.at(r + 1, c));
   }
   for (int r = 0; r < m; ++r) {
     for (int c = 0; c + 1 < n; ++c) {

@@ -345,28 +345,26 @@ void check_writable(const Mesh& mesh, const std::string& where) {
   }
 }
 
-void append_u32_le(std::string& out, std::uint32_t v) {
-  const char b[4] = {static_cast<char>(v & 0xff), static_cast<char>((v >> 8) & 0xff),
-                     static_cast<char>((v >> 16) & 0xff), static_cast<char>((v >> 24) & 0xff)};
-  out.append(b, 4);
-}
-
-void append_f32_le(std::string& out, float f) {
-  std::uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  append_u32_le(out, bits);
-}
-
 std::string binary_bytes(const Mesh& mesh, const std::string& header, const std::string& where) {
-  std::string out = header.substr(0, kHeaderBytes);
-  out.resize(kHeaderBytes, '\0');
-  out.reserve(binary_size_for(mesh.triangles.size()));
-  append_u32_le(out, static_cast<std::uint32_t>(mesh.triangles.size()));
+  // Sized once and filled in place: appending 4 bytes at a time cost more than the
+  // geometry (13 appends per triangle).
+  std::string out(binary_size_for(mesh.triangles.size()), '\0');
+  header.copy(out.data(), std::min(header.size(), kHeaderBytes));
+  char* cursor = out.data() + kHeaderBytes;
+  const auto put_u32 = [&cursor](std::uint32_t v) {
+    for (int b = 0; b < 4; ++b) *cursor++ = static_cast<char>((v >> (8 * b)) & 0xff);
+  };
+  const auto put_f32 = [&put_u32](float f) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    put_u32(bits);
+  };
+  put_u32(static_cast<std::uint32_t>(mesh.triangles.size()));
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const FloatTriangle tri = float_triangle(mesh, t, where);
-    for (float c : tri.normal) append_f32_le(out, c);
-    for (float c : tri.xyz) append_f32_le(out, c);
-    out.append(2, '\0');  // attribute byte count: 0
+    for (float c : tri.normal) put_f32(c);
+    for (float c : tri.xyz) put_f32(c);
+    cursor += 2;  // attribute byte count: 0
   }
   return out;
 }

@@ -64,8 +64,8 @@ GridSurface sample_lattice(const PatchGrid& patches, int k) {
 Mesh tessellate(const PatchGrid& patches, const TessellationOptions& options) {
   std::vector<Eigen::Vector3d> normals;
   const bool want_normals = options.vertex_normals && !options.solid;
-  const GridSurface lattice = sample_lattice_with_normals(patches, options.samples_per_side,
-                                                          want_normals ? &normals : nullptr);
+  GridSurface lattice = sample_lattice_with_normals(patches, options.samples_per_side,
+                                                    want_normals ? &normals : nullptr);
   if (options.solid) {
     const Eigen::Vector3d up = mean_contact_normal(patches);
     double lowest = std::numeric_limits<double>::infinity();
@@ -75,7 +75,7 @@ Mesh tessellate(const PatchGrid& patches, const TessellationOptions& options) {
   }
   // triangulate_grid's unflipped winding faces (cols x rows) of the lattice; the patches
   // face the contact normals with (rows x cols) unless their u and v are swapped.
-  Mesh mesh = triangulate_grid(lattice, !patches.uv_swapped());
+  Mesh mesh = triangulate_grid(std::move(lattice), !patches.uv_swapped());
   mesh.normals = std::move(normals);
   return mesh;
 }

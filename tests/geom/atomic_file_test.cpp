@@ -17,7 +17,8 @@ class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("tactile_atomic_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("tactile_atomic_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -63,8 +64,9 @@ TEST_F(AtomicFile, StagedOutputsAppearTogetherOrNotAtAll) {
       EXPECT_EQ(fs::path(tmp).extension(), ".stl");  // writers may dispatch on it
       std::ofstream(tmp) << "1";
     });
-    EXPECT_THROW(outputs.stage(path("two.igs"), [](const std::string&) { throw Error("two", "failed"); }),
-                 Error);
+    EXPECT_THROW(
+        outputs.stage(path("two.igs"), [](const std::string&) { throw Error("two", "failed"); }),
+        Error);
   }  // destroyed without commit
   EXPECT_EQ(file_count(), 0u);
 

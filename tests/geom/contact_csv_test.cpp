@@ -111,7 +111,8 @@ TEST(ContactCsv, WriteIsAtomicAndLeavesNoTemporaryFile) {
   write_contacts_csv(path, parse_contacts_csv(grid_csv(2, 2), "mem"));
   EXPECT_EQ(read_contacts_csv(path).rows(), 2);
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file();
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    files += entry.is_regular_file();
   EXPECT_EQ(files, 1);
   std::filesystem::remove_all(dir);
 }

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <random>
 
@@ -46,8 +45,8 @@ TEST(ControlPoint, OnACircleItIsTheTangentIntersection) {
 TEST(ControlPoint, SkewLinesClosestPointsByHand) {
   // p1 = 0 with normal z, p2 = (10, 0, 0) with normal (-1, 0, 1)/sqrt2 (a concave corner).
   // plane1: z = 0, so p2' = p2 and l1 = (10, 0, 0). plane2: z = x - 10,
-  // p1' = (5, 0, -5), l2 = p1' - p2 = (-5, 0, -5). L1 and L2 meet at (10, 0, 0) = p2 (t1 = 1, t2 = 0);
-  // the vertical plane is y = 0, so cp = p2 before Algorithm 1; |cp - p1| = 10 >= |p1p2|
+  // p1' = (5, 0, -5), l2 = p1' - p2 = (-5, 0, -5). L1 and L2 meet at (10, 0, 0) = p2 (t1 = 1, t2 =
+  // 0); the vertical plane is y = 0, so cp = p2 before Algorithm 1; |cp - p1| = 10 >= |p1p2|
   // triggers it: move along p1 - cp to the bisector x = 5, i.e. cp = (5, 0, 0).
   const ControlPointResult cp = control_point({0, 0, 0}, {0, 0, 1}, {10, 0, 0}, {-1, 0, 1});
   EXPECT_EQ(cp.kind, ControlPointCase::Regular);

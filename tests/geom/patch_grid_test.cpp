@@ -77,7 +77,8 @@ TEST(PatchGrid, OnAPlaneEveryMethodReproducesThePlaneTo1e9) {
       // Edge control points are the midpoints of their contacts.
       const NurbsSurface& p = patches.patch(0, 0);
       const Eigen::Vector3d mid = 0.5 * (grid.at(0, 0).position + grid.at(1, 0).position);
-      const bool found = (p.point_at(1, 0) - mid).norm() < 1e-12 || (p.point_at(0, 1) - mid).norm() < 1e-12;
+      const bool found =
+          (p.point_at(1, 0) - mid).norm() < 1e-12 || (p.point_at(0, 1) - mid).norm() < 1e-12;
       EXPECT_TRUE(found);
     }
     for (int r = 0; r < patches.rows(); ++r) {
@@ -180,14 +181,17 @@ TEST(PatchGrid, UnderATiltOnlyHermiteMovesRigidly) {
 
 TEST(PatchGrid, ThesisRulesLeaveAboutFourTenthsOfAMillimetreOnTheSphere) {
   // The figure quoted in the issue for radius 60 mm at 20 mm spacing.
-  const ReconstructionError thesis = reconstruction_error(make(sphere_grid(), PatchMethod::Thesis), kSphere);
+  const ReconstructionError thesis =
+      reconstruction_error(make(sphere_grid(), PatchMethod::Thesis), kSphere);
   EXPECT_GT(thesis.mean, 0.2);
   EXPECT_LT(thesis.mean, 0.8);
 }
 
 TEST(PatchGrid, HermiteHalvesTheThesisErrorOnTheSphere) {
-  const ReconstructionError thesis = reconstruction_error(make(sphere_grid(), PatchMethod::Thesis), kSphere);
-  const ReconstructionError hermite = reconstruction_error(make(sphere_grid(), PatchMethod::Hermite), kSphere);
+  const ReconstructionError thesis =
+      reconstruction_error(make(sphere_grid(), PatchMethod::Thesis), kSphere);
+  const ReconstructionError hermite =
+      reconstruction_error(make(sphere_grid(), PatchMethod::Hermite), kSphere);
   EXPECT_LE(hermite.mean, 0.5 * thesis.mean);
   EXPECT_LT(hermite.max, thesis.max);
 }
@@ -211,7 +215,8 @@ TEST(PatchGrid, ConvergenceOrderIsTwoForTheThesisAndAboutFourForHermite) {
                                 kSphere, 5)
         .mean;
   };
-  const double thesis_order = std::log2(error(5.0, PatchMethod::Thesis) / error(2.5, PatchMethod::Thesis));
+  const double thesis_order =
+      std::log2(error(5.0, PatchMethod::Thesis) / error(2.5, PatchMethod::Thesis));
   const double hermite_order =
       std::log2(error(5.0, PatchMethod::Hermite) / error(2.5, PatchMethod::Hermite));
   EXPECT_NEAR(thesis_order, 2.0, 0.2);

@@ -36,8 +36,8 @@ TEST(Quaternion, RotationBetweenTakesFromOntoTo) {
 }
 
 TEST(Quaternion, RotationBetweenAntiparallelIsAHalfTurnAboutAPerpendicularAxis) {
-  for (const Eigen::Vector3d& a : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0),
-                                   Eigen::Vector3d(0.3, -0.4, 0.5)}) {
+  for (const Eigen::Vector3d& a :
+       {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.4, 0.5)}) {
     const Eigen::Quaterniond q = rotation_between(a, -a);
     EXPECT_NEAR(q.w(), 0.0, kTol);
     EXPECT_NEAR(q.vec().dot(a), 0.0, kTol);

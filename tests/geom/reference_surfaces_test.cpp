@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "tactile/geom/error.hpp"
 #include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/error.hpp"
 #include "tactile/geom/stl_io.hpp"
 
 namespace tactile::geom {
@@ -401,8 +401,8 @@ TEST(ReferenceSurfaces, CommittedStlsAreRegeneratedByteForByte) {
         std::string(TACTILE_TESTDATA_DIR) + "/surfaces/surface" + name + ".stl";
     const std::string committed = read_bytes(path);
     ASSERT_FALSE(committed.empty()) << path;
-    const std::string regenerated =
-        stl_to_bytes(make(name, kCommittedResolution), StlFormat::Binary, "tactile make-surface " + name);
+    const std::string regenerated = stl_to_bytes(make(name, kCommittedResolution),
+                                                 StlFormat::Binary, "tactile make-surface " + name);
     ASSERT_EQ(regenerated.size(), committed.size()) << path;
     EXPECT_TRUE(regenerated == committed) << path << " differs from the regenerated mesh";
   }

@@ -39,9 +39,10 @@ TEST(Tessellate, LatticeSharesBoundaryVerticesSoTheMeshHasNoCracks) {
 TEST(Tessellate, TrianglesFaceTheContactNormals) {
   const Mesh mesh = tessellate(sphere_patches(PatchMethod::Hermite), samples(5));
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const Eigen::Vector3d centroid = (mesh.vertices[mesh.triangles[t][0]] +
-                                      mesh.vertices[mesh.triangles[t][1]] +
-                                      mesh.vertices[mesh.triangles[t][2]]) / 3.0;
+    const Eigen::Vector3d centroid =
+        (mesh.vertices[mesh.triangles[t][0]] + mesh.vertices[mesh.triangles[t][1]] +
+         mesh.vertices[mesh.triangles[t][2]]) /
+        3.0;
     EXPECT_GT(triangle_normal(mesh, t).dot(centroid.normalized()), 0.9);
   }
   ASSERT_EQ(mesh.normals.size(), mesh.vertices.size());
@@ -58,8 +59,7 @@ TEST(Tessellate, SolidIsWatertightAndOutwardOriented) {
 }
 
 TEST(Tessellate, FewerThanTwoSamplesIsAnInputError) {
-  EXPECT_THROW(tessellate(sphere_patches(PatchMethod::Thesis), samples(1)),
-               InputError);
+  EXPECT_THROW(tessellate(sphere_patches(PatchMethod::Thesis), samples(1)), InputError);
 }
 
 }  // namespace

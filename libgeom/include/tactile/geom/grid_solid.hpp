@@ -29,7 +29,7 @@ struct GridSurface {
 // Output: an open mesh sharing the lattice's vertex indices; 2 (rows-1)(cols-1) triangles.
 // Throws InputError("grid surface", reason) when rows < 2, cols < 2 or
 // vertices.size() != rows * cols.
-Mesh triangulate_grid(const GridSurface& grid, bool flip);
+Mesh triangulate_grid(GridSurface grid, bool flip);  // by value: move a lattice in to reuse it
 
 // Closes the lattice into a watertight, outward-oriented solid:
 //  - top: the lattice, triangulated as triangulate_grid, with the winding chosen so that

@@ -21,9 +21,9 @@ class NurbsSurface {
   // points.size() == count_u * count_v and weights is empty (all 1) or the same size. The
   // reason names the direction and index, e.g. "weight 6 (i = 1, j = 2) is 0, must be
   // finite and > 0".
-  NurbsSurface(int degree_u, int degree_v, std::vector<double> knots_u,
-               std::vector<double> knots_v, int count_u, int count_v,
-               std::vector<Eigen::Vector3d> points, std::vector<double> weights = {});
+  NurbsSurface(int degree_u, int degree_v, std::vector<double> knots_u, std::vector<double> knots_v,
+               int count_u, int count_v, std::vector<Eigen::Vector3d> points,
+               std::vector<double> weights = {});
 
   // A Bezier patch (clamped knots [0..0, 1..1]) of the given degrees:
   // (degree_u + 1) x (degree_v + 1) points, u-major. Throws like the constructor.

@@ -7,9 +7,9 @@
 namespace tactile::geom {
 
 struct TessellationOptions {
-  int samples_per_side = 16;  // k >= 2 samples per patch side, uniform in u and v
-  bool vertex_normals = true;  // fill Mesh::normals from the patches
-  bool solid = false;          // close into a solid (side walls and a flat base)
+  int samples_per_side = 16;    // k >= 2 samples per patch side, uniform in u and v
+  bool vertex_normals = true;   // fill Mesh::normals from the patches
+  bool solid = false;           // close into a solid (side walls and a flat base)
   double base_thickness = 2.0;  // mm from the lowest surface point to the base (solid only)
 };
 
