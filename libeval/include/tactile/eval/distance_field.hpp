@@ -23,4 +23,11 @@ struct DistanceField {
   std::vector<std::uint8_t> c2c_valid;
 };
 
+// Component `axis` (0 = x, 1 = y, 2 = z) of the C2C deltas, one value per point.
+inline std::vector<double> c2c_component(const DistanceField& field, int axis) {
+  std::vector<double> component(field.c2c_delta.size());
+  for (std::size_t i = 0; i < component.size(); ++i) component[i] = field.c2c_delta[i][axis];
+  return component;
+}
+
 }  // namespace tactile::eval
