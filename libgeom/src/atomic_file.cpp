@@ -20,7 +20,8 @@ namespace {
 std::string make_temporary_beside(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   const std::size_t dot = path.find_last_of('.');
-  const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const bool has_extension =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash);
   const std::string stem = has_extension ? path.substr(0, dot) : path;
   const std::string extension = has_extension ? path.substr(dot) : "";
   std::string pattern = stem + ".tmp-XXXXXX" + extension;
@@ -28,7 +29,8 @@ std::string make_temporary_beside(const std::string& path) {
   buffer.push_back('\0');
   const int fd = ::mkstemps(buffer.data(), static_cast<int>(extension.size()));
   if (fd < 0) {
-    throw Error(path, std::string("cannot create output file: ") + std::strerror(errno));
+    // A path the user gave that cannot be created is bad input (exit 2), not a crash.
+    throw InputError(path, std::string("cannot create output file: ") + std::strerror(errno));
   }
   // mkstemp creates 0600; outputs get the usual 0666 & ~umask like any other new file.
   const mode_t mask = ::umask(0);

@@ -50,6 +50,8 @@ tactile_add_fuzzer(fuzz_ply ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_ply.cpp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/ply)
 # The PLY parser is private to libgeom (read_mesh dispatches to it by extension).
 target_include_directories(fuzz_ply PRIVATE ${CMAKE_SOURCE_DIR}/libgeom/src)
+tactile_add_fuzzer(fuzz_contacts_csv ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contacts_csv.cpp
+                   ${CMAKE_SOURCE_DIR}/testdata/fuzz/contacts)
 
 # libeval's cloud readers, instrumented like libgeom above. Only the cloud I/O sources: the
 # rest of libeval (PCL registration, CGAL, Ceres) is not needed by these parsers and would
@@ -73,3 +75,7 @@ target_link_libraries(fuzz_cloud_ply PRIVATE tactile_cloud_io_fuzz)
 tactile_add_fuzzer(fuzz_pcd ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_pcd.cpp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/pcd)
 target_link_libraries(fuzz_pcd PRIVATE tactile_cloud_io_fuzz)
+
+# `cmake --build build-fuzz --target fuzzers` builds them all (make fuzz).
+add_custom_target(fuzzers DEPENDS fuzz_stl fuzz_ply fuzz_contacts_csv fuzz_cloud_ply
+                  fuzz_pcd)
