@@ -50,7 +50,8 @@ std::uint64_t spread_bits_3d(std::uint64_t v) {
   return v;
 }
 
-std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& points) {
+std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& points,
+                                            int bits_per_axis) {
   const std::size_t n = points.size();
   std::vector<MortonCode> codes;
   if (n == 0) return codes;
@@ -61,7 +62,7 @@ std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& 
     hi = hi.cwiseMax(p);
   }
   const double extent = (hi - lo).maxCoeff();
-  const double last_cell = static_cast<double>((1 << kGridBits) - 1);
+  const double last_cell = static_cast<double>((1 << std::clamp(bits_per_axis, 1, kGridBits)) - 1);
   const double scale = extent > 0 ? last_cell / extent : 0.0;
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, 8192),
@@ -80,8 +81,9 @@ std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& 
   return codes;
 }
 
-std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& points) {
-  const std::vector<MortonCode> codes = sorted_morton_codes(points);
+std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& points,
+                                        int bits_per_axis) {
+  const std::vector<MortonCode> codes = sorted_morton_codes(points, bits_per_axis);
   std::vector<std::uint32_t> order;
   assign_on_huge_pages(order, codes.size(), std::uint32_t{0});
   for (std::size_t i = 0; i < codes.size(); ++i) order[i] = codes[i].second;

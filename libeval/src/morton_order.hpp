@@ -12,18 +12,22 @@ namespace tactile::eval::detail {
 
 using MortonCode = std::pair<std::uint64_t, std::uint32_t>;  // (code, point index)
 
-// The 63-bit Morton code of each point on a 2^21 grid over the cube that has the points'
-// bounding box's largest side and its minimum corner (bit 3 k + d is bit k of the cell
-// index along axis d), sorted by (code, index). LSD radix sort: O(n), stable. Points must be
-// finite; fewer than 2^32 of them.
-std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& points);
+// The Morton code of each point on a 2^b grid (b = bits_per_axis, 1..21; 63-bit codes
+// for 21) over the cube that has the points' bounding box's largest side and its minimum
+// corner (bit 3 k + d is bit k of the cell index along axis d), sorted by (code, index). LSD radix
+// sort: O(n), stable. Points must be finite; fewer than 2^32 of them.
+std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& points,
+                                            int bits_per_axis = 21);
 
 // Stable LSD radix sort of (key, index) pairs by the full 64-bit key: O(n). Used for the
 // Morton codes and for other integer keys (edges, triangles) of libeval.
 void radix_sort_by_key(std::vector<MortonCode>& items);
 
 // Indices 0..points.size()-1 in the order of sorted_morton_codes.
-std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& points);
+// A coarse grid (10 bits per axis, 1024^3 cells) is enough for locality and sorts in half
+// the passes.
+std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& points,
+                                        int bits_per_axis = 10);
 
 // Spreads the low 21 bits of v so that bit i moves to bit 3 i.
 std::uint64_t spread_bits_3d(std::uint64_t v);

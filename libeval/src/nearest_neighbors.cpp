@@ -69,8 +69,8 @@ struct NearestNeighbors::Impl {
   struct Box {
     Vector3d min, max;
   };
-  Box build_subtree(const std::vector<detail::MortonCode>& codes, std::size_t begin,
-                    std::size_t end);
+  Box build_subtree(std::vector<Node>& out, const std::vector<detail::MortonCode>& codes,
+                    std::size_t begin, std::size_t end) const;
 
   template <class Result>
   void descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset, double bound,
@@ -140,26 +140,30 @@ void NearestNeighbors::Impl::build(const std::vector<Vector3d>& input) {
   detail::assign_on_huge_pages(points, codes.size(), Vector3d::Zero().eval());
   detail::assign_on_huge_pages(ids, codes.size(), std::uint32_t{0});
   detail::assign_on_huge_pages(where, codes.size(), std::uint32_t{0});
-  for (std::size_t i = 0; i < codes.size(); ++i) {
-    // A gather from scattered memory: fetch ahead so that the misses overlap.
-    if (i + kPrefetchDistance < codes.size()) {
-      __builtin_prefetch(&input[codes[i + kPrefetchDistance].second]);
-    }
-    points[i] = input[codes[i].second];
-    ids[i] = codes[i].second;
-    where[codes[i].second] = static_cast<std::uint32_t>(i);
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 16384),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        // A gather from scattered memory: fetch ahead so that misses overlap.
+                        if (i + kPrefetchDistance < range.end()) {
+                          __builtin_prefetch(&input[codes[i + kPrefetchDistance].second]);
+                        }
+                        points[i] = input[codes[i].second];
+                        ids[i] = codes[i].second;
+                        where[codes[i].second] = static_cast<std::uint32_t>(i);
+                      }
+                    });
   nodes.reserve(4 * codes.size() / kLeafSize + 16);
   detail::advise_huge_pages(nodes.data(), nodes.capacity() * sizeof(Node));
-  build_subtree(codes, 0, codes.size());
+  build_subtree(nodes, codes, 0, codes.size());
 }
 
 // Appends the subtree over [begin, end) in pre-order (left child right after its parent)
 // and returns the bounding box of its points.
 NearestNeighbors::Impl::Box NearestNeighbors::Impl::build_subtree(
-    const std::vector<detail::MortonCode>& codes, std::size_t begin, std::size_t end) {
-  const std::uint32_t index = static_cast<std::uint32_t>(nodes.size());
-  nodes.emplace_back();
+    std::vector<Node>& out, const std::vector<detail::MortonCode>& codes, std::size_t begin,
+    std::size_t end) const {
+  const std::uint32_t index = static_cast<std::uint32_t>(out.size());
+  out.emplace_back();
   const std::uint64_t differing = codes[begin].first ^ codes[end - 1].first;
   if (end - begin <= kLeafSize || differing == 0) {  // equal codes: (nearly) equal points
     Box box{points[begin], points[begin]};
@@ -167,9 +171,9 @@ NearestNeighbors::Impl::Box NearestNeighbors::Impl::build_subtree(
       box.min = box.min.cwiseMin(points[i]);
       box.max = box.max.cwiseMax(points[i]);
     }
-    nodes[index].first = static_cast<std::uint32_t>(begin);
-    nodes[index].last = static_cast<std::uint32_t>(end);
-    nodes[index].dim = -1;
+    out[index].first = static_cast<std::uint32_t>(begin);
+    out[index].last = static_cast<std::uint32_t>(end);
+    out[index].dim = -1;
     return box;
   }
   const int bit = 63 - __builtin_clzll(differing);
@@ -180,10 +184,10 @@ NearestNeighbors::Impl::Box NearestNeighbors::Impl::build_subtree(
                            [mask](const detail::MortonCode& c) { return (c.first & mask) == 0; }) -
       codes.begin());
   const int dim = bit % 3;
-  const Box left = build_subtree(codes, begin, split);
-  const std::uint32_t right_index = static_cast<std::uint32_t>(nodes.size());
-  const Box right = build_subtree(codes, split, end);
-  Node& node = nodes[index];
+  const Box left = build_subtree(out, codes, begin, split);
+  const std::uint32_t right_index = static_cast<std::uint32_t>(out.size());
+  const Box right = build_subtree(out, codes, split, end);
+  Node& node = out[index];
   node.lo = left.max[dim];
   node.hi = right.min[dim];
   node.first = right_index;
