@@ -248,7 +248,8 @@ NearestNeighbors& NearestNeighbors::operator=(NearestNeighbors&&) noexcept = def
 std::size_t NearestNeighbors::size() const { return impl_->points.size(); }
 
 const Vector3d& NearestNeighbors::point(std::size_t index) const {
-  return impl_->points[impl_->where.at(index)];
+  if (index >= size()) throw InputError("nearest neighbors", "point index out of range");
+  return impl_->points[impl_->where[index]];
 }
 
 NearestNeighbors::Neighbor NearestNeighbors::nearest(const Vector3d& query) const {

@@ -100,6 +100,7 @@ TEST(NearestNeighbors, PointReturnsTheIndexedPoint) {
   const std::vector<Vector3d> reference = random_points(100, 5.0, 5);
   const NearestNeighbors tree(reference);
   for (std::size_t i = 0; i < reference.size(); ++i) EXPECT_EQ(tree.point(i), reference[i]);
+  EXPECT_THROW(tree.point(reference.size()), InputError);
 }
 
 TEST(NearestNeighbors, BadInputThrowsInputError) {

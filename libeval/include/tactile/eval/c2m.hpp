@@ -27,7 +27,10 @@ enum class SignRule {
   // winding, right-hand rule) of the closest triangle; among triangles at exactly the same
   // distance the FIRST (lowest index) is kept. Outside a convex edge or vertex the closest
   // point is shared by several triangles, and the one kept may face away from the point,
-  // which flips the sign (CloudCompare issue 1976).
+  // which flips the sign (CloudCompare issue 1976). CloudCompare itself settles such
+  // near-ties by its octree traversal order and float distances, so next to sharp edges
+  // its signs follow this rule for most points, not all (measured in doc/metrics.md);
+  // elsewhere the signed distances agree with CloudCompare's to its printed precision.
   CloudCompare,
 };
 
@@ -51,10 +54,11 @@ struct C2MOptions {
 // triangles (the same three positions as a lower-index triangle, in any order or
 // orientation) are left out of every pseudo-normal sum, so they can never make a sum
 // vanish or turn NaN; on a face, a duplicate answers with the normal of its first
-// occurrence, so a flipped copy winning a distance tie cannot flip the sign. Where a sum still
-// vanishes (|sum| < 1e-9, e.g. an edge shared only by two opposite faces, or only by degenerate
-// triangles), the feature falls back to the next coarser normal: edge -> sum of its two vertex
-// pseudo-normals -> the face normal of the closest triangle -> no normal, and then the sign is +.
+// occurrence, so a flipped copy winning a distance tie cannot flip the sign. Where a sum
+// still vanishes (|sum| < 1e-9, e.g. an edge shared only by two opposite faces, or only by
+// degenerate triangles), the feature falls back to the next coarser normal: edge -> sum of
+// its two vertex pseudo-normals -> the face normal of the closest triangle -> no normal,
+// and then the sign is +.
 class C2MReference {
  public:
   // Throws InputError("mesh", ...) as geom::MeshQuery does: no triangles, a vertex index

@@ -4,7 +4,8 @@
 // estimation). All distances are computed in double from the original coordinates, so the
 // answers are exact: the nearest point is the minimum over all points under the order
 // (squared distance, index), i.e. among equidistant points the LOWEST index wins, whatever
-// the tree layout, the query order or the thread count. See doc/metrics.md.
+// the tree layout, the query order or the thread count. Immutable once built: all const
+// member functions may be called from any number of threads at once. See doc/metrics.md.
 #include <Eigen/Core>
 #include <cstddef>
 #include <limits>
@@ -34,7 +35,9 @@ class NearestNeighbors {
   NearestNeighbors& operator=(const NearestNeighbors&) = delete;
 
   std::size_t size() const;
-  const Eigen::Vector3d& point(std::size_t index) const;  // the indexed point, as given
+  // The point with this index, as given. Throws InputError("nearest neighbors", ...) for an
+  // index >= size().
+  const Eigen::Vector3d& point(std::size_t index) const;
 
   // Nearest point to `query`. Throws InputError("nearest", ...) for a non-finite query.
   Neighbor nearest(const Eigen::Vector3d& query) const;
