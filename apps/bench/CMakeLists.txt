@@ -5,3 +5,5 @@ endif()
 add_executable(tactile_bench ${TACTILE_BENCH_SOURCES})
 tactile_warnings(tactile_bench)
 target_link_libraries(tactile_bench PRIVATE tactile::geom tactile::eval benchmark::benchmark)
+# bench_distances_vs_cloudcompare.cpp finds the CloudCompare oracle under shared/.
+target_compile_definitions(tactile_bench PRIVATE TACTILE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <utility>
 
 #include "huge_pages.hpp"
@@ -116,19 +117,42 @@ struct C2MReference::Impl {
   std::vector<Vector3d> vertex_normals;                     // unit or zero, by position id
   std::vector<Vector3d> edge_normals;                       // unit or zero, by edge id
 
-  void build(const geom::Mesh& mesh);
+  void build_face_normals(const geom::Mesh& mesh);
+  void build_pseudo_normals(const geom::Mesh& mesh);
+  void ensure_pseudo_normals() {
+    std::call_once(pseudo_normals_once, [&] {
+      build_pseudo_normals(deferred_mesh);
+      deferred_mesh = geom::Mesh();
+    });
+  }
+
+  std::once_flag pseudo_normals_once;
+  geom::Mesh deferred_mesh;  // kept until the pseudo-normals are built, when deferred
   Vector3d edge_pseudo_normal(int t, int side) const;
   Vector3d vertex_pseudo_normal(int t, int corner) const;
 };
 
-void C2MReference::Impl::build(const geom::Mesh& mesh) {
+void C2MReference::Impl::build_face_normals(const geom::Mesh& mesh) {
+  const std::size_t triangle_count = mesh.triangles.size();
+  detail::assign_on_huge_pages(face_normals, triangle_count, Vector3d::Zero().eval());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangle_count, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                        const Eigen::Vector3i& tri = mesh.triangles[t];
+                        const Vector3d& a = mesh.vertices[tri[0]];
+                        face_normals[t] = unit_or_zero(
+                            (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a), 0.0);
+                      }
+                    });
+}
+
+void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
   const std::size_t triangle_count = mesh.triangles.size();
   const std::vector<std::uint32_t> vertex_id = position_ids(mesh.vertices);
   const std::size_t vertex_count = mesh.vertices.size();  // normals indexed by position id
 
   // Fresh memory is costly to fault in (see huge_pages.hpp): every array of ~200k+
   // entries goes on huge pages.
-  detail::assign_on_huge_pages(face_normals, triangle_count, Vector3d::Zero().eval());
   detail::assign_on_huge_pages(corner_vertex, triangle_count, std::array<std::uint32_t, 3>{});
   detail::assign_on_huge_pages(side_edge, triangle_count, std::array<std::uint32_t, 3>{});
   std::vector<std::uint8_t> contributes(triangle_count, 0);  // to pseudo-normal sums
@@ -141,7 +165,6 @@ void C2MReference::Impl::build(const geom::Mesh& mesh) {
                         const Vector3d& a = mesh.vertices[tri[0]];
                         const Vector3d& b = mesh.vertices[tri[1]];
                         const Vector3d& c = mesh.vertices[tri[2]];
-                        face_normals[t] = unit_or_zero((b - a).cross(c - a), 0.0);
                         contributes[t] = !is_degenerate(b - a, c - a);
                         corner_angles[t] =
                             Vector3d(angle_between(b - a, c - a), angle_between(c - b, a - b),
@@ -229,7 +252,8 @@ Vector3d C2MReference::Impl::edge_pseudo_normal(int t, int side) const {
 
 // The Embree BVH and the pseudo-normals are independent: built side by side. The mesh is
 // checked first (as MeshQuery would) so that the pseudo-normal pass may index freely.
-C2MReference::C2MReference(const geom::Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+C2MReference::C2MReference(const geom::Mesh& mesh, bool pseudo_normals)
+    : impl_(std::make_unique<Impl>()) {
   if (mesh.triangles.empty()) throw InputError("mesh", "no triangles");
   for (const Vector3d& v : mesh.vertices) {
     if (!v.allFinite()) throw InputError("mesh", "a vertex has a non-finite coordinate");
@@ -241,7 +265,18 @@ C2MReference::C2MReference(const geom::Mesh& mesh) : impl_(std::make_unique<Impl
     }
   }
   tbb::parallel_invoke([&] { impl_->query = std::make_unique<geom::MeshQuery>(mesh); },
-                       [&] { impl_->build(mesh); });
+                       [&] {
+                         impl_->build_face_normals(mesh);
+                         if (pseudo_normals) {
+                           std::call_once(impl_->pseudo_normals_once,
+                                          [&] { impl_->build_pseudo_normals(mesh); });
+                         }
+                       });
+  if (!pseudo_normals) impl_->deferred_mesh = mesh;
+}
+
+void C2MReference::prepare(SignRule rule) const {
+  if (rule == SignRule::Robust) impl_->ensure_pseudo_normals();
 }
 
 C2MReference::~C2MReference() = default;
@@ -263,6 +298,7 @@ Vector3d C2MReference::pseudo_normal(int triangle, TriangleFeature feature) cons
   if (triangle < 0 || static_cast<std::size_t>(triangle) >= triangle_count()) {
     throw InputError("pseudo_normal", "triangle index out of range");
   }
+  impl_->ensure_pseudo_normals();
   switch (feature) {
     case TriangleFeature::Face:
       // A duplicate (e.g. a flipped copy) answers with the normal of its first occurrence,
@@ -302,6 +338,7 @@ void c2m_distances(const std::vector<Vector3d>& compared, const C2MReference& re
   for (const Vector3d& p : compared) {
     if (!p.allFinite()) throw InputError("c2m", "a compared point has a non-finite coordinate");
   }
+  reference.prepare(options.sign);  // before the parallel loop, not inside it
   const std::size_t n = compared.size();
   detail::assign_on_huge_pages(out.c2m, n, 0.0);
   detail::assign_on_huge_pages(out.c2m_signed, n, 0.0);
@@ -342,7 +379,8 @@ void c2m_distances(const std::vector<Vector3d>& compared, const geom::Mesh& refe
   if (compared.empty()) throw InputError("c2m", "the compared cloud is empty");
   if (options.threads < 0) throw InputError("c2m", "threads is negative");
   tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
-  const C2MReference prepared = arena.execute([&] { return C2MReference(reference); });
+  const C2MReference prepared =
+      arena.execute([&] { return C2MReference(reference, options.sign == SignRule::Robust); });
   c2m_distances(compared, prepared, options, out);
 }
 

@@ -275,6 +275,11 @@ TEST(C2M, PreparedReferenceGivesTheSameField) {
   DistanceField prepared;
   c2m_distances(points, reference, {}, prepared);
   EXPECT_EQ(prepared.c2m_signed, c2m(points, sphere).c2m_signed);
+
+  const C2MReference deferred(sphere, /*pseudo_normals=*/false);  // built on first use
+  DistanceField later;
+  c2m_distances(points, deferred, {}, later);
+  EXPECT_EQ(later.c2m_signed, prepared.c2m_signed);
 }
 
 TEST(C2M, BadInputThrowsInputError) {

@@ -62,13 +62,19 @@ struct C2MOptions {
 class C2MReference {
  public:
   // Throws InputError("mesh", ...) as geom::MeshQuery does: no triangles, a vertex index
-  // out of range, a non-finite vertex.
-  explicit C2MReference(const geom::Mesh& mesh);
+  // out of range, a non-finite vertex. With pseudo_normals = false the pseudo-normals
+  // (needed by SignRule::Robust only) are built on first use instead (then the reference
+  // keeps a copy of the mesh until that happens).
+  explicit C2MReference(const geom::Mesh& mesh, bool pseudo_normals = true);
   ~C2MReference();
   C2MReference(C2MReference&&) noexcept;
   C2MReference& operator=(C2MReference&&) noexcept;
   C2MReference(const C2MReference&) = delete;
   C2MReference& operator=(const C2MReference&) = delete;
+
+  // Builds now what `rule` needs and is not built yet (the pseudo-normals for Robust);
+  // c2m_distances calls it before its parallel loop. Thread-safe.
+  void prepare(SignRule rule) const;
 
   const geom::MeshQuery& query() const;
   std::size_t triangle_count() const;
