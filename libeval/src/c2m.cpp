@@ -335,6 +335,9 @@ void c2m_distances(const std::vector<Vector3d>& compared, const C2MReference& re
   if (compared.empty()) throw InputError("c2m", "the compared cloud is empty");
   if (options.threads < 0) throw InputError("c2m", "threads is negative");
   if (!(options.max_distance >= 0)) throw InputError("c2m", "max_distance is negative or NaN");
+  if (compared.size() >= std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("c2m", "2^32 compared points or more");
+  }
   for (const Vector3d& p : compared) {
     if (!p.allFinite()) throw InputError("c2m", "a compared point has a non-finite coordinate");
   }
