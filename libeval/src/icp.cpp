@@ -27,6 +27,8 @@ constexpr std::size_t kMaxPoints = PointKdTree::kNone - 1;
 // not constrain (sliding along a plane, spinning a sphere) get no update instead of a
 // noise-driven one.
 constexpr double kRankTolerance = 1e-10;
+// Trust radius of the linearised step, in multiples of the current point-to-point RMS.
+constexpr double kTrustRadius = 2.0;
 
 using Vector7d = Eigen::Matrix<double, 7, 1>;
 using Matrix7d = Eigen::Matrix<double, 7, 7>;
@@ -36,9 +38,9 @@ using Matrix7d = Eigen::Matrix<double, 7, 7>;
 // one-pass moments free of cancellation.
 struct BlockSums {
   std::size_t kept = 0;
-  double dist2 = 0.0;     // sum |m - q|^2 over kept pairs (reported RMS)
-  double resid2 = 0.0;    // sum r^2 over kept pairs (the minimised residual)
-  double w = 0.0;         // sum of weights
+  double dist2 = 0.0;  // sum |m - q|^2 over kept pairs (reported RMS)
+  double loss = 0.0;   // sum rho(r) over kept pairs (the minimised objective)
+  double w = 0.0;      // sum of weights
   Eigen::Vector3d wp = Eigen::Vector3d::Zero();
   Eigen::Vector3d wq = Eigen::Vector3d::Zero();
   Eigen::Matrix3d wqp = Eigen::Matrix3d::Zero();  // sum w q~ p^T
@@ -49,7 +51,7 @@ struct BlockSums {
   void add(const BlockSums& o) {
     kept += o.kept;
     dist2 += o.dist2;
-    resid2 += o.resid2;
+    loss += o.loss;
     w += o.w;
     wp += o.wp;
     wq += o.wq;
@@ -59,6 +61,24 @@ struct BlockSums {
     g += o.g;
   }
 };
+
+// The loss rho(r) of IRLS and its weight rho'(r) / r (Huber 1964; Tukey's biweight).
+// For L2, rho = r^2 / 2 and w = 1.
+double robust_loss(IcpOptions::Loss loss, double r, double scale) {
+  const double a = std::abs(r);
+  switch (loss) {
+    case IcpOptions::Huber:
+      return a <= scale ? 0.5 * r * r : scale * (a - 0.5 * scale);
+    case IcpOptions::Tukey: {
+      if (a >= scale) return scale * scale / 6.0;
+      const double u = 1.0 - (a / scale) * (a / scale);
+      return scale * scale / 6.0 * (1.0 - u * u * u);
+    }
+    case IcpOptions::L2:
+      break;
+  }
+  return 0.5 * r * r;
+}
 
 double robust_weight(IcpOptions::Loss loss, double r, double scale) {
   const double a = std::abs(r);
@@ -102,26 +122,52 @@ struct Pose {
   Eigen::Matrix4d matrix() const { return make_transform(rotation, translation, scale); }
 };
 
-// Solves the reduced normal equations H_ff d_f = -g_f over the free parameters by an
-// eigen-decomposition pseudo-inverse; locked parameters stay 0.
-Vector7d solve_free(const Matrix7d& h, const Vector7d& g, const std::vector<int>& free) {
+// Solves the linearised normal equations H d = -g over the free parameters (locked ones
+// stay 0) as a trust-region step (Levenberg-Marquardt, More 1978): the Gauss-Newton step
+// when it moves the points by at most `radius` mm, else the damped step
+// (H + lambda I) d = -g of length `radius`. The parameters are first expressed in mm of
+// point motion (rotation and log-scale times the cloud's radius rho), so that one radius
+// bounds all of them. Why: the closest-point pairs are only valid near the current pose;
+// on weakly constrained problems (an extruded surface sliding along its axis, a sparse
+// sample) the plain step can throw the cloud far away, e.g. 100 mm from 5 mm off.
+// Directions with eigenvalues below kRankTolerance of the largest get no update.
+Vector7d solve_trust_region(const Matrix7d& h, const Vector7d& g, const std::vector<int>& free,
+                            double rho, double radius) {
   const int k = static_cast<int>(free.size());
+  Vector7d delta = Vector7d::Zero();
+  if (k == 0) return delta;
+  const double unit[7] = {rho, rho, rho, 1.0, 1.0, 1.0, rho};  // parameter -> mm
   Eigen::MatrixXd hf(k, k);
   Eigen::VectorXd gf(k);
   for (int i = 0; i < k; ++i) {
-    gf[i] = g[free[i]];
-    for (int j = 0; j < k; ++j) hf(i, j) = h(free[i], free[j]);
+    gf[i] = g[free[i]] / unit[free[i]];
+    for (int j = 0; j < k; ++j) hf(i, j) = h(free[i], free[j]) / (unit[free[i]] * unit[free[j]]);
   }
-  Vector7d delta = Vector7d::Zero();
-  if (k == 0) return delta;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hf);
   const Eigen::VectorXd& ev = eig.eigenvalues();
   const double floor = kRankTolerance * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
   const Eigen::VectorXd proj = eig.eigenvectors().transpose() * gf;
+  auto step_length = [&](double lambda) {
+    double sum = 0.0;
+    for (int i = 0; i < k; ++i) {
+      if (ev[i] > floor) sum += (proj[i] / (ev[i] + lambda)) * (proj[i] / (ev[i] + lambda));
+    }
+    return std::sqrt(sum);
+  };
+  double lambda = 0.0;
+  if (step_length(0.0) > radius) {
+    // |d(lambda)| decreases monotonically; |d| <= |g| / lambda bounds the bracket.
+    double lo = 0.0, hi = proj.norm() / radius;
+    for (int it = 0; it < 100 && hi - lo > 1e-12 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (step_length(mid) > radius ? lo : hi) = mid;
+    }
+    lambda = hi;
+  }
   Eigen::VectorXd coeff(k);
-  for (int i = 0; i < k; ++i) coeff[i] = ev[i] > floor ? -proj[i] / ev[i] : 0.0;
+  for (int i = 0; i < k; ++i) coeff[i] = ev[i] > floor ? -proj[i] / (ev[i] + lambda) : 0.0;
   const Eigen::VectorXd df = eig.eigenvectors() * coeff;
-  for (int i = 0; i < k; ++i) delta[free[i]] = df[i];
+  for (int i = 0; i < k; ++i) delta[free[i]] = df[i] / unit[free[i]];
   return delta;
 }
 
@@ -180,8 +226,8 @@ std::vector<std::size_t> sample_indices(std::size_t n, std::size_t limit, std::u
 }
 
 IcpEngine::IcpEngine(const geom::PointCloud& reference, bool with_normals)
-    : points_(reference.points), tree_((check_points(reference.points, "reference"),
-                                        reference.points)) {
+    : points_(reference.points),
+      tree_((check_points(reference.points, "reference"), reference.points)) {
   if (reference.size() < 3) throw InputError(kWhere, "the reference has fewer than 3 points");
   if (reference.has_normals()) {
     if (reference.normals.size() != reference.size()) {
@@ -222,6 +268,9 @@ AlignmentResult IcpEngine::run(const std::vector<Eigen::Vector3d>& compared,
     src_mean += src[i];
   }
   src_mean /= static_cast<double>(n);
+  double src_radius = 0.0;  // RMS distance from the centroid: converts angles to mm
+  for (const Eigen::Vector3d& p : src) src_radius += (p - src_mean).squaredNorm();
+  src_radius = std::max(std::sqrt(src_radius / static_cast<double>(n)), 1e-9);
 
   // Parameters of the linearised solve: rotation (3), translation (3), log scale.
   const bool locks[6] = {o.lock_rx, o.lock_ry, o.lock_rz, o.lock_tx, o.lock_ty, o.lock_tz};
@@ -307,7 +356,7 @@ AlignmentResult IcpEngine::run(const std::vector<Eigen::Vector3d>& compared,
         }
         ++s.kept;
         s.dist2 += dist2[i];
-        s.resid2 += r * r;
+        s.loss += robust_loss(o.loss, r, o.loss_scale_mm);
         const double w = robust_weight(o.loss, r, o.loss_scale_mm);
         if (w == 0.0) continue;
         s.w += w;
@@ -336,12 +385,14 @@ AlignmentResult IcpEngine::run(const std::vector<Eigen::Vector3d>& compared,
 
     if (total.kept < 3) {
       if (iteration == 0) {
-        throw InputError(kWhere, "fewer than 3 compared points have a reference point within "
-                                 "max_correspondence_mm at the initial pose");
+        throw InputError(kWhere,
+                         "fewer than 3 compared points have a reference point within "
+                         "max_correspondence_mm at the initial pose");
       }
       break;  // diverged: keep the best pose seen
     }
-    const double criterion = std::sqrt(total.resid2 / static_cast<double>(total.kept));
+    // RMS-equivalent of the objective: sqrt(2 sum rho / kept), the RMS of r for L2.
+    const double criterion = std::sqrt(2.0 * total.loss / static_cast<double>(total.kept));
     if (criterion < best.criterion) {
       best.pose = pose;
       best.criterion = criterion;
@@ -367,12 +418,14 @@ AlignmentResult IcpEngine::run(const std::vector<Eigen::Vector3d>& compared,
       pose.compose_about(c, step.rotation, step.scale, step.translation);
     } else {
       if (plane) total.h = total.h.selfadjointView<Eigen::Lower>();
-      const Vector7d d = solve_free(total.h, total.g, free);
+      const double radius = kTrustRadius * std::sqrt(total.dist2 / static_cast<double>(total.kept));
+      const Vector7d d =
+          solve_trust_region(total.h, total.g, free, pose.scale * src_radius, radius);
       const Eigen::Vector3d omega = d.head<3>();
       const double angle = omega.norm();
-      const Eigen::Matrix3d r =
-          angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
-                      : Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d r = angle > 0.0
+                                    ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
+                                    : Eigen::Matrix3d::Identity();
       pose.compose_about(c, r, std::exp(d[6]), d.segment<3>(3));
     }
     result.iterations = iteration + 1;
@@ -387,14 +440,12 @@ AlignmentResult IcpEngine::run(const std::vector<Eigen::Vector3d>& compared,
 
 }  // namespace detail
 
-AlignmentResult icp(const std::vector<Eigen::Vector3d>& compared,
-                    const geom::PointCloud& reference, const Eigen::Matrix4d& initial,
-                    const IcpOptions& options) {
+AlignmentResult icp(const std::vector<Eigen::Vector3d>& compared, const geom::PointCloud& reference,
+                    const Eigen::Matrix4d& initial, const IcpOptions& options) {
   detail::validate_icp_options(options);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   return arena.execute([&] {
-    const detail::IcpEngine engine(reference,
-                                   options.kind == IcpOptions::PointToPlane);
+    const detail::IcpEngine engine(reference, options.kind == IcpOptions::PointToPlane);
     return engine.run(compared, initial, options);
   });
 }

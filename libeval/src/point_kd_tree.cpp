@@ -49,10 +49,9 @@ std::uint32_t PointKdTree::build(std::uint32_t begin, std::uint32_t end) {
   (hi - lo).maxCoeff(&dim);
   // Median split by count (not by value): balanced even with many equal coordinates.
   const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) {
-                     return points_[a][dim] < points_[b][dim];
-                   });
+  std::nth_element(
+      ids_.begin() + begin, ids_.begin() + mid, ids_.begin() + end,
+      [&](std::uint32_t a, std::uint32_t b) { return points_[a][dim] < points_[b][dim]; });
   const double split = points_[ids_[mid]][dim];
   const std::uint32_t left = build(begin, mid);
   const std::uint32_t right = build(mid, end);
@@ -102,9 +101,7 @@ std::uint32_t PointKdTree::nearest(const Eigen::Vector3d& q, double* dist2,
 void PointKdTree::k_nearest(const Eigen::Vector3d& q, int k, std::uint32_t* idx,
                             double* dist2) const {
   int found = 0;
-  auto worst = [&]() {
-    return found < k ? std::numeric_limits<double>::infinity() : dist2[k - 1];
-  };
+  auto worst = [&]() { return found < k ? std::numeric_limits<double>::infinity() : dist2[k - 1]; };
   Pending stack[kStackSize];
   int top = 0;
   if (!nodes_.empty() && k > 0) stack[top++] = {0, 0.0};

@@ -29,8 +29,7 @@ class PointKdTree {
   // in *dist2. `hint` (kNone: none) is any index; its distance bounds the search from the
   // start, which makes repeated queries from nearby positions cheap. Ties keep the first
   // point met. Returns kNone only for an empty tree.
-  std::uint32_t nearest(const Eigen::Vector3d& q, double* dist2,
-                        std::uint32_t hint = kNone) const;
+  std::uint32_t nearest(const Eigen::Vector3d& q, double* dist2, std::uint32_t hint = kNone) const;
 
   // The k closest points (k <= size()), nearest first: indices in idx[0..k), squared
   // distances in dist2[0..k).
@@ -38,10 +37,10 @@ class PointKdTree {
 
  private:
   struct Node {
-    double split = 0.0;         // coordinate of the split plane (internal nodes)
-    std::uint32_t begin = 0;    // leaf: first point; internal: left child
-    std::uint32_t end = 0;      // leaf: one past the last point; internal: right child
-    std::int8_t dim = -1;       // split axis, -1 for a leaf
+    double split = 0.0;       // coordinate of the split plane (internal nodes)
+    std::uint32_t begin = 0;  // leaf: first point; internal: left child
+    std::uint32_t end = 0;    // leaf: one past the last point; internal: right child
+    std::int8_t dim = -1;     // split axis, -1 for a leaf
   };
   std::uint32_t build(std::uint32_t begin, std::uint32_t end);
 

@@ -69,10 +69,12 @@ std::vector<std::string> split_fields(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t stop = line.find_first_of(",;", start);
-    std::string f = line.substr(start, stop == std::string::npos ? std::string::npos : stop - start);
+    std::string f =
+        line.substr(start, stop == std::string::npos ? std::string::npos : stop - start);
     const std::size_t first = f.find_first_not_of(" \t\r");
     const std::size_t last = f.find_last_not_of(" \t\r");
-    fields.push_back(first == std::string::npos ? std::string() : f.substr(first, last - first + 1));
+    fields.push_back(first == std::string::npos ? std::string()
+                                                : f.substr(first, last - first + 1));
     if (stop == std::string::npos) break;
     start = stop + 1;
   }
@@ -96,16 +98,15 @@ std::string lower(std::string s) {
 }  // namespace
 
 AlignmentResult align_point_pairs(const std::vector<Eigen::Vector3d>& compared,
-                                  const std::vector<Eigen::Vector3d>& reference,
-                                  bool with_scale) {
+                                  const std::vector<Eigen::Vector3d>& reference, bool with_scale) {
   if (compared.size() != reference.size()) {
     throw InputError(kWhere, "the compared and reference lists differ in size (" +
                                  std::to_string(compared.size()) + " vs " +
                                  std::to_string(reference.size()) + ")");
   }
   if (compared.size() < 3) {
-    throw InputError(kWhere, "at least 3 point pairs are needed, got " +
-                                 std::to_string(compared.size()));
+    throw InputError(kWhere,
+                     "at least 3 point pairs are needed, got " + std::to_string(compared.size()));
   }
   check_finite(compared, "compared");
   check_finite(reference, "reference");
@@ -132,8 +133,7 @@ AlignmentResult align_point_pairs(const std::vector<Eigen::Vector3d>& compared,
   result.residuals_mm.resize(compared.size());
   double sum2 = 0.0;
   for (std::size_t i = 0; i < compared.size(); ++i) {
-    const Eigen::Vector3d mapped =
-        parts.scale * (parts.rotation * compared[i]) + parts.translation;
+    const Eigen::Vector3d mapped = parts.scale * (parts.rotation * compared[i]) + parts.translation;
     result.residuals_mm[i] = (mapped - reference[i]).norm();
     sum2 += result.residuals_mm[i] * result.residuals_mm[i];
   }
@@ -141,8 +141,7 @@ AlignmentResult align_point_pairs(const std::vector<Eigen::Vector3d>& compared,
   return result;
 }
 
-std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> read_point_pairs(
-    const std::string& path) {
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> read_point_pairs(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open the point-pairs file");
   static const std::array<const char*, 6> kNames{"cx", "cy", "cz", "rx", "ry", "rz"};
@@ -191,8 +190,8 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> read_point_pairs(
   }
   if (in.bad()) throw InputError(path, "read error");
   if (pairs.size() < 3) {
-    throw InputError(path, "at least 3 point pairs are needed, found " +
-                               std::to_string(pairs.size()));
+    throw InputError(path,
+                     "at least 3 point pairs are needed, found " + std::to_string(pairs.size()));
   }
   return pairs;
 }

@@ -37,15 +37,17 @@ SimilarityParts decompose_similarity(const Eigen::Matrix4d& m, const std::string
   const Eigen::Matrix3d a = m.topLeftCorner<3, 3>();
   const double det = a.determinant();
   if (!(det > 0.0)) {
-    throw InputError(where, "the transform's 3x3 block has determinant <= 0 (a reflection "
-                            "or a degenerate matrix), not a rotation");
+    throw InputError(where,
+                     "the transform's 3x3 block has determinant <= 0 (a reflection "
+                     "or a degenerate matrix), not a rotation");
   }
   SimilarityParts parts;
   parts.scale = std::cbrt(det);
   const Eigen::Matrix3d r = a / parts.scale;
   if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6) {
-    throw InputError(where, "the transform's 3x3 block is not a rotation times a scale "
-                            "(shear or anisotropic scale)");
+    throw InputError(where,
+                     "the transform's 3x3 block is not a rotation times a scale "
+                     "(shear or anisotropic scale)");
   }
   // Nearest rotation (polar decomposition), so that small drift does not accumulate.
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);

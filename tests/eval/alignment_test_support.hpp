@@ -63,6 +63,8 @@ inline std::optional<std::vector<Eigen::Vector3d>> read_ascii_pcd(const std::str
   return points;
 }
 
-inline std::string shared_pcl_meshes() { return std::string(TACTILE_SHARED_DIR) + "/data/meshes/pcl"; }
+inline std::string shared_pcl_meshes() {
+  return std::string(TACTILE_SHARED_DIR) + "/data/meshes/pcl";
+}
 
 }  // namespace tactile::eval::testing

@@ -110,10 +110,13 @@ TEST(PointPairs, MirroredPairsGiveAProperRotationNotAReflection) {
 
 TEST(PointPairs, BadInputIsRejectedWithTheReason) {
   const std::vector<Eigen::Vector3d> tri{{0, 0, 0}, {10, 0, 0}, {0, 10, 0}};
-  EXPECT_NE(error_of([&] { align_point_pairs({tri[0], tri[1]}, {tri[0], tri[1]}, false); })
-                .find("at least 3"),
+  EXPECT_NE(error_of([&] {
+              align_point_pairs({tri[0], tri[1]}, {tri[0], tri[1]}, false);
+            }).find("at least 3"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { align_point_pairs(tri, {tri[0], tri[1]}, false); }).find("differ"),
+  EXPECT_NE(error_of([&] {
+              align_point_pairs(tri, {tri[0], tri[1]}, false);
+            }).find("differ"),
             std::string::npos);
   const std::vector<Eigen::Vector3d> line{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {5, 5, 5}};
   EXPECT_NE(error_of([&] { align_point_pairs(line, line, false); }).find("collinear"),
@@ -126,8 +129,9 @@ TEST(PointPairs, BadInputIsRejectedWithTheReason) {
   nan[1].y() = NAN;
   EXPECT_NE(error_of([&] { align_point_pairs(nan, tri, false); }).find("NaN"), std::string::npos);
   // Collinear only on the reference side is just as undetermined.
-  EXPECT_NE(error_of([&] { align_point_pairs(tri, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, false); })
-                .find("degenerate"),
+  EXPECT_NE(error_of([&] {
+              align_point_pairs(tri, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, false);
+            }).find("degenerate"),
             std::string::npos);
 }
 
@@ -172,11 +176,13 @@ TEST(PointPairsFile, BadFilesAreRejectedWithTheLine) {
               read_point_pairs(write_temp("p3.csv", "1,2,3,4,5,6\n1,2,nan,4,5,6\n1,2,3,4,5,6\n"));
             }).find("not a finite number"),
             std::string::npos);
-  EXPECT_NE(error_of([] { read_point_pairs(write_temp("p4.csv", "cx,cy,cz,rx,ry,rz\n1,2,3,4,5,6\n")); })
-                .find("at least 3"),
+  EXPECT_NE(error_of([] {
+              read_point_pairs(write_temp("p4.csv", "cx,cy,cz,rx,ry,rz\n1,2,3,4,5,6\n"));
+            }).find("at least 3"),
             std::string::npos);
-  EXPECT_NE(error_of([] { read_point_pairs(write_temp("p5.csv", "cx,cy,cz,rx,ry\n1,2,3,4,5\n")); })
-                .find("lacks column 'rz'"),
+  EXPECT_NE(error_of([] {
+              read_point_pairs(write_temp("p5.csv", "cx,cy,cz,rx,ry\n1,2,3,4,5\n"));
+            }).find("lacks column 'rz'"),
             std::string::npos);
 }
 

@@ -46,7 +46,7 @@ struct IcpOptions {
   // the current iteration, with the fixed scale loss_scale_mm (Huber's k, Tukey's c).
   enum Loss { L2, Huber, Tukey } loss = L2;
   double loss_scale_mm = 1.0;
-  int threads = 0;  // 0: all cores (TBB default); n > 0: at most n threads
+  int threads = 0;         // 0: all cores (TBB default); n > 0: at most n threads
   std::uint64_t seed = 1;  // for sampling_limit
   // Pairs farther apart than this (mm) are dropped before trimming.
   double max_correspondence_mm = std::numeric_limits<double>::infinity();
@@ -68,8 +68,7 @@ struct IcpOptions {
 // < 0, final_overlap outside (0, 1], loss_scale_mm or max_correspondence_mm <= 0,
 // threads < 0), an initial matrix that is not a similarity (decompose_similarity), or
 // fewer than 3 pairs within max_correspondence_mm at the initial pose.
-AlignmentResult icp(const std::vector<Eigen::Vector3d>& compared,
-                    const geom::PointCloud& reference, const Eigen::Matrix4d& initial,
-                    const IcpOptions& options = {});
+AlignmentResult icp(const std::vector<Eigen::Vector3d>& compared, const geom::PointCloud& reference,
+                    const Eigen::Matrix4d& initial, const IcpOptions& options = {});
 
 }  // namespace tactile::eval

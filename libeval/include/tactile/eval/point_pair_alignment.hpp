@@ -22,8 +22,7 @@ namespace tactile::eval {
 // coincident, or collinear (second principal extent below 1e-6 of the first), which
 // leaves the rotation about their line undetermined.
 AlignmentResult align_point_pairs(const std::vector<Eigen::Vector3d>& compared,
-                                  const std::vector<Eigen::Vector3d>& reference,
-                                  bool with_scale);
+                                  const std::vector<Eigen::Vector3d>& reference, bool with_scale);
 
 // Reads point pairs (first = compared point, second = reference point, mm) from a text
 // file: one pair per line, six numbers `cx cy cz rx ry rz` separated by commas,

@@ -22,8 +22,8 @@ struct AlignmentResult {
   std::vector<double> residuals_mm;  // point pairs: |M c_i - r_i| per pair; ICP: empty
   int iterations = 0;                // ICP iterations (transform updates) performed
   std::string method;                // e.g. "point pairs (rigid)", "icp point-to-plane"
-  bool converged = false;  // ICP: stopped by the RMS-decrease criterion, not by the cap
-  double overlap = 1.0;    // fraction of the (sampled) compared points kept at the end
+  bool converged = false;            // ICP: stopped by the RMS-decrease criterion, not by the cap
+  double overlap = 1.0;              // fraction of the (sampled) compared points kept at the end
 };
 
 // The parts of a similarity transform.
