@@ -4,4 +4,8 @@ if(NOT TACTILE_BENCH_SOURCES)
 endif()
 add_executable(tactile_bench ${TACTILE_BENCH_SOURCES})
 tactile_warnings(tactile_bench)
-target_link_libraries(tactile_bench PRIVATE tactile::geom benchmark::benchmark)
+# PCL only for the baselines the benchmarks compare against (bench_icp.cpp).
+target_link_libraries(tactile_bench PRIVATE tactile::geom tactile::eval benchmark::benchmark
+                                            ${PCL_LIBRARIES})
+target_include_directories(tactile_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(tactile_bench PRIVATE ${PCL_DEFINITIONS})

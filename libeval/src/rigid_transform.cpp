@@ -11,6 +11,10 @@ namespace tactile::eval {
 namespace {
 
 constexpr double kRadToDeg = 57.295779513082320876798154814105;
+// How far R^T R may be from I: loose enough for a matrix stored in single precision
+// (e.g. PCL's Matrix4f results, ~1e-6 after many products), tight enough to reject a real
+// shear or anisotropic scale. The rotation is then re-orthonormalised.
+constexpr double kOrthonormalTolerance = 1e-4;
 
 // Angle of a rotation matrix from its quaternion: 2 atan2(|v|, |w|) stays accurate near 0
 // and 180 degrees, unlike acos((trace - 1) / 2).
@@ -44,7 +48,8 @@ SimilarityParts decompose_similarity(const Eigen::Matrix4d& m, const std::string
   SimilarityParts parts;
   parts.scale = std::cbrt(det);
   const Eigen::Matrix3d r = a / parts.scale;
-  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6) {
+  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() >
+      kOrthonormalTolerance) {
     throw InputError(where,
                      "the transform's 3x3 block is not a rotation times a scale "
                      "(shear or anisotropic scale)");

@@ -5,7 +5,8 @@
 //       axes onto the other (sign and order of the axes are not determined by PCA);
 //   (b) FPFH features on voxel-downsampled clouds matched by RANSAC
 //       (PCL's FPFHEstimation + SampleConsensusPrerejective).
-// Every candidate pose is polished by a short trimmed ICP and scored by its final RMS.
+// Every candidate pose gets a quick screening ICP (point-to-plane, trimmed to `overlap`);
+// the best three continue with a short ICP, and the lowest trimmed RMS wins.
 // Details, the derived voxel size and the limits (symmetric shapes): doc/alignment.md.
 #include <cstdint>
 
@@ -30,8 +31,8 @@ struct CoarseOptions {
   // lie wholly on the reference (a reconstruction against its STL); lower it for two
   // partially overlapping scans.
   double overlap = 1.0;
-  int refine_iterations = 30;                // short ICP per candidate pose
-  std::size_t refine_sampling_limit = 1000;  // compared points used by the short ICPs
+  int refine_iterations = 30;                // short ICP of the best three candidates
+  std::size_t refine_sampling_limit = 1000;  // compared points used by that short ICP
   int threads = 0;                           // 0: all cores
   std::uint64_t seed = 1;                    // sampling and RANSAC
 };

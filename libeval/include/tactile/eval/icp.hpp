@@ -22,9 +22,10 @@ struct IcpOptions {
   enum Kind { PointToPoint, PointToPlane } kind = PointToPlane;
   // Transform updates at most (CloudCompare -ITER). 0 evaluates the initial pose only.
   int max_iterations = 50;
-  // Stop when the RMS (of the residual being minimised, over the kept pairs) decreases by
-  // less than this between two iterations, in mm: CloudCompare's absolute criterion
-  // (-MIN_ERROR_DIFF). An increase also stops; the best pose seen is returned.
+  // Stop when the objective's RMS equivalent sqrt(2 sum rho(r) / kept) (for L2 the RMS of
+  // the residual being minimised, over the kept pairs) decreases by less than this
+  // between two iterations, in mm: CloudCompare's absolute criterion (-MIN_ERROR_DIFF).
+  // An increase also stops; the best pose seen is returned.
   double rms_decrease = 1e-6;
   // Fraction (0, 1] of the sampled compared points kept each iteration, the closest ones
   // (trimmed ICP): CloudCompare's "final overlap" (-OVERLAP p, as p / 100).

@@ -40,7 +40,8 @@ Eigen::Matrix4d make_transform(const Eigen::Matrix3d& rotation, const Eigen::Vec
 // Splits m into s R and t, with s = cbrt(det of the 3x3 block) and R re-orthonormalised.
 // Throws InputError(where, reason) when m has a non-finite entry, a bottom row other than
 // (0 0 0 1), a 3x3 block with det <= 0 (a reflection or a collapse), or one that is not
-// s times a rotation to 1e-6 (a shear or an anisotropic scale).
+// s times a rotation to 1e-4 in R^T R (a shear or an anisotropic scale; the
+// tolerance admits matrices stored in single precision).
 SimilarityParts decompose_similarity(const Eigen::Matrix4d& m, const std::string& where);
 
 // m applied to each point (as positions).
