@@ -14,6 +14,7 @@ void register_commands(CLI::App& app) {
   registry() = {
       add_make_surface_command(app),
       add_reconstruct_command(app),
+      add_eval_command(app),
   };
 }
 

@@ -1,47 +1,18 @@
 #include "report_util.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 #include "tactile/geom/atomic_file.hpp"
 
 namespace tactile::cli {
-namespace {
-
-// Linear interpolation between closest ranks (numpy's default percentile).
-double percentile(const std::vector<double>& sorted, double q) {
-  const double position = q * static_cast<double>(sorted.size() - 1);
-  const std::size_t below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  return sorted[below] + (position - below) * (sorted[above] - sorted[below]);
+nlohmann::json summarize_values(const std::vector<double>& values) {
+  return stats_json(eval::compute_stats(values));
 }
 
-}  // namespace
-
-nlohmann::json summarize_values(std::vector<double> values) {
-  nlohmann::json out = {{"count", values.size()}};
-  if (values.empty()) return out;
-  std::sort(values.begin(), values.end());
-  double sum = 0.0;
-  double sum_sq = 0.0;
-  for (double v : values) {
-    sum += v;
-    sum_sq += v * v;
-  }
-  const double n = static_cast<double>(values.size());
-  const double mean = sum / n;
-  double var = 0.0;
-  for (double v : values) var += (v - mean) * (v - mean);
-  out["mean"] = mean;
-  out["std"] = std::sqrt(var / n);
-  out["rms"] = std::sqrt(sum_sq / n);
-  out["min"] = values.front();
-  out["max"] = values.back();
-  out["p50"] = percentile(values, 0.50);
-  out["p95"] = percentile(values, 0.95);
-  out["p99"] = percentile(values, 0.99);
-  return out;
+nlohmann::json stats_json(const eval::DistanceStats& s) {
+  return {{"count", s.count}, {"invalid", s.invalid}, {"mean", s.mean}, {"std", s.std},
+          {"rms", s.rms},     {"min", s.min},         {"max", s.max},   {"p50", s.p50},
+          {"p95", s.p95},     {"p99", s.p99}};
 }
 
 nlohmann::json mesh_summary(const geom::Mesh& mesh) {

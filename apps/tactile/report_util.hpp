@@ -4,12 +4,17 @@
 #include <string>
 #include <vector>
 
+#include "tactile/eval/distance_stats.hpp"
 #include "tactile/geom/mesh.hpp"
 
 namespace tactile::cli {
 
-// count, mean, population std, rms, min, max, p50, p95, p99 of `values` (mm).
-nlohmann::json summarize_values(std::vector<double> values);
+// {"count", "invalid", "mean", "std" (population), "rms", "min", "max", "p50", "p95",
+// "p99"}: the statistics object of every JSON this command writes.
+nlohmann::json stats_json(const eval::DistanceStats& stats);
+
+// stats_json of all `values` (mm).
+nlohmann::json summarize_values(const std::vector<double>& values);
 
 // vertices, triangles, area, volume (closed meshes), bounding box, watertightness.
 nlohmann::json mesh_summary(const geom::Mesh& mesh);

@@ -1,0 +1,278 @@
+// tactile eval: compared cloud/mesh vs reference mesh/cloud -> alignment, C2M, C2C,
+// Hausdorff, thesis octree metrics; JSON, PLY with scalar fields, heat map, thesis table.
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "eval_report.hpp"
+#include "report_util.hpp"
+#include "tactile/eval/cloud_io.hpp"
+#include "tactile/eval/evaluation.hpp"
+#include "tactile/eval/heatmap.hpp"
+#include "tactile/eval/thesis_table.hpp"
+#include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/error.hpp"
+
+namespace tactile::cli {
+namespace {
+
+struct EvalOptions {
+  std::string reference;
+  std::string compared;
+  std::string manifest;
+  std::string name;
+  double scale = 1.0;
+  double reference_scale = 1.0;
+  std::size_t sample = 0;
+  double density = 0.0;
+  std::size_t reference_sample = 0;
+  std::uint64_t seed = 1;
+  std::string align = "none";
+  std::string icp_kind = "plane";
+  int icp_iterations = 50;
+  double icp_rms_decrease = 1e-6;
+  double icp_overlap = 1.0;
+  std::size_t icp_sampling_limit = 0;
+  bool icp_scale = false;
+  std::string icp_loss = "l2";
+  double icp_loss_scale = 1.0;
+  std::string locks;
+  std::string metrics = "c2c,c2m,hausdorff,octree";
+  std::string sign = "robust";
+  double max_distance = std::numeric_limits<double>::infinity();
+  int threads = 0;
+  std::string json;
+  std::string ply;
+  std::string png;
+  std::string table;
+  std::string layout = "full";
+  bool quiet = false;
+};
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
+  eval::EvaluationOptions e;
+  if (o.sample > 0 && o.density > 0) throw InputError("--sample", "give --sample or --density, not both");
+  if (o.density > 0) {
+    e.compared_sampling.count = 0;
+    e.compared_sampling.density = o.density;
+  } else if (o.sample > 0) {
+    e.compared_sampling.count = o.sample;
+  }
+  if (o.reference_sample > 0) e.reference_sampling.count = o.reference_sample;
+  e.compared_sampling.seed = o.seed;
+  e.reference_sampling.seed = o.seed + 1;
+
+  if (o.align == "none") {
+    e.align = eval::AlignMethod::None;
+  } else if (o.align == "icp") {
+    e.align = eval::AlignMethod::Icp;
+  } else if (o.align == "auto") {
+    e.align = eval::AlignMethod::Auto;
+  } else if (o.align.rfind("pairs:", 0) == 0 && o.align.size() > 6) {
+    e.align = eval::AlignMethod::Pairs;
+    e.pairs_file = o.align.substr(6);
+    e.pairs_with_scale = o.icp_scale;
+  } else {
+    throw InputError("--align", "'" + o.align + "' is not one of none, icp, auto, pairs:FILE");
+  }
+  e.icp.kind = o.icp_kind == "point" ? eval::IcpOptions::PointToPoint : eval::IcpOptions::PointToPlane;
+  e.icp.max_iterations = o.icp_iterations;
+  e.icp.rms_decrease = o.icp_rms_decrease;
+  e.icp.final_overlap = o.icp_overlap;
+  e.icp.sampling_limit = o.icp_sampling_limit;
+  e.icp.adjust_scale = o.icp_scale;
+  e.icp.loss = o.icp_loss == "huber"   ? eval::IcpOptions::Huber
+               : o.icp_loss == "tukey" ? eval::IcpOptions::Tukey
+                                       : eval::IcpOptions::L2;
+  e.icp.loss_scale_mm = o.icp_loss_scale;
+  e.icp.threads = o.threads;
+  e.icp.seed = o.seed;
+  for (const std::string& lock : split_list(o.locks)) {
+    bool* flag = lock == "rx"   ? &e.icp.lock_rx
+                 : lock == "ry" ? &e.icp.lock_ry
+                 : lock == "rz" ? &e.icp.lock_rz
+                 : lock == "tx" ? &e.icp.lock_tx
+                 : lock == "ty" ? &e.icp.lock_ty
+                 : lock == "tz" ? &e.icp.lock_tz
+                                : nullptr;
+    if (!flag) throw InputError("--lock", "'" + lock + "' is not one of rx, ry, rz, tx, ty, tz");
+    *flag = true;
+  }
+  e.coarse.threads = o.threads;
+  e.coarse.seed = o.seed;
+
+  e.c2c = e.c2m = e.hausdorff = e.thesis_octree = false;
+  for (const std::string& m : split_list(o.metrics)) {
+    if (m == "c2c") {
+      e.c2c = true;
+    } else if (m == "c2m") {
+      e.c2m = true;
+    } else if (m == "hausdorff") {
+      e.hausdorff = true;
+    } else if (m == "octree") {
+      e.thesis_octree = true;
+    } else {
+      throw InputError("--metrics", "'" + m + "' is not one of c2c, c2m, hausdorff, octree");
+    }
+  }
+  e.sign = o.sign == "cloudcompare" ? eval::SignRule::CloudCompare : eval::SignRule::Robust;
+  e.max_distance = o.max_distance;
+  e.threads = o.threads;
+  return e;
+}
+
+// Steps on stderr so that long runs show where they are.
+eval::ProgressCallback progress_printer(bool quiet) {
+  if (quiet) return {};
+  return [](const std::string& step, double seconds) {
+    std::fprintf(stderr, "  %-14s done at %7.2f s\n", step.c_str(), seconds);
+  };
+}
+
+struct PairResult {
+  std::string name;
+  std::string reference;
+  std::string compared;
+  eval::EvaluationResult result;
+};
+
+PairResult evaluate_pair(const std::string& name, const std::string& reference_path,
+                         const std::string& compared_path, const EvalOptions& o) {
+  eval::CloudReadOptions reference_read;
+  reference_read.scale = o.reference_scale;
+  eval::CloudReadOptions compared_read;
+  compared_read.scale = o.scale;
+  if (!o.quiet) std::fprintf(stderr, "%s: %s vs %s\n", name.c_str(), compared_path.c_str(), reference_path.c_str());
+  const eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
+  const eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
+  PairResult pair{name, reference_path, compared_path,
+                  eval::evaluate(reference, compared, evaluation_options(o), progress_printer(o.quiet))};
+  for (const std::string& w : pair.result.warnings) {
+    std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
+  }
+  return pair;
+}
+
+int run_single(const EvalOptions& o) {
+  if (o.reference.empty() || o.compared.empty()) {
+    throw InputError("eval", "give --reference and --compared, or --manifest");
+  }
+  const std::string name = o.name.empty() ? o.compared : o.name;
+  const PairResult pair = evaluate_pair(name, o.reference, o.compared, o);
+  const nlohmann::json json = evaluation_json(pair.result, pair.reference, pair.compared);
+
+  geom::StagedOutputs outputs;
+  if (!o.json.empty()) outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, json); });
+  if (!o.ply.empty()) {
+    outputs.stage(o.ply, [&](const std::string& tmp) {
+      eval::write_cloud_ply(tmp, eval::distances_as_cloud(pair.result));
+    });
+  }
+  if (!o.png.empty()) {
+    outputs.stage(o.png, [&](const std::string& tmp) { write_distance_heatmap(tmp, pair.result); });
+  }
+  if (!o.table.empty()) {
+    const std::string table = eval::thesis_table_markdown({thesis_row(name, pair.result)}, table_layout(o.layout));
+    outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
+  }
+  outputs.commit();
+  print_evaluation(pair.result);
+  return 0;
+}
+
+int run_manifest(const EvalOptions& o) {
+  const nlohmann::json manifest = read_manifest(o.manifest);
+  std::vector<eval::ThesisTableRow> rows;
+  nlohmann::json all = nlohmann::json::array();
+  const auto& pairs = manifest["pairs"];
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& p = pairs[i];
+    if (!o.quiet) std::fprintf(stderr, "[%zu/%zu] ", i + 1, pairs.size());
+    const std::string name = p.value("name", p["compared"].get<std::string>());
+    const PairResult pair = evaluate_pair(name, resolve(o.manifest, p["reference"]),
+                                          resolve(o.manifest, p["compared"]), o);
+    rows.push_back(thesis_row(name, pair.result));
+    nlohmann::json j = evaluation_json(pair.result, pair.reference, pair.compared);
+    j["name"] = name;
+    all.push_back(j);
+  }
+  const std::string layout = manifest.value("layout", o.layout);
+  const std::string first_column = manifest.value("first_column", std::string("Surfaces"));
+  const std::string table = eval::thesis_table_markdown(rows, table_layout(layout), first_column);
+  geom::StagedOutputs outputs;
+  if (!o.table.empty()) outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
+  if (!o.json.empty()) {
+    outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, nlohmann::json{{"pairs", all}}); });
+  }
+  outputs.commit();
+  std::fputs(table.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+Command add_eval_command(CLI::App& parent) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "eval", "Compare a cloud or mesh with a reference: alignment, C2M, C2C, Hausdorff, tables");
+  app->add_option("--reference", o->reference, "reference mesh (STL/PLY/OBJ) or cloud (PLY/PCD/XYZ)");
+  app->add_option("--compared", o->compared, "compared cloud (PLY/PCD/XYZ) or mesh (sampled)");
+  app->add_option("--manifest", o->manifest,
+                  "JSON {\"pairs\": [{\"name\", \"reference\", \"compared\"}], \"layout\": "
+                  "\"full\"|\"cloud\"}: evaluate every pair into one table");
+  app->add_option("--name", o->name, "row name in the table (default: the compared file)");
+  app->add_option("--scale", o->scale, "multiply the compared coordinates (1000: metres -> mm)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--reference-scale", o->reference_scale, "multiply the reference coordinates")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--sample", o->sample, "points sampled on a compared mesh (default 100000)");
+  app->add_option("--density", o->density, "or: points per mm^2 on a compared mesh")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--reference-sample", o->reference_sample,
+                  "points sampled on a reference mesh for C2C/alignment (default 200000)");
+  app->add_option("--seed", o->seed, "seed of all sampling (reproducible)");
+  app->add_option("--align", o->align, "none | pairs:FILE | icp | auto (coarse + ICP)");
+  app->add_option("--icp-kind", o->icp_kind, "point | plane")->check(CLI::IsMember({"point", "plane"}));
+  app->add_option("--icp-iterations", o->icp_iterations, "maximum ICP iterations")->check(CLI::PositiveNumber);
+  app->add_option("--icp-rms-decrease", o->icp_rms_decrease, "stop when the RMS decreases by less (mm)");
+  app->add_option("--icp-overlap", o->icp_overlap, "final overlap: fraction of closest pairs kept")
+      ->check(CLI::Range(0.01, 1.0));
+  app->add_option("--icp-sampling-limit", o->icp_sampling_limit,
+                  "random subset of compared points for ICP (0 = all, no subsampling bias)");
+  app->add_flag("--icp-scale", o->icp_scale, "estimate a scale too (ICP and point pairs)");
+  app->add_option("--icp-loss", o->icp_loss, "l2 | huber | tukey")->check(CLI::IsMember({"l2", "huber", "tukey"}));
+  app->add_option("--icp-loss-scale", o->icp_loss_scale, "robust loss scale (mm)")->check(CLI::PositiveNumber);
+  app->add_option("--lock", o->locks, "comma list of locked parameters: rx,ry,rz,tx,ty,tz");
+  app->add_option("--metrics", o->metrics, "comma list of c2c, c2m, hausdorff, octree");
+  app->add_option("--sign", o->sign, "C2M sign rule: robust (pseudo-normals) | cloudcompare")
+      ->check(CLI::IsMember({"robust", "cloudcompare"}));
+  app->add_option("--max-distance", o->max_distance,
+                  "points farther than this (mm) are reported apart, not clamped")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--threads", o->threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app->add_option("--json", o->json, "write everything as JSON");
+  app->add_option("--ply", o->ply, "write the compared points with distance scalar fields (PLY)");
+  app->add_option("--png", o->png, "write a top-view heat map of the signed distance (PNG)");
+  app->add_option("--table", o->table, "write a Markdown table in the thesis layout");
+  app->add_option("--layout", o->layout, "table layout: full (Tables 5.1/5.2/5.4) | cloud (Table 5.3)")
+      ->check(CLI::IsMember({"full", "cloud"}));
+  app->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
+  return {app, [o] { return o->manifest.empty() ? run_single(*o) : run_manifest(*o); }};
+}
+
+}  // namespace tactile::cli

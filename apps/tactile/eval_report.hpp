@@ -1,0 +1,32 @@
+#pragma once
+// What `tactile eval` writes: the JSON document (doc/formats.md, "Evaluation JSON"), the
+// thesis-table row, the heat map, the lines on stdout, and the manifest of batch mode.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tactile/eval/evaluation.hpp"
+#include "tactile/eval/thesis_table.hpp"
+
+namespace tactile::cli {
+
+// {"inputs", "alignment": {"method", "rms_mm", "matrix"}, "metrics": {...,
+// "hausdorff": {...}}, "thesis_octree": {...}, "warnings", "timings_s"}.
+nlohmann::json evaluation_json(const eval::EvaluationResult& r, const std::string& reference,
+                               const std::string& compared);
+
+eval::ThesisTableRow thesis_row(const std::string& name, const eval::EvaluationResult& r);
+eval::ThesisTableLayout table_layout(const std::string& name);  // "full" | "cloud"
+
+// Signed C2M when computed, else the C2C z component (a height error), as a heat map.
+void write_distance_heatmap(const std::string& path, const eval::EvaluationResult& r);
+
+void write_text(const std::string& path, const std::string& text);
+void print_evaluation(const eval::EvaluationResult& r);
+
+// Reads and validates a manifest: {"pairs": [{"reference": ..., "compared": ...,
+// "name"?: ...}, ...], "layout"?: "full" | "cloud", "first_column"?: ...}.
+nlohmann::json read_manifest(const std::string& path);
+// A path of the manifest, relative to the manifest's folder unless absolute.
+std::string resolve(const std::string& manifest_path, const nlohmann::json& path);
+
+}  // namespace tactile::cli

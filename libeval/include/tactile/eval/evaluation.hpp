@@ -1,0 +1,78 @@
+#pragma once
+// One evaluation of a compared cloud or mesh against a reference mesh or cloud, the way
+// the thesis used CloudCompare (Section 4.1.8), in one call: sample meshes, align, measure
+// C2M / C2C / Hausdorff / the thesis' octree metrics, summarise. `tactile eval` is a thin
+// command-line wrapper around it.
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tactile/eval/c2m.hpp"
+#include "tactile/eval/cloud_io.hpp"
+#include "tactile/eval/coarse_alignment.hpp"
+#include "tactile/eval/distance_field.hpp"
+#include "tactile/eval/distance_stats.hpp"
+#include "tactile/eval/hausdorff.hpp"
+#include "tactile/eval/icp.hpp"
+#include "tactile/eval/mesh_sampling.hpp"
+#include "tactile/eval/octree_metrics.hpp"
+#include "tactile/eval/rigid_transform.hpp"
+
+namespace tactile::eval {
+
+enum class AlignMethod { None, Pairs, Icp, Auto };
+
+struct EvaluationOptions {
+  // Meshes become clouds by area-uniform sampling (seeded): the compared side when it is
+  // a mesh, and the reference side for C2C, Hausdorff and alignment when it is a mesh.
+  SamplingOptions compared_sampling{100000, 0.0, 1, true};
+  SamplingOptions reference_sampling{200000, 0.0, 2, true};
+
+  AlignMethod align = AlignMethod::None;
+  std::string pairs_file;          // AlignMethod::Pairs: compared/reference point pairs
+  bool pairs_with_scale = false;   // similarity instead of rigid
+  IcpOptions icp;                  // AlignMethod::Icp, and the fine stage of Auto
+  CoarseOptions coarse;            // AlignMethod::Auto
+
+  bool c2m = true;         // needs a mesh reference (skipped with a note otherwise)
+  bool c2c = true;
+  bool hausdorff = true;
+  bool thesis_octree = true;
+  SignRule sign = SignRule::Robust;
+  double max_distance = std::numeric_limits<double>::infinity();
+  int threads = 0;
+};
+
+// A step of the evaluation finished: its name, and seconds since the start.
+using ProgressCallback = std::function<void(const std::string& step, double seconds)>;
+
+struct EvaluationResult {
+  AlignmentResult alignment;        // identity with method "none" when not aligned
+  std::vector<Eigen::Vector3d> compared_points;  // after alignment, reference frame
+  std::size_t reference_points = 0;              // points of the reference cloud used
+  bool reference_is_mesh = false;
+  DistanceField field;
+  // Statistics by metric name: c2m, c2m_signed, c2c, c2c_x, c2c_y, c2c_z (those computed).
+  std::vector<std::pair<std::string, DistanceStats>> stats;
+  std::optional<HausdorffResult> hausdorff;
+  std::optional<ThesisOctreeMetrics> octree;
+  std::vector<std::string> warnings;   // e.g. a likely unit mismatch, skipped metrics
+  std::vector<std::pair<std::string, double>> timings;  // step -> seconds
+
+  const DistanceStats* find_stats(const std::string& name) const;
+};
+
+// Throws InputError for unusable input (empty clouds, meshes without triangles, fewer than
+// three point pairs, ...).
+EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
+                          const EvaluationOptions& options,
+                          const ProgressCallback& progress = {});
+
+// The compared points with their distances as scalar fields (c2m_signed, c2m, c2c, c2c_x,
+// c2c_y, c2c_z), for write_cloud_ply (CloudCompare opens them as scalar fields).
+geom::PointCloud distances_as_cloud(const EvaluationResult& result);
+
+}  // namespace tactile::eval
