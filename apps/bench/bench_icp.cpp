@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "tactile/eval/icp.hpp"
+#include "tactile/eval/mesh_sampling.hpp"
 #include "tactile/eval/rigid_transform.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
 
@@ -36,30 +37,13 @@ using tactile::eval::IcpOptions;
 constexpr std::size_t kPoints = 100000;
 constexpr int kIterations = 30;
 
-// Area-weighted uniform sample of a mesh (seeded).
-std::vector<Eigen::Vector3d> sample_mesh(const tactile::geom::Mesh& mesh, std::size_t count,
-                                         std::uint64_t seed) {
-  std::vector<double> cumulative;
-  double total = 0.0;
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    total += 0.5 * (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).norm();
-    cumulative.push_back(total);
-  }
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t k = std::min<std::size_t>(
-        std::upper_bound(cumulative.begin(), cumulative.end(), u(rng) * total) - cumulative.begin(),
-        cumulative.size() - 1);
-    const Eigen::Vector3i& t = mesh.triangles[k];
-    const double r1 = std::sqrt(u(rng)), r2 = u(rng);
-    points.push_back((1 - r1) * mesh.vertices[t[0]] + r1 * (1 - r2) * mesh.vertices[t[1]] +
-                     r1 * r2 * mesh.vertices[t[2]]);
-  }
-  return points;
+std::vector<Eigen::Vector3d> sample_points(const tactile::geom::Mesh& mesh, std::size_t count,
+                                           std::uint64_t seed) {
+  tactile::eval::SamplingOptions o;
+  o.count = count;
+  o.seed = seed;
+  o.normals = false;
+  return tactile::eval::sample_mesh(mesh, o).points;
 }
 
 struct Workload {
@@ -82,12 +66,12 @@ const Workload& workload() {
   static const Workload shared = [] {
     Workload w;
     const tactile::geom::Mesh mesh = tactile::geom::make_reference_surface("5");
-    w.reference.points = sample_mesh(mesh, kPoints, 1);
+    w.reference.points = sample_points(mesh, kPoints, 1);
     const Eigen::Matrix4d offset = tactile::eval::make_transform(
         Eigen::AngleAxisd(3.0 * M_PI / 180.0, Eigen::Vector3d(1, 2, 3).normalized())
             .toRotationMatrix(),
         Eigen::Vector3d(2.0, -1.5, 1.0));
-    w.compared = tactile::eval::transform_points(offset.inverse(), sample_mesh(mesh, kPoints, 2));
+    w.compared = tactile::eval::transform_points(offset.inverse(), sample_points(mesh, kPoints, 2));
     w.pcl_reference = to_pcl(w.reference.points);
     w.pcl_compared = to_pcl(w.compared);
     return w;

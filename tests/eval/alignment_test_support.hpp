@@ -1,15 +1,15 @@
 #pragma once
 // Shared by the alignment tests: thesis surfaces as point sets, seeded random poses, and
-// a reader for the ASCII PCD files of ../shared/data (metres -> mm).
+// the PCD files of ../shared/data (metres -> mm).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <fstream>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/rigid_transform.hpp"
 #include "tactile/geom/point_cloud.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
@@ -44,23 +44,14 @@ inline Eigen::Matrix4d random_pose(std::mt19937_64& rng, double min_deg, double 
   return make_transform(Eigen::AngleAxisd(angle, axis).toRotationMatrix(), translation_mm * dir);
 }
 
-// Points of an ASCII PCD file (x y z first three fields), scaled by `scale` (1000 for
-// metres -> mm). std::nullopt when the file does not exist.
-inline std::optional<std::vector<Eigen::Vector3d>> read_ascii_pcd(const std::string& path,
-                                                                  double scale) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("DATA", 0) == 0) break;
-  }
-  std::vector<Eigen::Vector3d> points;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    double x, y, z;
-    if (fields >> x >> y >> z) points.emplace_back(scale * x, scale * y, scale * z);
-  }
-  return points;
+// Points of a cloud file of ../shared/data, scaled by `scale` (1000 for metres -> mm),
+// through libeval's reader. std::nullopt when the file does not exist.
+inline std::optional<std::vector<Eigen::Vector3d>> read_shared_cloud(const std::string& path,
+                                                                     double scale) {
+  if (!std::ifstream(path)) return std::nullopt;
+  CloudReadOptions options;
+  options.scale = scale;
+  return read_cloud(path, options).points;
 }
 
 inline std::string shared_pcl_meshes() {

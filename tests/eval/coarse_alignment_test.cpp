@@ -16,7 +16,7 @@ namespace {
 using testing::as_cloud;
 using testing::kPi;
 using testing::random_pose;
-using testing::read_ascii_pcd;
+using testing::read_shared_cloud;
 using testing::shared_pcl_meshes;
 using testing::surface_vertices;
 
@@ -101,7 +101,7 @@ TEST(AutoAlign, RecoversThesisSurfacesFromAnyPose) {
 }
 
 TEST(AutoAlign, RecoversAMovedBunnyScan) {
-  const auto bunny = read_ascii_pcd(shared_pcl_meshes() + "/bun0.pcd", 1000.0);
+  const auto bunny = read_shared_cloud(shared_pcl_meshes() + "/bun0.pcd", 1000.0);
   if (!bunny) GTEST_SKIP() << "no " << shared_pcl_meshes() << "/bun0.pcd (PCL's bunny)";
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 2; ++trial) {
@@ -130,8 +130,8 @@ Eigen::Matrix4d stanford_bun045_to_bun000() {
 }
 
 TEST(AutoAlign, AlignsTwoPartiallyOverlappingBunnyViews) {
-  const auto view0 = read_ascii_pcd(shared_pcl_meshes() + "/bun0.pcd", 1000.0);
-  const auto view45 = read_ascii_pcd(shared_pcl_meshes() + "/bun4.pcd", 1000.0);
+  const auto view0 = read_shared_cloud(shared_pcl_meshes() + "/bun0.pcd", 1000.0);
+  const auto view45 = read_shared_cloud(shared_pcl_meshes() + "/bun4.pcd", 1000.0);
   if (!view0 || !view45) GTEST_SKIP() << "no bun0.pcd/bun4.pcd in " << shared_pcl_meshes();
   // Point spacing of the scans: median nearest-neighbour distance (about 6 mm).
   std::vector<double> gaps;
