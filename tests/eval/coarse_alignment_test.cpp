@@ -111,6 +111,8 @@ TEST(AutoAlign, RecoversAMovedBunnyScan) {
     o.ransac_iterations = 500;
     const AlignmentResult r = auto_align(cmp, as_cloud(*bunny), o);
     const TransformDifference d = transform_difference(r.matrix, truth);
+    std::printf("moved bunny: %s, error %.3g deg, %.3g mm\n", r.method.c_str(), d.rotation_deg,
+                d.translation_mm);
     EXPECT_LE(d.rotation_deg, kMaxRotationErrorDeg) << r.method;
     EXPECT_LE(d.translation_mm, kMaxTranslationErrorMm) << r.method;
   }
