@@ -38,8 +38,9 @@ double directed_to_cloud(const std::vector<Vector3d>& from, const std::vector<Ve
 }
 
 // Completes a result from the per-point compared -> reference distances.
-HausdorffResult finish(const std::vector<double>& cmp_to_ref, double ref_to_cmp) {
-  const DistanceStats stats = compute_stats(cmp_to_ref, {}, 1);
+HausdorffResult finish(const std::vector<double>& cmp_to_ref, double ref_to_cmp,
+                       const std::vector<std::uint8_t>& valid = {}) {
+  const DistanceStats stats = compute_stats(cmp_to_ref, valid, 1);
   HausdorffResult r;
   r.cmp_to_ref = stats.max;
   r.ref_to_cmp = ref_to_cmp;
@@ -49,13 +50,22 @@ HausdorffResult finish(const std::vector<double>& cmp_to_ref, double ref_to_cmp)
   return r;
 }
 
-std::vector<double> distances_to_mesh(const std::vector<Vector3d>& points, const geom::Mesh& mesh,
+std::vector<double> distances_to_mesh(const std::vector<Vector3d>& points, const C2MReference& mesh,
                                       int threads) {
   C2MOptions options;
+  options.sign = SignRule::CloudCompare;  // unsigned distances only: no pseudo-normals
   options.threads = threads;
   DistanceField field;
   c2m_distances(points, mesh, options, field);
   return field.c2m;
+}
+
+std::vector<double> distances_to_mesh(const std::vector<Vector3d>& points, const geom::Mesh& mesh,
+                                      int threads) {
+  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+  const C2MReference prepared =
+      arena.execute([&] { return C2MReference(mesh, /*pseudo_normals=*/false); });
+  return distances_to_mesh(points, prepared, threads);
 }
 
 }  // namespace
@@ -80,6 +90,34 @@ HausdorffResult hausdorff_distance(const std::vector<Vector3d>& compared,
   require_threads(threads);
   return finish(distances_to_mesh(compared, reference, threads),
                 directed_to_cloud(reference_samples, compared, threads));
+}
+
+HausdorffResult hausdorff_distance(const std::vector<Vector3d>& compared,
+                                   const C2MReference& reference,
+                                   const std::vector<Vector3d>& reference_samples, int threads) {
+  require_points(compared, "the compared cloud");
+  require_points(reference_samples, "the reference samples");
+  require_threads(threads);
+  return finish(distances_to_mesh(compared, reference, threads),
+                directed_to_cloud(reference_samples, compared, threads));
+}
+
+HausdorffResult hausdorff_from_distances(const std::vector<Vector3d>& compared,
+                                         const std::vector<double>& cmp_to_ref,
+                                         const std::vector<std::uint8_t>& valid,
+                                         const std::vector<Vector3d>& reference_points,
+                                         int threads) {
+  require_points(compared, "the compared cloud");
+  require_points(reference_points, "the reference points");
+  require_threads(threads);
+  if (cmp_to_ref.size() != compared.size() || (!valid.empty() && valid.size() != compared.size())) {
+    throw InputError("hausdorff", "distances, valid flags and compared points differ in number");
+  }
+  if (!valid.empty() &&
+      std::none_of(valid.begin(), valid.end(), [](std::uint8_t v) { return v; })) {
+    throw InputError("hausdorff", "no valid compared -> reference distance");
+  }
+  return finish(cmp_to_ref, directed_to_cloud(reference_points, compared, threads), valid);
 }
 
 HausdorffResult hausdorff_distance(const geom::Mesh& compared,

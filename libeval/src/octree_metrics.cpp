@@ -294,7 +294,19 @@ ThesisOctreeMetrics thesis_octree_metrics(const std::vector<Vector3d>& compared,
                                           const ThesisOctreeOptions& options) {
   require_points(compared, "the compared cloud");
   require_points(reference_samples, "the reference samples");
-  const C2MReference mesh(reference);
+  if (options.threads < 0) throw InputError("thesis_octree", "threads is negative");
+  tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
+  const C2MReference mesh = arena.execute([&] { return C2MReference(reference); });
+  return thesis_octree_metrics(compared, mesh, reference_samples, options);
+}
+
+ThesisOctreeMetrics thesis_octree_metrics(const std::vector<Vector3d>& compared,
+                                          const C2MReference& mesh,
+                                          const std::vector<Vector3d>& reference_samples,
+                                          const ThesisOctreeOptions& options) {
+  require_points(compared, "the compared cloud");
+  require_points(reference_samples, "the reference samples");
+  mesh.prepare(SignRule::Robust);  // the pseudo-normals, before the parallel loop
   const NormalAt normal_at = [&](std::uint32_t i) {
     const geom::ClosestPoint c = mesh.query().closest_point(reference_samples[i]);
     return mesh.pseudo_normal(c.triangle, c.feature);

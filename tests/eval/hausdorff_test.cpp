@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cgal_hausdorff.hpp"
@@ -77,6 +78,34 @@ TEST(Hausdorff, MeshToMeshBySamplingAgreesWithCgalBoundedError) {
   EXPECT_LE(ours.ref_to_cmp, cgal_b_to_a + cgal_error);
   EXPECT_DOUBLE_EQ(ours.symmetric, std::max(ours.cmp_to_ref, ours.ref_to_cmp));
   EXPECT_GT(cgal_a_to_b, 0.5);  // the case is not trivial
+}
+
+TEST(Hausdorff, FromPrecomputedDistancesEqualsTheFullComputation) {
+  const Mesh surface = tent();
+  const std::vector<Vector3d> samples = testing::grid_samples(surface, 10);
+  std::vector<Vector3d> compared = testing::random_points(400, 5.0, 33);
+  for (Vector3d& p : compared) p += Vector3d(5, 5, 0);
+  const HausdorffResult full = hausdorff_distance(compared, surface, samples);
+  const C2MReference reference(surface);
+  const HausdorffResult prepared = hausdorff_distance(compared, reference, samples);
+  DistanceField field;
+  c2m_distances(compared, reference, {}, field);
+  const HausdorffResult from = hausdorff_from_distances(compared, field.c2m, {}, samples);
+  for (const HausdorffResult& h : {prepared, from}) {
+    EXPECT_EQ(h.cmp_to_ref, full.cmp_to_ref);
+    EXPECT_EQ(h.ref_to_cmp, full.ref_to_cmp);
+    EXPECT_EQ(h.mean_cmp_to_ref, full.mean_cmp_to_ref);
+  }
+  // A point left out by its valid flag leaves the maximum too.
+  std::vector<std::uint8_t> valid(compared.size(), 1);
+  const auto farthest = std::max_element(field.c2m.begin(), field.c2m.end()) - field.c2m.begin();
+  valid[farthest] = 0;
+  EXPECT_LT(hausdorff_from_distances(compared, field.c2m, valid, samples).cmp_to_ref,
+            full.cmp_to_ref);
+  EXPECT_THROW(hausdorff_from_distances(compared, {1.0}, {}, samples), InputError);
+  EXPECT_THROW(hausdorff_from_distances(compared, field.c2m,
+                                        std::vector<std::uint8_t>(compared.size(), 0), samples),
+               InputError);
 }
 
 TEST(Hausdorff, RigidMotionKeepsTheDistances) {

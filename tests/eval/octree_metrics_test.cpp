@@ -86,6 +86,11 @@ TEST(ThesisOctree, CloudAboveAMeshByItsSamples) {
   EXPECT_NEAR(m.c2m_signed, 0.2, 1e-12);  // n_i = +z everywhere
   EXPECT_NEAR((m.c2m_signed_vector - Vector3d(0, 0, 0.2)).norm(), 0.0, 1e-12);
 
+  const C2MReference prepared(plane);
+  const ThesisOctreeMetrics reused = thesis_octree_metrics(compared, prepared, samples, options);
+  EXPECT_EQ(reused.c2m_signed, m.c2m_signed);
+  EXPECT_EQ(reused.c2c, m.c2c);
+
   // Eq 4.22 read literally has no sign: the same cloud 0.2 BELOW gives +0.2 too.
   std::vector<Vector3d> below;
   for (const Vector3d& s : samples) below.push_back(s - Vector3d(0, 0, 0.2));

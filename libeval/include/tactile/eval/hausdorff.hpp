@@ -9,8 +9,10 @@
 // distance to the other set is 1-Lipschitz. On the "to" side a mesh is exact (closest
 // points on its triangles). See doc/metrics.md.
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
+#include "tactile/eval/c2m.hpp"
 #include "tactile/geom/mesh.hpp"
 
 namespace tactile::eval {
@@ -35,6 +37,26 @@ HausdorffResult hausdorff_distance(const std::vector<Eigen::Vector3d>& compared,
                                    const geom::Mesh& reference,
                                    const std::vector<Eigen::Vector3d>& reference_samples,
                                    int threads = 0);
+
+// The same against a prepared reference (C2MReference), so that an evaluation that also
+// computes C2M builds the mesh index once.
+HausdorffResult hausdorff_distance(const std::vector<Eigen::Vector3d>& compared,
+                                   const C2MReference& reference,
+                                   const std::vector<Eigen::Vector3d>& reference_samples,
+                                   int threads = 0);
+
+// From compared -> reference distances already computed (e.g. DistanceField::c2m or
+// ::c2c with their valid flags; valid empty = all valid), plus the reference -> compared
+// direction from `reference_points` (the reference cloud, or samples of the reference
+// mesh) to their nearest compared point: no second C2M or C2C pass. Points with valid == 0
+// (beyond a max distance) are left out of cmp_to_ref, its mean and RMS. Throws
+// InputError("hausdorff", ...) for empty inputs, sizes that differ, no valid distance, or
+// threads < 0, and InputError for non-finite coordinates.
+HausdorffResult hausdorff_from_distances(const std::vector<Eigen::Vector3d>& compared,
+                                         const std::vector<double>& cmp_to_ref,
+                                         const std::vector<std::uint8_t>& valid,
+                                         const std::vector<Eigen::Vector3d>& reference_points,
+                                         int threads = 0);
 
 // Between two meshes, each side from its samples to the other mesh's exact surface.
 // The mean and RMS are over `compared_samples`. Throws as above.

@@ -47,6 +47,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "tactile/eval/c2m.hpp"
 #include "tactile/geom/mesh.hpp"
 
 namespace tactile::eval {
@@ -82,6 +83,13 @@ ThesisOctreeMetrics thesis_octree_metrics(const std::vector<Eigen::Vector3d>& co
 // of an invalid mesh.
 ThesisOctreeMetrics thesis_octree_metrics(const std::vector<Eigen::Vector3d>& compared,
                                           const geom::Mesh& reference,
+                                          const std::vector<Eigen::Vector3d>& reference_samples,
+                                          const ThesisOctreeOptions& options = {});
+
+// The same against a prepared reference (C2MReference), so that an evaluation that also
+// computes C2M builds the mesh index once.
+ThesisOctreeMetrics thesis_octree_metrics(const std::vector<Eigen::Vector3d>& compared,
+                                          const C2MReference& reference,
                                           const std::vector<Eigen::Vector3d>& reference_samples,
                                           const ThesisOctreeOptions& options = {});
 
