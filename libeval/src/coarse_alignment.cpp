@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -150,6 +151,25 @@ std::vector<Candidate> candidates(const geom::PointCloud& compared,
   return out;
 }
 
+// Open surfaces often match themselves upside down (thesis surface 3 under a half turn
+// about y: same points, opposite normals), which RMS alone cannot tell apart. With normals
+// on both sides, a pose is "flipped" when the rotated compared normals disagree with their
+// nearest reference normals on average; flipped poses rank after all others.
+bool flips_normals(const geom::PointCloud& compared, const geom::PointCloud& reference,
+                   const detail::PointKdTree& tree, const Eigen::Matrix4d& pose,
+                   std::uint64_t seed) {
+  if (!compared.has_normals() || !reference.has_normals()) return false;
+  const Eigen::Matrix3d rotation = pose.topLeftCorner<3, 3>();
+  double agreement = 0.0;
+  for (std::size_t i : detail::sample_indices(compared.size(), kScreenSamples, seed)) {
+    std::uint32_t nearest;
+    double d2;
+    tree.k_nearest(rotation * compared.points[i] + pose.topRightCorner<3, 1>(), 1, &nearest, &d2);
+    agreement += (rotation * compared.normals[i]).dot(reference.normals[nearest]);
+  }
+  return agreement < 0.0;
+}
+
 AlignmentResult coarse_with_engine(const geom::PointCloud& compared,
                                    const geom::PointCloud& reference,
                                    const detail::IcpEngine& engine, const CoarseOptions& o) {
@@ -169,26 +189,34 @@ AlignmentResult coarse_with_engine(const geom::PointCloud& compared,
   struct Scored {
     AlignmentResult result;
     std::string method;
+    bool flipped;
+  };
+  const auto flipped = [&](const Eigen::Matrix4d& pose) {
+    return flips_normals(compared, reference, engine.tree(), pose, o.seed);
+  };
+  const auto better = [](const Scored& a, const Scored& b) {
+    if (a.flipped != b.flipped) return !a.flipped;
+    return a.result.rms_mm < b.result.rms_mm;
   };
   std::vector<Scored> screened;
   for (const Candidate& c : candidates(compared, reference, engine, o)) {
-    screened.push_back({engine.run(compared.points, c.pose, screen), c.method});
+    AlignmentResult r = engine.run(compared.points, c.pose, screen);
+    const bool f = flipped(r.matrix);
+    screened.push_back({std::move(r), c.method, f});
   }
   if (screened.empty()) throw InputError(kWhere, "no strategy produced a candidate pose");
   // Stable: ties keep the candidate order (axes hypotheses first, then features).
-  std::stable_sort(screened.begin(), screened.end(), [](const Scored& a, const Scored& b) {
-    return a.result.rms_mm < b.result.rms_mm;
-  });
-  AlignmentResult best;
+  std::stable_sort(screened.begin(), screened.end(), better);
+  std::optional<Scored> best;
   for (std::size_t k = 0; k < std::min(kFinalists, screened.size()); ++k) {
     AlignmentResult r = engine.run(compared.points, screened[k].result.matrix, refine);
     r.iterations += screened[k].result.iterations;
-    if (k == 0 || r.rms_mm < best.rms_mm) {
-      best = std::move(r);
-      best.method = "coarse: " + screened[k].method;
-    }
+    const bool f = flipped(r.matrix);
+    Scored candidate{std::move(r), screened[k].method, f};
+    if (!best || better(candidate, *best)) best = std::move(candidate);
   }
-  return best;
+  best->result.method = "coarse: " + best->method;
+  return best->result;
 }
 
 tbb::task_arena make_arena(int threads) {

@@ -8,7 +8,11 @@
 #include <random>
 
 #include "alignment_test_support.hpp"
+#include "tactile/eval/mesh_sampling.hpp"
+#include "tactile/eval/rigid_transform.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/grid_solid.hpp"
+#include "tactile/geom/reference_surfaces.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -185,6 +189,23 @@ TEST(CoarseAlign, EachStrategyAloneFindsTheBasin) {
     EXPECT_LT(d.rotation_deg, 1.0) << coarse.method;
     EXPECT_LT(d.translation_mm, 2.0) << coarse.method;
   }
+}
+
+TEST(AutoAlign, PrefersThePoseThatKeepsTheNormalsOfAnOpenSurface) {
+  // The open top of thesis surface 3 maps onto itself under a half turn about y (same
+  // points, normals reversed): RMS alone cannot choose; the normals must.
+  const auto field = geom::reference_height_field("3");
+  const geom::Mesh top = geom::triangulate_grid(geom::sample_height_field(*field, 2.0), false);
+  SamplingOptions sampling;
+  sampling.count = 4000;
+  const geom::PointCloud reference = sample_mesh(top, sampling);
+  sampling.seed = 7;
+  const Eigen::Matrix4d truth = make_transform(Eigen::Matrix3d::Identity(), {-40, 0, -5});
+  const geom::PointCloud moved = transform_cloud(truth.inverse(), sample_mesh(top, sampling));
+  const AlignmentResult r = auto_align(moved, reference);
+  const TransformDifference d = transform_difference(r.matrix, truth);
+  EXPECT_LT(d.rotation_deg, 1.0) << r.method;
+  EXPECT_LT(d.translation_mm, 1.0) << r.method;
 }
 
 TEST(CoarseAlign, BadInputIsRejected) {

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# End-to-end: tactile eval on reconstructions of the thesis surfaces, batch mode, automatic
+# alignment of a moved reconstruction, and the bad-input paths.
+set -euo pipefail
+tactile=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+py=/usr/bin/python3
+
+expect_error() {  # expect_error PATTERN ARGS...: exit 2, one line naming the problem, no outputs
+  local pattern=$1
+  shift
+  set +e
+  "$tactile" "$@" -q 2>"$tmp/stderr" >/dev/null
+  local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc for: $*"; cat "$tmp/stderr"; exit 1; }
+  [ "$(wc -l <"$tmp/stderr")" -eq 1 ] || { echo "expected one line:"; cat "$tmp/stderr"; exit 1; }
+  grep -q -- "$pattern" "$tmp/stderr" || { echo "stderr lacks '$pattern':"; cat "$tmp/stderr"; exit 1; }
+  [ ! -e "$tmp/out.json" ] || { echo "partial output left behind"; exit 1; }
+}
+
+truth=$data/surfaces/surface3.stl
+"$tactile" reconstruct --contacts "$data/contacts/surface3.csv" -o "$tmp/rec3.stl" >/dev/null
+
+# One pair, every output.
+"$tactile" eval --reference "$truth" --compared "$tmp/rec3.stl" --sample 20000 \
+  --reference-sample 40000 --json "$tmp/e.json" --ply "$tmp/e.ply" --png "$tmp/e.png" \
+  --table "$tmp/t.md" --name 3 -q >"$tmp/stdout"
+for f in e.json e.ply e.png t.md; do [ -s "$tmp/$f" ] || { echo "missing $f"; exit 1; }; done
+grep -q '^| 3 | ' "$tmp/t.md"
+head -c 8 "$tmp/e.png" | od -An -c | grep -q 'P   N   G'
+grep -q 'property double scalar_c2m_signed' "$tmp/e.ply"
+if [ -x "$py" ]; then
+  "$py" - "$tmp/e.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for k in ("c2m", "c2m_signed", "c2c", "c2c_x", "c2c_y", "c2c_z"):
+    s = j["metrics"][k]
+    assert set(("count", "mean", "std", "rms", "min", "max", "p50", "p95", "p99")) <= set(s), k
+    assert s["count"] == 20000, (k, s["count"])
+assert 0 < j["metrics"]["c2m"]["mean"] < 0.2, j["metrics"]["c2m"]
+h = j["metrics"]["hausdorff"]
+assert h["symmetric"] == max(h["ref_to_cmp"], h["cmp_to_ref"])
+assert len(j["alignment"]["matrix"]) == 4 and j["alignment"]["method"] == "none"
+assert "thesis_octree" in j
+PY
+fi
+
+# Same seed, same numbers.
+"$tactile" eval --reference "$truth" --compared "$tmp/rec3.stl" --sample 20000 \
+  --reference-sample 40000 --table "$tmp/t2.md" --name 3 -q >/dev/null
+cmp "$tmp/t.md" "$tmp/t2.md"
+
+# A reconstruction moved by 40 mm in x and 5 mm in z is found again by --align auto.
+awk -F, 'NR == 1 { print; next } { $3 += 40; $5 += 5; print }' OFS=, \
+  "$data/contacts/surface3.csv" >"$tmp/moved.csv"
+"$tactile" reconstruct --contacts "$tmp/moved.csv" -o "$tmp/moved.stl" >/dev/null
+"$tactile" eval --reference "$tmp/rec3.stl" --compared "$tmp/moved.stl" --sample 5000 \
+  --reference-sample 20000 --align auto --metrics c2m --json "$tmp/a.json" -q >/dev/null
+if [ -x "$py" ]; then
+  "$py" - "$tmp/a.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+m = j["alignment"]["matrix"]
+assert abs(m[0][3] + 40) < 0.05 and abs(m[2][3] + 5) < 0.05, m
+assert j["metrics"]["c2m"]["mean"] < 0.02, j["metrics"]["c2m"]
+PY
+fi
+
+# Batch mode: a manifest of two pairs gives one table with two rows.
+cat >"$tmp/pairs.json" <<JSON
+{"pairs": [{"name": "3", "reference": "$truth", "compared": "rec3.stl"},
+           {"name": "3 again", "reference": "$truth", "compared": "rec3.stl"}]}
+JSON
+"$tactile" eval --manifest "$tmp/pairs.json" --sample 5000 --reference-sample 10000 \
+  --table "$tmp/batch.md" -q >/dev/null
+[ "$(grep -c '^| 3' "$tmp/batch.md")" -eq 2 ]
+
+# Units: a compared cloud in metres against a reference in mm is flagged.
+"$tactile" eval --reference "$truth" --compared "$tmp/rec3.stl" --scale 0.001 --sample 2000 \
+  --metrics c2m -q 2>"$tmp/warn" >/dev/null
+grep -q "warning: .*--scale 1000" "$tmp/warn"
+
+# Bad input.
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 1\n' >"$tmp/bad.ply"
+expect_error "bad.ply: vertex 1" eval --reference "$truth" --compared "$tmp/bad.ply" --json "$tmp/out.json"
+head -c 100 "$truth" >"$tmp/trunc.stl"
+expect_error "trunc.stl: truncated binary STL" eval --reference "$tmp/trunc.stl" --compared "$tmp/rec3.stl" --json "$tmp/out.json"
+printf '1 2 3\n4 5 nan\n' >"$tmp/nan.xyz"
+expect_error "nan.xyz: point 1 has a non-finite coordinate" eval --reference "$truth" --compared "$tmp/nan.xyz" --json "$tmp/out.json"
+printf 'x y z\n' >"$tmp/empty.xyz"
+expect_error "empty.xyz: no points" eval --reference "$truth" --compared "$tmp/empty.xyz" --json "$tmp/out.json"
+printf '0,0,0,0,0,0\n1,0,0,1,0,0\n' >"$tmp/two.csv"
+expect_error "two.csv" eval --reference "$truth" --compared "$tmp/rec3.stl" --align "pairs:$tmp/two.csv" --json "$tmp/out.json"
+printf '{"pairs": [{"reference": 3}]}' >"$tmp/bad_manifest.json"
+expect_error "bad_manifest.json: pair 1 needs a string" eval --manifest "$tmp/bad_manifest.json" --json "$tmp/out.json"
+echo "eval CLI: all checks passed"
