@@ -11,7 +11,7 @@ if(TACTILE_BUILD_TESTS)
     # Test helpers may use the libraries libeval hides (OpenCV to read images back, CGAL
     # (tests/eval/cgal_hausdorff.cpp cross-checks the Hausdorff distances)
     # and PCL as independent references).
-    target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)
+    target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)  # CGAL: cgal_hausdorff.cpp
     target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
   endif()
 
