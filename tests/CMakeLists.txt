@@ -9,6 +9,7 @@ if(TACTILE_BUILD_TESTS)
   if(TACTILE_EVAL_TESTS)
     tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval)
     # Test helpers may use the libraries libeval hides (OpenCV to read images back, CGAL
+    # (tests/eval/cgal_hausdorff.cpp cross-checks the Hausdorff distances)
     # and PCL as independent references).
     target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)  # CGAL: cgal_hausdorff.cpp
     target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
