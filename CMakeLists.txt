@@ -32,7 +32,6 @@ find_package(Threads REQUIRED)
 # libeval
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features registration octree)
 find_package(CGAL REQUIRED)
-find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_subdirectory(libgeom)

@@ -1,5 +1,6 @@
 # libeval: metrology on meshes and clouds. Depends on libgeom only.
-# PCL, CGAL, Ceres and OpenCV stay inside src/*.cpp (public headers: Eigen + libgeom).
+# PCL and OpenCV stay inside src/*.cpp (public headers: Eigen + libgeom). CGAL serves
+# only as an independent reference in tests (tests/eval/cgal_hausdorff.cpp).
 file(GLOB TACTILE_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(tactile_eval ${TACTILE_EVAL_SOURCES})
 add_library(tactile::eval ALIAS tactile_eval)
@@ -7,6 +8,6 @@ target_include_directories(tactile_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 tactile_warnings(tactile_eval)
 target_link_libraries(tactile_eval
   PUBLIC tactile::geom
-  PRIVATE TBB::tbb CGAL::CGAL Ceres::ceres ${OpenCV_LIBS} ${PCL_LIBRARIES})
+  PRIVATE TBB::tbb ${OpenCV_LIBS} ${PCL_LIBRARIES})
 target_include_directories(tactile_eval SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(tactile_eval PRIVATE ${PCL_DEFINITIONS})

@@ -13,7 +13,9 @@ packages=(
   # apps
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # libeval
-  libnanoflann-dev libpcl-dev libcgal-dev libceres-dev libopencv-dev
+  libpcl-dev libopencv-dev
+  # independent references in tests: CGAL (Hausdorff)
+  libcgal-dev
   # oracles: CloudCompare (headless) and the helpers of ../shared/oracles
   cloudcompare python3-numpy
   # tests, benchmarks and the independent NURBS oracle (SISL, linked into a test only)
