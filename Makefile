@@ -2,12 +2,13 @@
 #   make demo   build and run the main job on the embedded default data -> out/demo/
 #   make test   build and run the whole test suite (ctest)
 #   make fuzz   build the libFuzzer targets with clang and run each for a bounded time
-#   make asan   build and run the test suite under AddressSanitizer + UBSan
+#   make asan   build and run the libgeom suite under AddressSanitizer + UBSan
+#   make asan-all  the same for every suite (PCL/OpenCV translation units included)
 #   make bench  build and run the benchmarks (apps/bench)
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps build demo test fuzz asan bench format clean
+.PHONY: deps build demo test fuzz asan asan-all bench format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -29,6 +30,11 @@ fuzz: deps
 	cd build-fuzz && ctest --output-on-failure -L fuzz
 
 asan: deps
+	cmake --preset asan
+	cmake --build --preset asan -j $(JOBS) --target geom_tests
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build-asan/bin/geom_tests
+
+asan-all: deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fuzz
