@@ -71,31 +71,47 @@ tactile_c2c() {
     --ply tactile_c2c.ply --json tactile_c2c.json
 }
 
-# Wall seconds of one run of command $1 (its output goes to $1.log; a failure stops here).
+# "WALL CPU" seconds of one run of command $1 (CPU = user + sys of the command's processes,
+# from bash's `times`; it is what contention with other jobs distorts least). Its output goes
+# to $1.log; a failure stops the script.
+TIMES_FILE=$(mktemp)
+trap 'rm -f "$TIMES_FILE"' EXIT
+children_cpu() {  # user + sys of the children, from a `times` the CALLER ran into TIMES_FILE
+  tail -1 "$TIMES_FILE" | awk '{ s = 0; for (i = 1; i <= 2; ++i) { split($i, a, /[ms]/); s += 60 * a[1] + a[2] } print s }'
+}
 time_once() {
-  local start end
+  local start end cpu0 cpu1
+  times >"$TIMES_FILE"  # in this shell, not in $(...), to see this shell's children
+  cpu0=$(children_cpu)
   start=$EPOCHREALTIME
   "$1" >"$1.log" 2>&1 || { cat "$1.log" >&2; die "$1 failed (log: $OUT/$1.log)"; }
   end=$EPOCHREALTIME
+  times >"$TIMES_FILE"
+  cpu1=$(children_cpu)
   if grep -qE '^\s*\[?ERROR' "$1.log"; then cat "$1.log" >&2; die "$1 reported an error"; fi
-  echo "$start $end" | awk '{ printf "%.3f\n", $2 - $1 }'
+  awk -v s="$start" -v e="$end" -v c0="$cpu0" -v c1="$cpu1" 'BEGIN { printf "%.3f %.2f\n", e - s, c1 - c0 }'
 }
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-declare -A TIMES
+declare -A TIMES CPU
 COMMANDS=(cc_c2m_asc cc_c2m_ply tactile_c2m cc_c2c_asc cc_c2c_ply tactile_c2c)
 echo "== $(date -u +%FT%TZ), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)," \
   "$RUNS runs each, alternating" >&2
 for ((run = 1; run <= RUNS; ++run)); do
   for c in "${COMMANDS[@]}"; do
-    t=$(time_once "$c")
+    read -r t u < <(time_once "$c") || true
+    [[ -n ${u:-} ]] || die "timing $c failed"
     TIMES[$c]+="$t "
-    echo "run $run  $c  $t s" >&2
+    CPU[$c]+="$u "
+    echo "run $run  $c  wall $t s  cpu $u s" >&2
   done
 done
-declare -A MED
-for c in "${COMMANDS[@]}"; do MED[$c]=$(tr ' ' '\n' <<<"${TIMES[$c]}" | grep . | median); done
+declare -A MED MEDCPU
+for c in "${COMMANDS[@]}"; do
+  MED[$c]=$(tr ' ' '\n' <<<"${TIMES[$c]}" | grep . | median)
+  MEDCPU[$c]=$(tr ' ' '\n' <<<"${CPU[$c]}" | grep . | median)
+done
 
 # ---- means: CloudCompare's ASCII export vs tactile's JSON ---------------------------------
 cc_mean() {  # cc_mean FILE.asc COLUMN: mean of the column named COLUMN in the header
@@ -121,16 +137,32 @@ for a in X Y Z; do
 done
 
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f×", a / b }'; }
+row() {  # row LABEL CC_ASC CC_PLY TACTILE
+  echo "| $1 | ${MED[$2]} s | ${MED[$3]} s | ${MED[$4]} s | $(ratio "${MED[$2]}" "${MED[$4]}") | $(ratio "${MED[$3]}" "${MED[$4]}") |"
+}
+cpu_row() {
+  echo "| $1 | ${MEDCPU[$2]} s | ${MEDCPU[$3]} s | ${MEDCPU[$4]} s | $(ratio "${MEDCPU[$2]}" "${MEDCPU[$4]}") | $(ratio "${MEDCPU[$3]}" "${MEDCPU[$4]}") |"
+}
+HEAD='| Task | CloudCompare 2.11.3, ASCII out | CloudCompare, binary PLY out | tactile eval, binary PLY out | speed-up vs ASCII | speed-up vs PLY |
+|---|---|---|---|---|---|'
 cat <<EOF
 
-Median wall time of $RUNS alternating runs (load + compute + write the per-point file), $(nproc) cores.
+Medians of $RUNS alternating runs (load + compute + write the per-point file), $(nproc) cores,
+load average $(cut -d' ' -f1-3 /proc/loadavg) at the end.
 
-| Task | CloudCompare 2.11.3, ASCII out | CloudCompare, binary PLY out | tactile eval, binary PLY out | speed-up vs ASCII | speed-up vs PLY |
-|---|---|---|---|---|---|
-| C2M 1M points vs 199,712 triangles (signed) | ${MED[cc_c2m_asc]} s | ${MED[cc_c2m_ply]} s | ${MED[tactile_c2m]} s | $(ratio "${MED[cc_c2m_asc]}" "${MED[tactile_c2m]}") | $(ratio "${MED[cc_c2m_ply]}" "${MED[tactile_c2m]}") |
-| C2C 1M vs 1M points, split X/Y/Z | ${MED[cc_c2c_asc]} s | ${MED[cc_c2c_ply]} s | ${MED[tactile_c2c]} s | $(ratio "${MED[cc_c2c_asc]}" "${MED[tactile_c2c]}") | $(ratio "${MED[cc_c2c_ply]}" "${MED[tactile_c2c]}") |
+Wall time:
 
-All runs (s): $(for c in "${COMMANDS[@]}"; do printf '%s: %s; ' "$c" "${TIMES[$c]% }"; done)
+$HEAD
+$(row "C2M 1M points vs 199,712 triangles (signed)" cc_c2m_asc cc_c2m_ply tactile_c2m)
+$(row "C2C 1M vs 1M points, split X/Y/Z" cc_c2c_asc cc_c2c_ply tactile_c2c)
+
+CPU time (user + sys):
+
+$HEAD
+$(cpu_row "C2M 1M points vs 199,712 triangles (signed)" cc_c2m_asc cc_c2m_ply tactile_c2m)
+$(cpu_row "C2C 1M vs 1M points, split X/Y/Z" cc_c2c_asc cc_c2c_ply tactile_c2c)
+
+All runs, wall (s): $(for c in "${COMMANDS[@]}"; do printf '%s: %s; ' "$c" "${TIMES[$c]% }"; done)
 
 | Mean | CloudCompare | tactile | abs. difference |
 |---|---|---|---|
