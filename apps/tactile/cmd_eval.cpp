@@ -66,7 +66,8 @@ std::vector<std::string> split_list(const std::string& text) {
 
 eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
   eval::EvaluationOptions e;
-  if (o.sample > 0 && o.density > 0) throw InputError("--sample", "give --sample or --density, not both");
+  if (o.sample > 0 && o.density > 0)
+    throw InputError("--sample", "give --sample or --density, not both");
   if (o.density > 0) {
     e.compared_sampling.count = 0;
     e.compared_sampling.density = o.density;
@@ -90,7 +91,8 @@ eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
   } else {
     throw InputError("--align", "'" + o.align + "' is not one of none, icp, auto, pairs:FILE");
   }
-  e.icp.kind = o.icp_kind == "point" ? eval::IcpOptions::PointToPoint : eval::IcpOptions::PointToPlane;
+  e.icp.kind =
+      o.icp_kind == "point" ? eval::IcpOptions::PointToPoint : eval::IcpOptions::PointToPlane;
   e.icp.max_iterations = o.icp_iterations;
   e.icp.rms_decrease = o.icp_rms_decrease;
   e.icp.final_overlap = o.icp_overlap;
@@ -157,11 +159,14 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
   reference_read.scale = o.reference_scale;
   eval::CloudReadOptions compared_read;
   compared_read.scale = o.scale;
-  if (!o.quiet) std::fprintf(stderr, "%s: %s vs %s\n", name.c_str(), compared_path.c_str(), reference_path.c_str());
+  if (!o.quiet)
+    std::fprintf(stderr, "%s: %s vs %s\n", name.c_str(), compared_path.c_str(),
+                 reference_path.c_str());
   const eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
   const eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
-  PairResult pair{name, reference_path, compared_path,
-                  eval::evaluate(reference, compared, evaluation_options(o), progress_printer(o.quiet))};
+  PairResult pair{
+      name, reference_path, compared_path,
+      eval::evaluate(reference, compared, evaluation_options(o), progress_printer(o.quiet))};
   for (const std::string& w : pair.result.warnings) {
     std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
   }
@@ -177,7 +182,8 @@ int run_single(const EvalOptions& o) {
   const nlohmann::json json = evaluation_json(pair.result, pair.reference, pair.compared);
 
   geom::StagedOutputs outputs;
-  if (!o.json.empty()) outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, json); });
+  if (!o.json.empty())
+    outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, json); });
   if (!o.ply.empty()) {
     outputs.stage(o.ply, [&](const std::string& tmp) {
       eval::write_cloud_ply(tmp, eval::distances_as_cloud(pair.result));
@@ -187,7 +193,8 @@ int run_single(const EvalOptions& o) {
     outputs.stage(o.png, [&](const std::string& tmp) { write_distance_heatmap(tmp, pair.result); });
   }
   if (!o.table.empty()) {
-    const std::string table = eval::thesis_table_markdown({thesis_row(name, pair.result)}, table_layout(o.layout));
+    const std::string table =
+        eval::thesis_table_markdown({thesis_row(name, pair.result)}, table_layout(o.layout));
     outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
   }
   outputs.commit();
@@ -215,9 +222,12 @@ int run_manifest(const EvalOptions& o) {
   const std::string first_column = manifest.value("first_column", std::string("Surfaces"));
   const std::string table = eval::thesis_table_markdown(rows, table_layout(layout), first_column);
   geom::StagedOutputs outputs;
-  if (!o.table.empty()) outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
+  if (!o.table.empty())
+    outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
   if (!o.json.empty()) {
-    outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, nlohmann::json{{"pairs", all}}); });
+    outputs.stage(o.json, [&](const std::string& tmp) {
+      write_json(tmp, nlohmann::json{{"pairs", all}});
+    });
   }
   outputs.commit();
   std::fputs(table.c_str(), stdout);
@@ -230,7 +240,8 @@ Command add_eval_command(CLI::App& parent) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* app = parent.add_subcommand(
       "eval", "Compare a cloud or mesh with a reference: alignment, C2M, C2C, Hausdorff, tables");
-  app->add_option("--reference", o->reference, "reference mesh (STL/PLY/OBJ) or cloud (PLY/PCD/XYZ)");
+  app->add_option("--reference", o->reference,
+                  "reference mesh (STL/PLY/OBJ) or cloud (PLY/PCD/XYZ)");
   app->add_option("--compared", o->compared, "compared cloud (PLY/PCD/XYZ) or mesh (sampled)");
   app->add_option("--manifest", o->manifest,
                   "JSON {\"pairs\": [{\"name\", \"reference\", \"compared\"}], \"layout\": "
@@ -247,16 +258,21 @@ Command add_eval_command(CLI::App& parent) {
                   "points sampled on a reference mesh for C2C/alignment (default 200000)");
   app->add_option("--seed", o->seed, "seed of all sampling (reproducible)");
   app->add_option("--align", o->align, "none | pairs:FILE | icp | auto (coarse + ICP)");
-  app->add_option("--icp-kind", o->icp_kind, "point | plane")->check(CLI::IsMember({"point", "plane"}));
-  app->add_option("--icp-iterations", o->icp_iterations, "maximum ICP iterations")->check(CLI::PositiveNumber);
-  app->add_option("--icp-rms-decrease", o->icp_rms_decrease, "stop when the RMS decreases by less (mm)");
+  app->add_option("--icp-kind", o->icp_kind, "point | plane")
+      ->check(CLI::IsMember({"point", "plane"}));
+  app->add_option("--icp-iterations", o->icp_iterations, "maximum ICP iterations")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--icp-rms-decrease", o->icp_rms_decrease,
+                  "stop when the RMS decreases by less (mm)");
   app->add_option("--icp-overlap", o->icp_overlap, "final overlap: fraction of closest pairs kept")
       ->check(CLI::Range(0.01, 1.0));
   app->add_option("--icp-sampling-limit", o->icp_sampling_limit,
                   "random subset of compared points for ICP (0 = all, no subsampling bias)");
   app->add_flag("--icp-scale", o->icp_scale, "estimate a scale too (ICP and point pairs)");
-  app->add_option("--icp-loss", o->icp_loss, "l2 | huber | tukey")->check(CLI::IsMember({"l2", "huber", "tukey"}));
-  app->add_option("--icp-loss-scale", o->icp_loss_scale, "robust loss scale (mm)")->check(CLI::PositiveNumber);
+  app->add_option("--icp-loss", o->icp_loss, "l2 | huber | tukey")
+      ->check(CLI::IsMember({"l2", "huber", "tukey"}));
+  app->add_option("--icp-loss-scale", o->icp_loss_scale, "robust loss scale (mm)")
+      ->check(CLI::PositiveNumber);
   app->add_option("--lock", o->locks, "comma list of locked parameters: rx,ry,rz,tx,ty,tz");
   app->add_option("--metrics", o->metrics, "comma list of c2c, c2m, hausdorff, octree");
   app->add_option("--sign", o->sign, "C2M sign rule: robust (pseudo-normals) | cloudcompare")
@@ -264,12 +280,14 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--max-distance", o->max_distance,
                   "points farther than this (mm) are reported apart, not clamped")
       ->check(CLI::PositiveNumber);
-  app->add_option("--threads", o->threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app->add_option("--threads", o->threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--json", o->json, "write everything as JSON");
   app->add_option("--ply", o->ply, "write the compared points with distance scalar fields (PLY)");
   app->add_option("--png", o->png, "write a top-view heat map of the signed distance (PNG)");
   app->add_option("--table", o->table, "write a Markdown table in the thesis layout");
-  app->add_option("--layout", o->layout, "table layout: full (Tables 5.1/5.2/5.4) | cloud (Table 5.3)")
+  app->add_option("--layout", o->layout,
+                  "table layout: full (Tables 5.1/5.2/5.4) | cloud (Table 5.3)")
       ->check(CLI::IsMember({"full", "cloud"}));
   app->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   return {app, [o] { return o->manifest.empty() ? run_single(*o) : run_manifest(*o); }};

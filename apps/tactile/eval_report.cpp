@@ -48,8 +48,9 @@ nlohmann::json evaluation_json(const eval::EvaluationResult& r, const std::strin
                           {"c2m_signed", r.octree->c2m_signed},
                           {"level", r.octree->level},
                           {"cells", r.octree->cells},
-                          {"note", "thesis Eqs 4.20-4.22 (per-cell Hausdorff, averaged); not "
-                                   "CloudCompare's statistics, see doc/metrics.md"}};
+                          {"note",
+                           "thesis Eqs 4.20-4.22 (per-cell Hausdorff, averaged); not "
+                           "CloudCompare's statistics, see doc/metrics.md"}};
   }
   j["warnings"] = r.warnings;
   j["timings_s"] = nlohmann::json::object();
@@ -82,7 +83,8 @@ void write_distance_heatmap(const std::string& path, const eval::EvaluationResul
   eval::HeatmapOptions options;
   if (!r.field.c2m_signed.empty()) {
     options.title = "signed C2M distance (mm), top view";
-    eval::write_heatmap_png(path, r.compared_points, r.field.c2m_signed, r.field.c2m_valid, options);
+    eval::write_heatmap_png(path, r.compared_points, r.field.c2m_signed, r.field.c2m_valid,
+                            options);
   } else if (!r.field.c2c_delta.empty()) {
     options.title = "C2C z component (mm), top view";
     eval::write_heatmap_png(path, r.compared_points, eval::c2c_component(r.field, 2),
@@ -98,8 +100,8 @@ void write_text(const std::string& path, const std::string& text) {
 
 void print_evaluation(const eval::EvaluationResult& r) {
   std::printf("alignment: %s, rms %.4f mm\n", r.alignment.method.c_str(), r.alignment.rms_mm);
-  std::printf("%-11s %9s %9s %9s %9s %9s %9s\n", "metric (mm)", "mean", "std", "rms", "max",
-              "p95", "count");
+  std::printf("%-11s %9s %9s %9s %9s %9s %9s\n", "metric (mm)", "mean", "std", "rms", "max", "p95",
+              "count");
   for (const auto& [name, s] : r.stats) {
     std::printf("%-11s %9.4f %9.4f %9.4f %9.4f %9.4f %9zu\n", name.c_str(), s.mean, s.std, s.rms,
                 s.max, s.p95, s.count);
@@ -110,9 +112,10 @@ void print_evaluation(const eval::EvaluationResult& r) {
                 r.hausdorff->ref_to_cmp, r.hausdorff->cmp_to_ref, r.hausdorff->symmetric);
   }
   if (r.octree) {
-    std::printf("thesis octree (Eqs 4.20-4.22, level %d, %zu cells): C/C %.4f, uC/M %.4f, sC/M %.4f mm\n",
-                r.octree->level, r.octree->cells, r.octree->c2c, r.octree->c2m_unsigned,
-                r.octree->c2m_signed);
+    std::printf(
+        "thesis octree (Eqs 4.20-4.22, level %d, %zu cells): C/C %.4f, uC/M %.4f, sC/M %.4f mm\n",
+        r.octree->level, r.octree->cells, r.octree->c2c, r.octree->c2m_unsigned,
+        r.octree->c2m_signed);
   }
 }
 

@@ -1,6 +1,8 @@
 #include "tactile/eval/evaluation.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <optional>
 
 #include "tactile/eval/c2c.hpp"
 #include "tactile/eval/nearest_neighbors.hpp"
@@ -90,25 +92,38 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
   StepTimer timer(result, progress);
   result.reference_is_mesh = reference.mesh.has_value();
 
-  const geom::PointCloud compared_cloud = as_cloud(compared, options.compared_sampling);
-  const geom::PointCloud reference_cloud = as_cloud(reference, options.reference_sampling);
+  geom::PointCloud compared_cloud = as_cloud(compared, options.compared_sampling);
+  // A reference mesh is sampled only for what needs reference points: C2C, Hausdorff
+  // (mesh -> compared), the octree metrics and alignment. C2M alone uses the mesh itself.
+  const bool needs_reference_points = !reference.mesh || options.c2c || options.hausdorff ||
+                                      options.thesis_octree || options.align != AlignMethod::None;
+  const geom::PointCloud reference_cloud =
+      needs_reference_points ? as_cloud(reference, options.reference_sampling) : geom::PointCloud{};
   result.reference_points = reference_cloud.size();
-  if (auto warning = unit_mismatch_warning(reference_cloud, compared_cloud)) {
-    result.warnings.push_back(*warning);
-  }
+  const auto warning = reference.mesh ? unit_mismatch_warning(geom::bounding_box(*reference.mesh),
+                                                              bounding_box(compared_cloud))
+                                      : unit_mismatch_warning(reference_cloud, compared_cloud);
+  if (warning) result.warnings.push_back(*warning);
   timer.done("sampling");
 
   result.alignment = align(compared_cloud, reference_cloud, options);
-  result.compared_points = transform_points(result.alignment.matrix, compared_cloud.points);
+  result.compared_points = options.align == AlignMethod::None
+                               ? std::move(compared_cloud.points)  // identity: no copy
+                               : transform_points(result.alignment.matrix, compared_cloud.points);
   timer.done("alignment");
 
   const std::vector<Eigen::Vector3d>& points = result.compared_points;
-  if (options.c2m && reference.mesh) {
+  // One index of the reference mesh serves C2M, Hausdorff and the octree metrics.
+  std::optional<C2MReference> mesh_index;
+  if (reference.mesh && (options.c2m || options.hausdorff || options.thesis_octree)) {
+    mesh_index.emplace(*reference.mesh);
+  }
+  if (options.c2m && mesh_index) {
     C2MOptions c2m;
     c2m.sign = options.sign;
     c2m.max_distance = options.max_distance;
     c2m.threads = options.threads;
-    c2m_distances(points, *reference.mesh, c2m, result.field);
+    c2m_distances(points, *mesh_index, c2m, result.field);
     add_stats(result, "c2m", result.field.c2m, result.field.c2m_valid);
     add_stats(result, "c2m_signed", result.field.c2m_signed, result.field.c2m_valid);
     timer.done("c2m");
@@ -125,19 +140,24 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
     timer.done("c2c");
   }
   if (options.hausdorff) {
-    result.hausdorff = reference.mesh ? hausdorff_distance(points, *reference.mesh,
-                                                           reference_cloud.points, options.threads)
-                                      : hausdorff_distance(points, reference_cloud.points,
-                                                           options.threads);
+    // compared -> reference reuses the C2M distances when there is no max distance (the
+    // Hausdorff distance must see every point).
+    const bool reuse = !result.field.c2m.empty() && !std::isfinite(options.max_distance);
+    result.hausdorff =
+        reuse ? hausdorff_from_distances(points, result.field.c2m, result.field.c2m_valid,
+                                         reference_cloud.points, options.threads)
+        : mesh_index
+            ? hausdorff_distance(points, *mesh_index, reference_cloud.points, options.threads)
+            : hausdorff_distance(points, reference_cloud.points, options.threads);
     timer.done("hausdorff");
   }
   if (options.thesis_octree) {
     ThesisOctreeOptions octree;
     octree.threads = options.threads;
-    result.octree = reference.mesh ? thesis_octree_metrics(points, *reference.mesh,
-                                                           reference_cloud.points, octree)
-                                   : thesis_octree_metrics(points, reference_cloud.points,
-                                                           reference_cloud.normals, octree);
+    result.octree = mesh_index
+                        ? thesis_octree_metrics(points, *mesh_index, reference_cloud.points, octree)
+                        : thesis_octree_metrics(points, reference_cloud.points,
+                                                reference_cloud.normals, octree);
     timer.done("thesis_octree");
   }
   return result;

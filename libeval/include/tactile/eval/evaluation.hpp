@@ -32,12 +32,12 @@ struct EvaluationOptions {
   SamplingOptions reference_sampling{200000, 0.0, 2, true};
 
   AlignMethod align = AlignMethod::None;
-  std::string pairs_file;          // AlignMethod::Pairs: compared/reference point pairs
-  bool pairs_with_scale = false;   // similarity instead of rigid
-  IcpOptions icp;                  // AlignMethod::Icp, and the fine stage of Auto
-  CoarseOptions coarse;            // AlignMethod::Auto
+  std::string pairs_file;         // AlignMethod::Pairs: compared/reference point pairs
+  bool pairs_with_scale = false;  // similarity instead of rigid
+  IcpOptions icp;                 // AlignMethod::Icp, and the fine stage of Auto
+  CoarseOptions coarse;           // AlignMethod::Auto
 
-  bool c2m = true;         // needs a mesh reference (skipped with a note otherwise)
+  bool c2m = true;  // needs a mesh reference (skipped with a note otherwise)
   bool c2c = true;
   bool hausdorff = true;
   bool thesis_octree = true;
@@ -50,7 +50,7 @@ struct EvaluationOptions {
 using ProgressCallback = std::function<void(const std::string& step, double seconds)>;
 
 struct EvaluationResult {
-  AlignmentResult alignment;        // identity with method "none" when not aligned
+  AlignmentResult alignment;                     // identity with method "none" when not aligned
   std::vector<Eigen::Vector3d> compared_points;  // after alignment, reference frame
   std::size_t reference_points = 0;              // points of the reference cloud used
   bool reference_is_mesh = false;
@@ -59,7 +59,7 @@ struct EvaluationResult {
   std::vector<std::pair<std::string, DistanceStats>> stats;
   std::optional<HausdorffResult> hausdorff;
   std::optional<ThesisOctreeMetrics> octree;
-  std::vector<std::string> warnings;   // e.g. a likely unit mismatch, skipped metrics
+  std::vector<std::string> warnings;  // e.g. a likely unit mismatch, skipped metrics
   std::vector<std::pair<std::string, double>> timings;  // step -> seconds
 
   const DistanceStats* find_stats(const std::string& name) const;
@@ -68,8 +68,7 @@ struct EvaluationResult {
 // Throws InputError for unusable input (empty clouds, meshes without triangles, fewer than
 // three point pairs, ...).
 EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
-                          const EvaluationOptions& options,
-                          const ProgressCallback& progress = {});
+                          const EvaluationOptions& options, const ProgressCallback& progress = {});
 
 // The compared points with their distances as scalar fields (c2m_signed, c2m, c2c, c2c_x,
 // c2c_y, c2c_z), for write_cloud_ply (CloudCompare opens them as scalar fields).
