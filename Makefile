@@ -32,7 +32,8 @@ fuzz: deps
 asan: deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS) --target geom_tests
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 build-asan/bin/geom_tests
+	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/lsan.supp \
+	  UBSAN_OPTIONS=print_stacktrace=1 build-asan/bin/geom_tests
 
 asan-all: deps
 	cmake --preset asan

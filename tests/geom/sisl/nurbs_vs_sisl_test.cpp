@@ -38,6 +38,11 @@ constexpr double kTolerance = 1e-9;
 
 const std::string kOracleDir = std::string(TACTILE_SHARED_DIR) + "/oracles/nurbs/";
 
+// The recorded oracle files live in ../shared beside the checkout, which users of the
+// project do not have: the tests that read them skip with a message instead.
+bool oracle_file_present(const std::string& path) { return static_cast<bool>(std::ifstream(path)); }
+constexpr const char* kNoOracle = "oracle file absent (../shared is not beside the checkout): ";
+
 double uniform(std::mt19937& rng, double lo, double hi) {
   return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
 }
@@ -227,6 +232,7 @@ TEST(NurbsVsSisl, Example3x3PatchMatchesRecordedOracleOutput) {
   // example_out_3x3.txt: "u v x y z nx ny nz |SuxSv|", printed with 10 decimals (6 for the
   // length): agreement to half a unit in the last printed place.
   const std::string path = kOracleDir + "example_out_3x3.txt";
+  if (!oracle_file_present(path)) GTEST_SKIP() << kNoOracle << path;
   std::ifstream in(path);
   ASSERT_TRUE(in) << "cannot read oracle file " << path;
   const NurbsSurface patch = example_3x3_patch();
@@ -249,7 +255,9 @@ TEST(NurbsVsSisl, Example3x3PatchMatchesRecordedOracleOutput) {
 }
 
 TEST(NurbsVsSisl, QuarterCylinderMatchesSisl) {
-  const NurbsSurface cylinder = read_patch(kOracleDir + "cyl_patch.txt");
+  const std::string path = kOracleDir + "cyl_patch.txt";
+  if (!oracle_file_present(path)) GTEST_SKIP() << kNoOracle << path;
+  const NurbsSurface cylinder = read_patch(path);
   const Deviations dev = compare_surface_with_sisl(cylinder, 2);
   dev.print("quarter cylinder");
   // And the oracle data is the exact cylinder: radius 10 about the y axis.
