@@ -17,6 +17,7 @@
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/stl_io.hpp"
+#include "vertex_index.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -31,23 +32,6 @@ std::string one_line(std::string text) {
   }
   while (!text.empty() && text.back() == ' ') text.pop_back();
   return text.empty() ? "unknown assimp error" : text;
-}
-
-using PositionKey = std::array<std::uint64_t, 3>;
-
-struct PositionKeyHash {
-  std::size_t operator()(const PositionKey& k) const noexcept {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the three words
-    for (std::uint64_t w : k) h = (h ^ w) * 1099511628211ull;
-    return static_cast<std::size_t>(h ^ (h >> 31));
-  }
-};
-
-std::uint64_t double_bits(double d) {
-  if (d == 0.0) d = 0.0;  // -0 and +0 are one position
-  std::uint64_t bits;
-  std::memcpy(&bits, &d, sizeof bits);
-  return bits;
 }
 
 // Appends the triangles of assimp meshes to one indexed mesh, merging equal positions:
@@ -89,12 +73,7 @@ class SceneMerger {
   }
 
  private:
-  int index_of(const Eigen::Vector3d& p) {
-    const PositionKey key{double_bits(p.x()), double_bits(p.y()), double_bits(p.z())};
-    const auto [it, inserted] = index_.try_emplace(key, static_cast<int>(mesh_.vertices.size()));
-    if (inserted) mesh_.vertices.push_back(p);
-    return it->second;
-  }
+  int index_of(const Eigen::Vector3d& p) { return index_.index_of(p, mesh_.vertices); }
 
   void record_normal(int vertex, const aiVector3D& n) {
     const Eigen::Vector3d normal(n.x, n.y, n.z);
@@ -107,7 +86,7 @@ class SceneMerger {
 
   const std::string& where_;
   Mesh mesh_;
-  std::unordered_map<PositionKey, int, PositionKeyHash> index_;
+  detail::VertexIndex index_;
   std::vector<Eigen::Vector3d> normals_;
   bool normals_complete_ = true;
   bool normals_conflict_ = false;

@@ -17,6 +17,7 @@
 #include "file_bytes.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "vertex_index.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -30,31 +31,13 @@ constexpr std::size_t kTriangleBytes = 50;
 // ---------------------------------------------------------------------------------------
 // Vertex merging
 
-// Bit patterns of a float vertex, with -0 mapped to +0 so that the two zeros merge.
-using VertexKey = std::array<std::uint32_t, 3>;
-
-struct VertexKeyHash {
-  std::size_t operator()(const VertexKey& k) const noexcept {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the three words
-    for (std::uint32_t w : k) h = (h ^ w) * 1099511628211ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-
-std::uint32_t float_bits(float f) {
-  if (f == 0.0f) f = 0.0f;  // -0 -> +0
-  std::uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  return bits;
-}
-
 // Turns a triangle soup into an indexed mesh, merging exactly equal positions.
 class IndexedMeshBuilder {
  public:
   explicit IndexedMeshBuilder(std::size_t triangle_hint) {
     mesh_.triangles.reserve(triangle_hint);
     mesh_.vertices.reserve(triangle_hint / 2 + 3);  // closed meshes: V ~ T / 2
-    index_of_.reserve(triangle_hint / 2 + 3);
+    index_.reserve(triangle_hint / 2 + 3);
   }
 
   void add_triangle(const std::array<float, 9>& xyz) {
@@ -66,15 +49,13 @@ class IndexedMeshBuilder {
   Mesh take() { return std::move(mesh_); }
 
  private:
+  // Floats convert to doubles exactly, so merging the doubles merges equal floats.
   int vertex_index(const float* p) {
-    const VertexKey key{float_bits(p[0]), float_bits(p[1]), float_bits(p[2])};
-    const auto [it, inserted] = index_of_.try_emplace(key, static_cast<int>(mesh_.vertices.size()));
-    if (inserted) mesh_.vertices.emplace_back(p[0], p[1], p[2]);
-    return it->second;
+    return index_.index_of(Eigen::Vector3d(p[0], p[1], p[2]), mesh_.vertices);
   }
 
   Mesh mesh_;
-  std::unordered_map<VertexKey, int, VertexKeyHash> index_of_;
+  detail::VertexIndex index_;
 };
 
 bool all_finite(const std::array<float, 9>& xyz) {
