@@ -13,6 +13,7 @@
 #include "tactile/eval/c2c.hpp"
 #include "tactile/eval/c2m.hpp"
 #include "tactile/eval/distance_stats.hpp"
+#include "tactile/geom/uv_sphere.hpp"
 
 namespace {
 
@@ -21,6 +22,7 @@ using tactile::eval::C2COptions;
 using tactile::eval::C2MOptions;
 using tactile::eval::DistanceField;
 using tactile::geom::Mesh;
+using tactile::geom::uv_sphere;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kPoints = 1000000;
@@ -44,35 +46,6 @@ Mesh height_field(int n) {
       m.triangles.emplace_back(a, b, d);
       m.triangles.emplace_back(a, d, c);
     }
-  }
-  return m;
-}
-
-// Latitude-longitude sphere of radius 50 mm: 448 x 224 gives 199,808 triangles.
-Mesh uv_sphere(int slices, int stacks) {
-  const double radius = 50.0;
-  Mesh m;
-  m.vertices.emplace_back(0, 0, radius);
-  for (int i = 1; i < stacks; ++i) {
-    const double theta = kPi * i / stacks;
-    for (int j = 0; j < slices; ++j) {
-      const double phi = 2 * kPi * j / slices;
-      m.vertices.emplace_back(radius * std::sin(theta) * std::cos(phi),
-                              radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta));
-    }
-  }
-  m.vertices.emplace_back(0, 0, -radius);
-  const int south = static_cast<int>(m.vertices.size()) - 1;
-  auto ring = [&](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-  for (int j = 0; j < slices; ++j) m.triangles.emplace_back(0, ring(1, j), ring(1, j + 1));
-  for (int i = 1; i + 1 < stacks; ++i) {
-    for (int j = 0; j < slices; ++j) {
-      m.triangles.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
-      m.triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
-    }
-  }
-  for (int j = 0; j < slices; ++j) {
-    m.triangles.emplace_back(south, ring(stacks - 1, j + 1), ring(stacks - 1, j));
   }
   return m;
 }
@@ -117,7 +90,7 @@ const Mesh& height_field_mesh() {
 }
 
 const Mesh& sphere_mesh() {
-  static const Mesh mesh = uv_sphere(448, 224);
+  static const Mesh mesh = uv_sphere(50.0, 448, 224);
   return mesh;
 }
 

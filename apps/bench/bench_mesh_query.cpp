@@ -7,44 +7,17 @@
 #include <vector>
 
 #include "tactile/geom/mesh_query.hpp"
+#include "tactile/geom/uv_sphere.hpp"
 
 namespace {
 
 using Eigen::Vector3d;
 using tactile::geom::Mesh;
 using tactile::geom::MeshQuery;
+using tactile::geom::uv_sphere;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadius = 50.0;  // mm
 constexpr int kQueries = 100000;
-
-// Latitude-longitude sphere: 2 slices (stacks - 1) triangles; 448 x 224 gives 199,808.
-Mesh uv_sphere(double radius, int slices, int stacks) {
-  Mesh m;
-  m.vertices.emplace_back(0, 0, radius);
-  for (int i = 1; i < stacks; ++i) {
-    const double theta = kPi * i / stacks;
-    for (int j = 0; j < slices; ++j) {
-      const double phi = 2 * kPi * j / slices;
-      m.vertices.emplace_back(radius * std::sin(theta) * std::cos(phi),
-                              radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta));
-    }
-  }
-  m.vertices.emplace_back(0, 0, -radius);
-  const int south = static_cast<int>(m.vertices.size()) - 1;
-  auto ring = [&](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-  for (int j = 0; j < slices; ++j) m.triangles.emplace_back(0, ring(1, j), ring(1, j + 1));
-  for (int i = 1; i + 1 < stacks; ++i) {
-    for (int j = 0; j < slices; ++j) {
-      m.triangles.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
-      m.triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
-    }
-  }
-  for (int j = 0; j < slices; ++j) {
-    m.triangles.emplace_back(south, ring(stacks - 1, j + 1), ring(stacks - 1, j));
-  }
-  return m;
-}
 
 const Mesh& sphere_mesh() {
   static const Mesh mesh = uv_sphere(kRadius, 448, 224);

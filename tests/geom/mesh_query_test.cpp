@@ -7,6 +7,7 @@
 #include <random>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/uv_sphere.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -23,35 +24,6 @@ Mesh unit_cube() {
   for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
   m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
-
-// Latitude-longitude sphere centred at the origin, outward-oriented:
-// 2 slices (stacks - 1) triangles, poles as single vertices.
-Mesh uv_sphere(double radius, int slices, int stacks) {
-  Mesh m;
-  m.vertices.emplace_back(0, 0, radius);
-  for (int i = 1; i < stacks; ++i) {
-    const double theta = kPi * i / stacks;
-    for (int j = 0; j < slices; ++j) {
-      const double phi = 2 * kPi * j / slices;
-      m.vertices.emplace_back(radius * std::sin(theta) * std::cos(phi),
-                              radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta));
-    }
-  }
-  m.vertices.emplace_back(0, 0, -radius);
-  const int south = static_cast<int>(m.vertices.size()) - 1;
-  auto ring = [&](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-  for (int j = 0; j < slices; ++j) m.triangles.emplace_back(0, ring(1, j), ring(1, j + 1));
-  for (int i = 1; i + 1 < stacks; ++i) {
-    for (int j = 0; j < slices; ++j) {
-      m.triangles.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
-      m.triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
-    }
-  }
-  for (int j = 0; j < slices; ++j) {
-    m.triangles.emplace_back(south, ring(stacks - 1, j + 1), ring(stacks - 1, j));
-  }
   return m;
 }
 
