@@ -177,15 +177,25 @@ void PressureControlOptions::validate() const {
 namespace {
 
 Box pressure_observation_space(const PressureControlOptions& o) {
-  Eigen::VectorXd low(kPressureObservationSize), high(kPressureObservationSize);
-  low << -o.effort_bound_Nm, -o.effort_bound_Nm, -o.effort_bound_Nm, -o.effort_bound_Nm,
+  const int n = pressure_observation_size(o);
+  Eigen::VectorXd low(n), high(n);
+  low.head<8>() << -o.effort_bound_Nm, -o.effort_bound_Nm, -o.effort_bound_Nm, -o.effort_bound_Nm,
       o.baro_min_counts, -1.0, -1.0, -1.0;
-  high << o.effort_bound_Nm, o.effort_bound_Nm, o.effort_bound_Nm, o.effort_bound_Nm,
+  high.head<8>() << o.effort_bound_Nm, o.effort_bound_Nm, o.effort_bound_Nm, o.effort_bound_Nm,
       o.baro_max_counts, 1.0, 1.0, 1.0;
+  if (o.observe_command) {
+    const double range = o.incremental ? 2.0 : 1.0;  // the incremental command's clamp
+    low(kCommand) = -range;
+    high(kCommand) = range;
+  }
   return Box(low, high);
 }
 
 }  // namespace
+
+int pressure_observation_size(const PressureControlOptions& options) {
+  return options.observe_command ? kPressureObservationSize : kPressureObservationSize - 1;
+}
 
 PressureControlEnv::PressureControlEnv(std::shared_ptr<const PressureSurface> surface,
                                        const PressureControlOptions& options)
@@ -239,10 +249,11 @@ Obs PressureControlEnv::observe(double offset_mm, const Contact& contact, double
   const Eigen::Vector4d efforts = -(arm_.joint_efforts(q, force) + arm_.gravity_efforts(q));
   const Eigen::Vector3d gravity_in_tool =
       arm_.forward(q).rotation.transpose() * Eigen::Vector3d(0.0, 0.0, -1.0);
-  Obs obs(kPressureObservationSize);
+  Obs obs(observation_space_.size());
   obs.head<4>() = efforts;
   obs(kBaro) = barometer_->read(contact.baro_counts, steps_ * options_.control_period_s);
-  obs.tail<3>() = gravity_in_tool;
+  obs.segment<3>(kGravityX) = gravity_in_tool;
+  if (options_.observe_command) obs(kCommand) = last_command_ / options_.step_mm;
   return obs;
 }
 

@@ -107,7 +107,7 @@ TEST(PressureControlEnv, SameSeedSameEpisodeAndOtherSeedOtherEpisode) {
   EXPECT_NE(obs_a, obs_c);
 }
 
-TEST(PressureControlEnv, ObservationLayoutIsEffortsBaroGravity) {
+TEST(PressureControlEnv, ObservationLayoutIsEffortsBaroGravityCommand) {
   PressureControlEnv env(flat_surface(), nominal_options());
   EXPECT_EQ(env.observation_space().size(), kPressureObservationSize);
   EXPECT_EQ(env.action_space().size(), 1);
@@ -123,6 +123,32 @@ TEST(PressureControlEnv, ObservationLayoutIsEffortsBaroGravity) {
   // pitch joints' efforts are not.
   EXPECT_NEAR(r.obs(kEffort1), 0.0, 1e-6);
   EXPECT_GT(r.obs.segment<3>(kEffort1 + 1).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_DOUBLE_EQ(r.obs(kCommand), -0.5);  // the action just sent
+}
+
+TEST(PressureControlEnv, LastCommandIsObservedUnlessThesisObservation) {
+  PressureControlOptions o = nominal_options();
+  o.latency_min_steps = o.latency_max_steps = 2;
+  PressureControlEnv env(flat_surface(), o);
+  EXPECT_DOUBLE_EQ(env.reset(3).first(kCommand), 0.0);  // Algorithm 2: standing at p_i
+  EXPECT_DOUBLE_EQ(env.step(Action::Constant(1, 0.3)).obs(kCommand), 0.3);
+  EXPECT_DOUBLE_EQ(env.step(Action::Constant(1, 2.0)).obs(kCommand), 1.0);  // clamped
+  EXPECT_DOUBLE_EQ(env.observation_space().low()(kCommand), -1.0);
+  EXPECT_DOUBLE_EQ(env.observation_space().high()(kCommand), 1.0);
+
+  o.incremental = true;
+  PressureControlEnv incremental(flat_surface(), o);
+  EXPECT_DOUBLE_EQ(incremental.observation_space().high()(kCommand), 2.0);
+  incremental.reset(3);
+  incremental.step(Action::Constant(1, 0.5));
+  EXPECT_DOUBLE_EQ(incremental.step(Action::Constant(1, 0.5)).obs(kCommand), 1.0);
+
+  o.incremental = false;
+  o.observe_command = false;
+  PressureControlEnv thesis(flat_surface(), o);
+  EXPECT_EQ(thesis.observation_space().size(), kPressureObservationSize - 1);
+  EXPECT_EQ(pressure_observation_size(o), 8);
+  EXPECT_EQ(thesis.reset(3).first.size(), 8);
 }
 
 TEST(PressureControlEnv, LatencyOfTwoStepsShowsThePreviousCommand) {

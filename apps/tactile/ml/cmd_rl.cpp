@@ -34,9 +34,14 @@ struct EnvChoice {
   std::string surface = "3";  // a reference surface, unless mesh is given
   std::string mesh;
   bool incremental = false;
+  bool thesis_observation = false;  // the thesis' 8 values, without the last command
 
   nlohmann::json to_json() const {
-    return {{"env", env}, {"surface", surface}, {"mesh", mesh}, {"incremental", incremental}};
+    return {{"env", env},
+            {"surface", surface},
+            {"mesh", mesh},
+            {"incremental", incremental},
+            {"thesis_observation", thesis_observation}};
   }
 };
 
@@ -66,6 +71,7 @@ class EnvFactory {
     }
     rl::PressureControlOptions options;
     options.incremental = choice_.incremental;
+    options.observe_command = !choice_.thesis_observation;
     return rl::make_pressure_env(surface_, options);
   }
 
@@ -81,6 +87,8 @@ void add_env_options(CLI::App* app, EnvChoice& choice) {
   app->add_option("--mesh", choice.mesh, "pressure: ground-truth mesh file instead (STL/OBJ/PLY)");
   app->add_flag("--incremental", choice.incremental,
                 "pressure: the action moves from the last command, not from p_i");
+  app->add_flag("--thesis-observation", choice.thesis_observation,
+                "pressure: observe the thesis' 8 values only (no last command)");
 }
 
 // Figures 5.4 and 5.5: mean episode reward and length per training iteration.
@@ -200,7 +208,7 @@ struct BaselineOptions {
   std::string json;
 };
 
-// The two hand-made controllers of pressure_baselines.hpp, tuned on episodes 0..N-1 and
+// The hand-made controllers of pressure_baselines.hpp, tuned on episodes 0..N-1 and
 // evaluated on the held-out episodes SEED..SEED+N-1.
 int run_baselines(const BaselineOptions& o) {
   if (o.env.env != "pressure")
@@ -227,6 +235,16 @@ int run_baselines(const BaselineOptions& o) {
   };
   report("fixed_offset", rl::tune_fixed_offset(*env, tuning));
   report("proportional", rl::tune_proportional(*env, tuning));
+  if (!o.env.thesis_observation) {  // integral action needs the last command
+    const rl::TunedIntegralController t = rl::tune_integral(*env, tuning);
+    const rl::EvaluationResult r = rl::evaluate_policy(*env, t.controller, held_out);
+    std::printf("%-13s gain %.2f: held-out mean episode reward %.3f, length %.2f (tuning %.3f)\n",
+                "integral", t.controller.gain, r.mean_episode_reward, r.mean_episode_length,
+                t.training.mean_episode_reward);
+    j["integral"] = {{"gain", t.controller.gain},
+                     {"mean_episode_reward", r.mean_episode_reward},
+                     {"mean_episode_length", r.mean_episode_length}};
+  }
   if (!o.json.empty()) {
     geom::write_file_atomically(o.json, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   }
@@ -249,6 +267,9 @@ void default_env_from_policy(EvalOptions& o, const CLI::App& e) {
   if (e.count("--surface") == 0) o.env.surface = j.value("surface", o.env.surface);
   if (e.count("--mesh") == 0) o.env.mesh = j.value("mesh", o.env.mesh);
   if (e.count("--incremental") == 0) o.env.incremental = j.value("incremental", false);
+  if (e.count("--thesis-observation") == 0) {
+    o.env.thesis_observation = j.value("thesis_observation", false);
+  }
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // Learning test (ctest label "learning"): PPO learns the thesis' pressure control from
-// scratch on the default environment (surface 3's simulated reconstruction), beats the
-// tuned fixed offset and comes close to the tuned proportional controller on held-out
-// waypoints (issue 6, "How it is checked"). Two seeds here; the five-seed study is a
-// documented command (doc/results.md).
+// scratch on the default environment (surface 3's simulated reconstruction) for 4 of 5
+// seeds, and beats the tuned fixed offset and the tuned proportional controller on
+// held-out waypoints (issue 6, "How it is checked"). The tuned integral controller is
+// printed next to them: the strongest hand-made yardstick (doc/results.md).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,16 +17,16 @@
 namespace tactile::rl {
 namespace {
 
-// The issue asks for 40 and 45; measured with these settings: 37.1-39.7 reward and
-// 45.6-48.1 length (doc/results.md, "Pressure control"), so the test guards what the
-// learner reaches today, not the issue's target.
-constexpr double kMinMeanReward = 36.0;  // of 50
-constexpr double kMinMeanLength = 43.0;  // of 50
+// The issue's targets, for at least 4 of the 5 seeds.
+constexpr double kMinMeanReward = 40.0;  // of 50
+constexpr double kMinMeanLength = 45.0;  // of 50
+constexpr int kSeeds = 5;
+constexpr int kMinSeedsReaching = 4;
 // The issue's 3 minutes of wall time on 2 cores, checked as this process's CPU time: the
 // shared CI machine is often loaded (wall 166-216 s per seed at a load of 8 on 2 cores,
 // about 45 s on an idle one).
 constexpr double kCpuBudgetSeconds = 180.0;
-constexpr std::int64_t kTrainingSteps = 120 * 2048;
+constexpr std::int64_t kTrainingSteps = 80 * 2048;
 
 std::shared_ptr<const PressureSurface> default_surface() {
   static const auto surface = PressureSurface::reference("3", PressureSurfaceOptions::defaults());
@@ -51,7 +51,7 @@ EvaluationResult train_and_evaluate(std::uint64_t seed) {
   options.seed = seed;
   PpoTrainer trainer(envs, options);
   trainer.learn(kTrainingSteps, [](const UpdateLog& l) {
-    if (l.iteration % 10 == 0) std::printf("%s\n", format_update_log(l).c_str());
+    if (l.iteration % 20 == 0) std::printf("%s\n", format_update_log(l).c_str());
   });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -74,22 +74,29 @@ TEST(PpoPressureLearning, LearnsPressureControlAndBeatsTunedControllers) {
   tuning.seed = 0;
   const TunedController fixed = tune_fixed_offset(*env, tuning);
   const TunedController proportional = tune_proportional(*env, tuning, 0.1);
+  const TunedIntegralController integral = tune_integral(*env, tuning);
   const double fixed_score =
       evaluate_policy(*env, fixed.controller, held_out()).mean_episode_reward;
   const double proportional_score =
       evaluate_policy(*env, proportional.controller, held_out()).mean_episode_reward;
-  std::printf("fixed offset %.2f: %.2f; proportional (%.2f, gain %.2f): %.2f\n",
-              fixed.controller.bias, fixed_score, proportional.controller.bias,
-              proportional.controller.gain, proportional_score);
-  for (std::uint64_t seed : {1u, 2u}) {
-    const EvaluationResult r = train_and_evaluate(seed);
-    EXPECT_GE(r.mean_episode_reward, kMinMeanReward) << "seed " << seed;
-    EXPECT_GE(r.mean_episode_length, kMinMeanLength) << "seed " << seed;
+  const double integral_score =
+      evaluate_policy(*env, integral.controller, held_out()).mean_episode_reward;
+  std::printf(
+      "fixed offset %.2f: %.2f; proportional (%.2f, gain %.2f): %.2f; integral (gain %.2f): "
+      "%.2f\n",
+      fixed.controller.bias, fixed_score, proportional.controller.bias,
+      proportional.controller.gain, proportional_score, integral.controller.gain, integral_score);
+  int reaching = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const EvaluationResult r = train_and_evaluate(static_cast<std::uint64_t>(seed));
+    if (r.mean_episode_reward >= kMinMeanReward && r.mean_episode_length >= kMinMeanLength) {
+      ++reaching;
+    }
     EXPECT_GT(r.mean_episode_reward, fixed_score) << "seed " << seed;
-    // The tuned proportional controller is about as good (38.4 against 38.7-39.7 on 100
-    // held-out episodes): PPO must at least come close.
-    EXPECT_GT(r.mean_episode_reward, proportional_score - 2.0) << "seed " << seed;
+    EXPECT_GT(r.mean_episode_reward, proportional_score) << "seed " << seed;
   }
+  EXPECT_GE(reaching, kMinSeedsReaching)
+      << "seeds reaching " << kMinMeanReward << " reward and " << kMinMeanLength << " length";
 }
 
 }  // namespace

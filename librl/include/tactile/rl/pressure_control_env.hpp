@@ -12,8 +12,10 @@
 //     from p_i; PressureControlOptions::incremental adds it to the last command instead).
 //   contact physics: libsense's compliant_module.hpp (settle_disk, contact_force_N,
 //     barometer_response_counts) and barometer_model.hpp (noise, quantisation, drift).
-//   observation (8): the 4 joint efforts (N m, as the recordings' efforts), the barometer
-//     level (counts), the gravity direction in the tool frame (3, unit).
+//   observation (9): the 4 joint efforts (N m, as the recordings' efforts), the barometer
+//     level (counts), the gravity direction in the tool frame (3, unit), and the last
+//     command (the agent's own previous action; observe_command = false drops it, giving
+//     the thesis' 8 values).
 //   reward (Eq 4.26, Figure 4.18): pressure_reward(baro); terminated when
 //     pressure_terminal(baro). The 50-step limit is TimeLimit's (make_pressure_env).
 #include <Eigen/Core>
@@ -121,6 +123,14 @@ struct PressureControlOptions {
   double effort_bound_Nm = 4.1;   // XM430-W350 stall torque: the efforts' Box
   double baro_min_counts = -2.0;  // the thesis' observed barometer range (Section 4.2.3)
   double baro_max_counts = 500.0;
+  // Append the last command (offset / step_mm: the previous action, in [-1, 1]; [-2, 2]
+  // incremental) to the observation. Why: the waypoint's error along the normal (0.9 mm
+  // RMS) is about the band's width (1 mm), so the offset that keeps the barometer in the
+  // band differs per waypoint; a memoryless map from the reading to an *absolute* offset
+  // cannot reach it everywhere (the tuned proportional controller stalls at 38 of 50),
+  // while reading + own last command is what a controller with integral action needs.
+  // The real robot knows its command (the joint goal it sent); doc/rl.md.
+  bool observe_command = true;
   sense::CompliantModuleOptions module = PressureSurfaceOptions::defaults().module;
 
   // Throws InputError("pressure env", ...) for a non-positive step or period, an empty or
@@ -135,8 +145,13 @@ enum PressureObservation : int {
   kGravityX = 5,  // gravity direction in the tool frame (x: tool axis), unit
   kGravityY = 6,
   kGravityZ = 7,
-  kPressureObservationSize = 8,
+  kCommand = 8,  // the last command / step_mm (PressureControlOptions::observe_command)
+  kPressureObservationSize = 9,
 };
+
+// The observation's size for these options: kPressureObservationSize, or 8 without the
+// last command.
+int pressure_observation_size(const PressureControlOptions& options);
 
 class PressureControlEnv : public Env {
  public:
