@@ -1,12 +1,14 @@
-// PPO on the reach task (issue 6): environment steps per second including the updates
-// (target >= 5,000 on 2 cores), and the latency of one action of a saved policy
-// (target <= 50 us). LibTorch runs on one intra-op thread (PpoOptions' default).
+// PPO on the reach task and on the default pressure-control env (issue 6): environment
+// steps per second including the updates (target >= 5,000 on 2 cores), and the latency of
+// one action of a saved policy (target <= 50 us). LibTorch runs on one intra-op thread (PpoOptions'
+// default).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "tactile/rl/policy.hpp"
 #include "tactile/rl/ppo.hpp"
+#include "tactile/rl/pressure_control_env.hpp"
 #include "tactile/rl/reach_env.hpp"
 #include "tactile/rl/time_limit.hpp"
 
@@ -40,6 +42,28 @@ void BM_PpoReach_StepsPerSecondWithUpdates(benchmark::State& state) {
 BENCHMARK(BM_PpoReach_StepsPerSecondWithUpdates)
     ->Arg(1)
     ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
+
+// The same on the default pressure env (surface 3's reconstruction, computed once before
+// the timing, as `tactile rl train` does): what training the thesis' task costs.
+void BM_PpoPressure_StepsPerSecondWithUpdates(benchmark::State& state) {
+  static const auto surface = PressureSurface::reference("3", PressureSurfaceOptions::defaults());
+  SyncVectorEnv envs = SyncVectorEnv::make(1, [](int) { return make_pressure_env(surface); });
+  PpoOptions options;
+  options.log_std_init = -1.0;
+  PpoTrainer trainer(envs, options);
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const UpdateLog log = trainer.iterate();
+    benchmark::DoNotOptimize(log.policy_loss);
+    steps += options.n_steps;
+  }
+  state.counters["env_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PpoPressure_StepsPerSecondWithUpdates)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3.0);

@@ -26,6 +26,9 @@ rl:
   iterations: 2
   n_steps: 256
   eval_episodes: 2
+pressure:
+  iterations: 4
+  eval_episodes: 5
 YAML
 
 expect_config_error() {  # expect_config_error PATTERN CONFIG-TEXT
@@ -69,7 +72,8 @@ for f in config.yaml run.json report.html tables/table-5.1.md tables/table-5.1.j
   tables/table-5.2.md tables/table-5.2.json tables/table-5.3.md tables/table-5.3.json \
   figures/figure-5.1.png figures/surface3_kinect_c2m.png figures/mug_tactile_c2m.png \
   figures/surface3_c2m.png figures/sensitivity_spacing.png figures/sensitivity_orientation.png \
-  figures/rl_reach_training.png; do
+  figures/rl_reach_training.png tables/rl-pressure.md tables/rl-pressure.json \
+  figures/reward_curve.png figures/episode_length_curve.png; do
   [ -s "$tmp/run/$f" ] || { echo "missing or empty: $f"; exit 1; }
 done
 for f in "$tmp"/run/figures/*.png; do
@@ -90,12 +94,15 @@ assert len(json.dumps(s)) > 200
 info = json.load(open(run + "/run.json"))
 assert info["seed"] == 1 and info["toolkit"]["version"] and info["compiler"]
 assert [x["status"] for x in info["stages"]] == ["ran"] * len(info["stages"]), info["stages"]
+p = json.load(open(run + "/tables/rl-pressure.json"))
+assert p["policy"]["episodes"] == 5 and 0 <= p["policy"]["mean_episode_reward"] <= 50, p
+assert 0 < p["baselines"]["integral"]["mean_episode_reward"] <= 50, p["baselines"]
 PY
 grep -q 'data:image/png;base64,' "$tmp/run/report.html"
 ! grep -q 'src="http' "$tmp/run/report.html" || { echo "report loads from the network"; exit 1; }
 
 second=$(run "$tmp/run")
-for stage in table-5.1 sensitivity table-5.2 table-5.3 rl-reach; do
+for stage in table-5.1 sensitivity table-5.2 table-5.3 rl-reach rl-pressure; do
   [ "$(status_of "$tmp/run" $stage)" = reused ] || { echo "second run did not reuse $stage"; exit 1; }
 done
 [ "$second" -lt 10000 ] || { echo "second run took $second ms"; exit 1; }
@@ -107,6 +114,7 @@ run "$tmp/run" "$tmp/ci3.yaml" >/dev/null
 [ "$(status_of "$tmp/run" table-5.1)" = reused ] || { echo "table-5.1 was rerun"; exit 1; }
 [ "$(status_of "$tmp/run" sensitivity)" = reused ] || { echo "sensitivity was rerun"; exit 1; }
 [ "$(status_of "$tmp/run" table-5.2)" = reused ] || { echo "table-5.2 was rerun"; exit 1; }
+[ "$(status_of "$tmp/run" rl-pressure)" = reused ] || { echo "rl-pressure was rerun"; exit 1; }
 grep -q 'iterations: 3' "$tmp/run/config.yaml"
 # A Kinect parameter: only the two Kinect stages run again.
 sed 's/iterations: 2/iterations: 3/' "$tmp/ci.yaml" >"$tmp/ci4.yaml"

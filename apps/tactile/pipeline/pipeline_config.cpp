@@ -92,6 +92,13 @@ std::vector<ConfigKey> make_schema() {
       key("rl.n_steps", Type::Integer, 2048, 2048, "steps per copy per PPO update", 16, 1000000),
       key("rl.eval_episodes", Type::Integer, 50, 20, "episodes of the saved policy's evaluation", 1,
           100000),
+      key("pressure.surface", Type::Text, "3", "3",
+          "reference surface of the pressure-control task", -1e300, 1e300,
+          {"1", "2", "3", "4", "5"}),
+      key("pressure.iterations", Type::Integer, 120, 40,
+          "PPO updates of 2048 steps on the pressure task", 1, 100000),
+      key("pressure.eval_episodes", Type::Integer, 100, 50,
+          "held-out episodes of the policy's and the baselines' evaluation", 1, 100000),
   };
 }
 

@@ -45,7 +45,13 @@ const std::vector<Stage>& pipeline_stages() {
        {},
        1,
        run_rl_reach_stage},
-      // rl-pressure and table-5.4, texture collection and section-5.5 join here.
+      {"rl-pressure",
+       "PPO on the pressure task (Section 5.2, Figures 5.4-5.5) against tuned controllers",
+       {"seed", "pressure."},
+       {},
+       1,
+       run_rl_pressure_stage},
+      // table-5.4, texture collection and section-5.5 join here.
   };
   return stages;
 }
