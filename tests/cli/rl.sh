@@ -23,5 +23,19 @@ cp -r "$tmp/policy" "$tmp/corrupt"
 echo garbage >"$tmp/corrupt/policy.pt"
 expect_error "corrupt/policy.pt: not a TorchScript policy" "$tmp/e2.json" \
   rl eval --policy "$tmp/corrupt" --json "$tmp/e2.json"
+# rl act: the policy on recorded observations (the reach task's: position, target).
+printf 't,position,target\n0,0.5,-0.5\n0.1,-0.5,0.5\n' >"$tmp/obs.csv"
+"$tactile" rl act --policy "$tmp/policy" --observations "$tmp/obs.csv" -o "$tmp/actions.csv" >/dev/null
+[ "$(head -1 "$tmp/actions.csv")" = "t,action_0" ]
+[ "$(wc -l <"$tmp/actions.csv")" -eq 3 ]
+printf 't,position,target\n0,0.5,-0.5\n0.1,nan,0.5\n' >"$tmp/nan.csv"
+expect_error "nan.csv: line 3: column 'position' is not a finite number" "$tmp/a2.csv" \
+  rl act --policy "$tmp/policy" --observations "$tmp/nan.csv" -o "$tmp/a2.csv"
+printf 't,position\n0,0.5\n' >"$tmp/narrow.csv"
+expect_error "narrow.csv: has 1 observation columns, the policy takes 2" "$tmp/a3.csv" \
+  rl act --policy "$tmp/policy" --observations "$tmp/narrow.csv" -o "$tmp/a3.csv"
+expect_error "no column 'speed'" "$tmp/a4.csv" \
+  rl act --policy "$tmp/policy" --observations "$tmp/obs.csv" --columns position,speed -o "$tmp/a4.csv"
+
 expect_error "unknown environment 'nope'" "$tmp/never" rl train --env nope -o "$tmp/never"
 echo "cli.rl: ok"

@@ -1,13 +1,17 @@
-// `tactile rl train|eval`: PPO on an environment of librl and the evaluation of a saved
-// policy (doc/rl.md). Environments: `reach` (the toy task) and `pressure` (the thesis'
+// `tactile rl train|eval|baselines|act`: PPO on an environment of librl, the evaluation
+// of a saved policy, the tuned hand-made controllers, and a saved policy run on recorded
+// observations (doc/rl.md). Environments: `reach` (the toy task) and `pressure` (the thesis'
 // pressure control, Section 4.2.3, on a simulated probing session's reconstruction).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "line_plot.hpp"
@@ -21,6 +25,7 @@
 #include "tactile/rl/reach_env.hpp"
 #include "tactile/rl/time_limit.hpp"
 #include "tactile/rl/training_log.hpp"
+#include "tactile/sense/numeric_table.hpp"
 
 namespace tactile::cli {
 namespace {
@@ -251,6 +256,72 @@ int run_baselines(const BaselineOptions& o) {
   return 0;
 }
 
+struct ActOptions {
+  std::string policy;
+  std::string observations;          // CSV, one observation per line
+  std::vector<std::string> columns;  // the observation's columns in order (default: all but t)
+  std::string output;
+};
+
+// The observation columns of `table`: the named ones, or every column but a time column.
+std::vector<std::size_t> observation_columns(const sense::NumericTable& table,
+                                             const ActOptions& o) {
+  std::vector<std::size_t> picked;
+  if (!o.columns.empty()) {
+    for (const std::string& name : o.columns) picked.push_back(table.column(name, o.observations));
+    return picked;
+  }
+  for (std::size_t i = 0; i < table.columns.size(); ++i) {
+    if (table.columns[i] != "t") picked.push_back(i);
+  }
+  return picked;
+}
+
+// The saved policy's deterministic action for every recorded observation: to check a
+// policy against a real robot's log, or to run it offline. A NaN (a dropped sample in the
+// recording) is an error, not an action.
+int run_act(const ActOptions& o) {
+  if (o.policy.empty()) throw InputError("rl act", "a policy folder --policy DIR is required");
+  if (o.observations.empty() || o.output.empty()) {
+    throw InputError("rl act", "--observations F.csv and -o OUT.csv are required");
+  }
+  const rl::SavedPolicy policy = rl::SavedPolicy::load(o.policy);
+  const sense::NumericTable table = sense::read_numeric_table(o.observations);
+  const std::vector<std::size_t> columns = observation_columns(table, o);
+  if (static_cast<int>(columns.size()) != policy.observation_size()) {
+    throw InputError(o.observations, "has " + std::to_string(columns.size()) +
+                                         " observation columns, the policy takes " +
+                                         std::to_string(policy.observation_size()));
+  }
+  const bool has_time =
+      std::find(table.columns.begin(), table.columns.end(), "t") != table.columns.end();
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << (has_time ? "t," : "");
+  for (int k = 0; k < policy.action_size(); ++k) csv << (k ? ",action_" : "action_") << k;
+  csv << "\n";
+  rl::Obs obs(policy.observation_size());
+  for (Eigen::Index r = 0; r < table.values.rows(); ++r) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      obs(static_cast<Eigen::Index>(i)) = table.values(r, static_cast<Eigen::Index>(columns[i]));
+      if (!std::isfinite(obs(static_cast<Eigen::Index>(i)))) {
+        throw InputError(o.observations, "line " + std::to_string(r + 2) + ": column '" +
+                                             table.columns[columns[i]] +
+                                             "' is not a finite number");
+      }
+    }
+    const rl::Action a = policy.act(obs);
+    if (has_time) csv << table.col("t", o.observations)(r) << ",";
+    for (Eigen::Index k = 0; k < a.size(); ++k) csv << (k ? "," : "") << a(k);
+    csv << "\n";
+  }
+  const std::string text = csv.str();
+  geom::write_file_atomically(o.output, [&](std::ostream& out) { out << text; });
+  std::printf("%lld actions written to %s\n", static_cast<long long>(table.values.rows()),
+              o.output.c_str());
+  return 0;
+}
+
 // `eval` takes the environment the policy was trained on (DIR/env.json) unless told.
 void default_env_from_policy(EvalOptions& o, const CLI::App& e) {
   if (o.policy.empty()) return;
@@ -303,9 +374,20 @@ Command add_rl_command(CLI::App& parent) {
   b->add_option("--seed", baselines->seed, "held-out episode k is reset with SEED + k")
       ->capture_default_str();
   b->add_option("--json", baselines->json, "write both controllers and their scores");
-  return {app, [train, eval, baselines, t, e, b] {
+  auto act = std::make_shared<ActOptions>();
+  CLI::App* a = app->add_subcommand(
+      "act", "Run a saved policy's deterministic action on recorded observations (CSV)");
+  a->add_option("--policy", act->policy, "policy folder written by `rl train`");
+  a->add_option("--observations", act->observations,
+                "CSV with a header, one observation per line (a column t is kept as time)");
+  a->add_option("--columns", act->columns,
+                "the observation's columns in order (default: all but t)")
+      ->delimiter(',');
+  a->add_option("-o,--output", act->output, "CSV of the actions (t, action_0, ...)");
+  return {app, [train, eval, baselines, act, t, e, b, a] {
             if (t->parsed()) return run_train(*train);
             if (b->parsed()) return run_baselines(*baselines);
+            if (a->parsed()) return run_act(*act);
             default_env_from_policy(*eval, *e);
             return run_eval(*eval);
           }};
