@@ -18,20 +18,30 @@
 namespace tactile::cli::pipeline {
 namespace {
 
-// Mean episode reward per PPO update from training_log.csv (librl's training_log.hpp).
-PlotSeries reward_curve(const std::string& path) {
+// The rows of training_log.csv (librl's training_log.hpp: iteration, ...,
+// mean_episode_reward (column 10), mean_episode_length (11), ...).
+std::vector<std::vector<double>> read_training_log(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(path, "cannot read the training log");
   std::string line;
-  std::getline(in, line);  // header: iteration,...,mean_episode_reward (column 10)
-  // The plot's axis starts at 0 and the rewards are negative: the cost (-reward) is drawn.
-  PlotSeries s{"mean episode cost (-reward)", {}, {}};
+  std::getline(in, line);  // header
+  std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     std::stringstream fields(line);
     std::string field;
     std::vector<double> v;
     while (std::getline(fields, field, ',')) v.push_back(std::stod(field));
-    if (v.size() < 10) throw Error(path, "a line has fewer than 10 columns");
+    if (v.size() < 11) throw Error(path, "a line has fewer than 11 columns");
+    rows.push_back(std::move(v));
+  }
+  return rows;
+}
+
+// Mean episode reward per PPO update. The plot's axis starts at 0 and the reach task's
+// rewards are negative: the cost (-reward) is drawn.
+PlotSeries reward_curve(const std::string& path) {
+  PlotSeries s{"mean episode cost (-reward)", {}, {}};
+  for (const std::vector<double>& v : read_training_log(path)) {
     s.x.push_back(v[0]);
     s.y.push_back(-v[9]);
   }
@@ -65,18 +75,9 @@ std::string fixed(const nlohmann::json& value, int digits = 2) {
 }
 
 // The training statistics (mean reward and length of the last 100 episodes) after
-// `iteration` updates, from training_log.csv; empty when training was shorter.
+// `iteration` updates; empty when training was shorter.
 std::vector<double> log_row(const std::string& path, int iteration) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot read the training log");
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string field;
-    std::vector<double> v;
-    while (std::getline(fields, field, ',')) v.push_back(std::stod(field));
-    if (v.size() < 11) throw Error(path, "a line has fewer than 11 columns");
+  for (const std::vector<double>& v : read_training_log(path)) {
     if (static_cast<int>(v[0]) == iteration) return {v[9], v[10]};
   }
   return {};
