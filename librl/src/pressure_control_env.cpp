@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
@@ -26,6 +27,15 @@ double pressure_reward(double baro) {
 
 bool pressure_terminal(double baro) { return !(baro > 0.0 && baro < 350.0); }
 
+// The pitch whose tool axis (cos p h - sin p z, h the arm's heading) is closest to -normal.
+double aligning_pitch(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                      const sense::OmxGeometry& arm) {
+  Eigen::Vector3d heading(point.x() - arm.joint1_x_mm, point.y(), 0.0);
+  if (heading.norm() < 1e-9) return M_PI_2;
+  heading.normalize();
+  return std::atan2(normal.z(), -normal.dot(heading));
+}
+
 PressureSurfaceOptions PressureSurfaceOptions::defaults() {
   PressureSurfaceOptions o;
   o.module.rings = 4;  // 60 samples: settle_disk stays a few µs per step
@@ -34,15 +44,38 @@ PressureSurfaceOptions PressureSurfaceOptions::defaults() {
 
 namespace {
 
-// The pitch whose tool axis (cos p h - sin p z, h the arm's heading) is closest to -normal:
-// the alignment of Algorithm 2 within the arm's vertical plane; the normal's component
-// across that plane is the residual tilt a 4-DoF arm cannot remove.
-double aligning_pitch(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
-                      const sense::OmxGeometry& arm) {
-  Eigen::Vector3d heading(point.x() - arm.joint1_x_mm, point.y(), 0.0);
-  if (heading.norm() < 1e-9) return M_PI_2;
-  heading.normalize();
-  return std::atan2(normal.z(), -normal.dot(heading));
+// One waypoint at `point` with the estimate's unit `normal`, aligned as far as the arm
+// allows, with the true footprint under the face; nullopt when the action range is not
+// reachable with one pitch or the face is not wholly over the truth.
+std::optional<PressureWaypoint> aligned_waypoint(
+    const Eigen::Vector3d& point, const Eigen::Vector3d& normal, const sense::OpenManipulatorX& arm,
+    const geom::MeshQuery& query, const std::vector<sense::FootprintSample>& footprint,
+    const PressureSurfaceOptions& options) {
+  PressureWaypoint w;
+  w.point = point;
+  w.normal = normal;
+  sense::IkResult ik;
+  try {
+    ik = arm.inverse(w.point, aligning_pitch(w.point, w.normal, arm.geometry()));
+    // The whole action range must be reachable with the same pitch.
+    arm.inverse(w.point + 6.0 * w.normal, ik.pitch, sense::IkOptions{sense::Elbow::up, false});
+    arm.inverse(w.point - 6.0 * w.normal, ik.pitch, sense::IkOptions{sense::Elbow::up, false});
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  w.pitch_rad = ik.pitch;
+  w.module_axes = sense::module_axes(arm.forward(ik.joints));
+  w.axis_along_normal = w.module_axes.col(2).dot(w.normal);
+  w.residual_tilt_rad = std::acos(std::clamp(w.axis_along_normal, -1.0, 1.0));
+  sense::ModulePose pose;
+  pose.centre = w.point;
+  pose.axes = w.module_axes;
+  w.profile = sense::cast_footprint(query, pose, footprint, options.module.cast_height_mm);
+  const bool whole_face_supported = std::all_of(w.profile.height.begin(), w.profile.height.end(),
+                                                [](double h) { return std::isfinite(h); });
+  if (!whole_face_supported) return std::nullopt;
+  w.true_gap_mm = -w.profile.max_height();
+  return w;
 }
 
 // Grid coordinate s in [inset, cells - inset] split into cell index and local parameter.
@@ -86,31 +119,10 @@ PressureSurface::PressureSurface(const geom::Mesh& truth, const PressureSurfaceO
     const auto [r, a] = cell_of(along_rows(rng), patches.rows());
     const auto [c, b] = cell_of(along_cols(rng), patches.cols());
     const geom::PatchGrid::Sample s = patches.sample(r, c, a, b);
-    PressureWaypoint w;
-    w.point = s.point;
-    w.normal = s.normal.normalized();
-    sense::IkResult ik;
-    try {
-      ik = arm.inverse(w.point, aligning_pitch(w.point, w.normal, geometry));
-      // The whole action range must be reachable with the same pitch.
-      arm.inverse(w.point + 6.0 * w.normal, ik.pitch, sense::IkOptions{sense::Elbow::up, false});
-      arm.inverse(w.point - 6.0 * w.normal, ik.pitch, sense::IkOptions{sense::Elbow::up, false});
-    } catch (const InputError&) {
-      continue;
-    }
-    w.pitch_rad = ik.pitch;
-    w.module_axes = sense::module_axes(arm.forward(ik.joints));
-    w.axis_along_normal = w.module_axes.col(2).dot(w.normal);
-    w.residual_tilt_rad = std::acos(std::clamp(w.axis_along_normal, -1.0, 1.0));
-    sense::ModulePose pose;
-    pose.centre = w.point;
-    pose.axes = w.module_axes;
-    w.profile = sense::cast_footprint(query, pose, footprint, options.module.cast_height_mm);
-    const bool whole_face_supported = std::all_of(w.profile.height.begin(), w.profile.height.end(),
-                                                  [](double h) { return std::isfinite(h); });
-    if (!whole_face_supported) continue;
-    w.true_gap_mm = -w.profile.max_height();
-    waypoints_.push_back(std::move(w));
+    std::optional<PressureWaypoint> w =
+        aligned_waypoint(s.point, s.normal.normalized(), arm, query, footprint, options);
+    if (!w) continue;
+    waypoints_.push_back(std::move(*w));
   }
   if (waypoints_.size() < 10) {
     throw InputError("pressure surface",
@@ -129,6 +141,38 @@ std::shared_ptr<const PressureSurface> PressureSurface::from_mesh_file(
     const std::string& path, PressureSurfaceOptions options) {
   const geom::Mesh truth = sense::place_on_table(geom::read_mesh(path));
   return std::make_shared<const PressureSurface>(truth, options);
+}
+
+std::shared_ptr<const PressureSurface> PressureSurface::from_waypoints(
+    const geom::Mesh& truth, const std::vector<Eigen::Vector3d>& points,
+    const std::vector<Eigen::Vector3d>& normals, const PressureSurfaceOptions& options,
+    std::vector<int>* kept) {
+  if (points.size() != normals.size()) {
+    throw InputError("pressure surface", "waypoints and normals differ in number");
+  }
+  options.module.validate();
+  sense::OmxGeometry geometry = options.arm;
+  geometry.module_offset_mm = options.module_offset_mm;
+  const sense::OpenManipulatorX arm(geometry);
+  const geom::MeshQuery query(truth);
+  const std::vector<sense::FootprintSample> footprint =
+      sense::disk_footprint(options.module.radius_mm, options.module.rings);
+  std::shared_ptr<PressureSurface> surface(new PressureSurface());
+  surface->options_ = options;
+  if (kept) kept->clear();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    std::optional<PressureWaypoint> w =
+        aligned_waypoint(points[k], normals[k].normalized(), arm, query, footprint, options);
+    if (!w) continue;
+    surface->waypoints_.push_back(std::move(*w));
+    if (kept) kept->push_back(static_cast<int>(k));
+  }
+  if (surface->waypoints_.empty()) {
+    throw InputError("pressure surface", "none of the " + std::to_string(points.size()) +
+                                             " waypoints is reachable with the whole face on "
+                                             "the surface");
+  }
+  return surface;
 }
 
 double PressureSurface::rms_gap_mm() const {
@@ -250,6 +294,22 @@ std::pair<Obs, Info> PressureControlEnv::reset(std::uint64_t seed) {
   rng_.seed(seed);
   waypoint_ = std::uniform_int_distribution<int>(
       0, static_cast<int>(surface_->waypoints().size()) - 1)(rng_);
+  return begin_episode();
+}
+
+std::pair<Obs, Info> PressureControlEnv::reset_at(int waypoint, std::uint64_t seed) {
+  const int n = static_cast<int>(surface_->waypoints().size());
+  if (waypoint < 0 || waypoint >= n) {
+    throw InputError("pressure env", "waypoint " + std::to_string(waypoint) +
+                                         " out of range (surface has " + std::to_string(n) + ")");
+  }
+  rng_.seed(seed);
+  std::uniform_int_distribution<int>(0, n - 1)(rng_);  // the draw reset(seed) makes
+  waypoint_ = waypoint;
+  return begin_episode();
+}
+
+std::pair<Obs, Info> PressureControlEnv::begin_episode() {
   latency_ = std::uniform_int_distribution<int>(options_.latency_min_steps,
                                                 options_.latency_max_steps)(rng_);
   bias_mm_ = draw(rng_, options_.position_bias_mm);
@@ -311,7 +371,11 @@ StepResult PressureControlEnv::step(const Action& action) {
   r.terminated = steps_ >= latency_ && pressure_terminal(r.obs(kBaro));
   r.info.values = {{"true_baro", contact.baro_counts},
                    {"indentation_mm", contact.indentation_mm},
-                   {"offset_mm", executed}};
+                   {"offset_mm", executed},
+                   {"stance_offset_mm", executed + bias_mm_},
+                   {"contact_nx", contact.force_direction.x()},
+                   {"contact_ny", contact.force_direction.y()},
+                   {"contact_nz", contact.force_direction.z()}};
   return r;
 }
 

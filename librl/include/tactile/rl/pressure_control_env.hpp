@@ -39,6 +39,12 @@ double pressure_reward(double baro_counts);
 // Algorithm 3's terminal test: lost contact (baro <= 0) or too much pressure (baro >= 350).
 bool pressure_terminal(double baro_counts);
 
+// The alignment of Algorithm 2 within the arm's vertical plane: the tool pitch (rad, as
+// sense::ToolPose::pitch) whose axis is closest to -normal at `point` (mm, base frame);
+// the normal's component across that plane is the residual tilt a 4-DoF arm cannot remove.
+double aligning_pitch(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                      const sense::OmxGeometry& arm);
+
 // One start of an episode: a point of the reconstruction and how the arm stands there.
 struct PressureWaypoint {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();            // mm, base frame, on the estimate
@@ -89,12 +95,24 @@ class PressureSurface {
   static std::shared_ptr<const PressureSurface> from_mesh_file(const std::string& path,
                                                                PressureSurfaceOptions options);
 
+  // Given waypoints instead of sampled ones (a planned trajectory, the nodes of a probing
+  // grid): points[k] with the estimate's unit normal normals[k] on `truth` (base frame,
+  // mm). Each is aligned and kept under the constructor's rules (reachable within ±6 mm
+  // along the normal, whole face over the truth); kept[j] is the input index of
+  // waypoints()[j]. The probing options of `options` are unused. Throws InputError(
+  // "pressure surface", ...) for sizes that differ or when no waypoint is kept.
+  static std::shared_ptr<const PressureSurface> from_waypoints(
+      const geom::Mesh& truth, const std::vector<Eigen::Vector3d>& points,
+      const std::vector<Eigen::Vector3d>& normals, const PressureSurfaceOptions& options,
+      std::vector<int>* kept = nullptr);
+
   const std::vector<PressureWaypoint>& waypoints() const { return waypoints_; }
   const PressureSurfaceOptions& options() const { return options_; }
   // RMS of the true gaps: how far the estimate lies from the truth along the axis (mm).
   double rms_gap_mm() const;
 
  private:
+  PressureSurface() = default;
   PressureSurfaceOptions options_;
   std::vector<PressureWaypoint> waypoints_;
 };
@@ -149,13 +167,20 @@ class PressureControlEnv : public Env {
   // Draws the waypoint and the episode's parameters from `seed`. Info: "waypoint",
   // "latency", "true_baro", "indentation_mm", "offset_mm".
   std::pair<Obs, Info> reset(std::uint64_t seed) override;
+  // reset(seed) with the waypoint given (index into the surface's waypoints) instead of
+  // drawn: waypoint adjustment. Throws InputError for an index out of range.
+  std::pair<Obs, Info> reset_at(int waypoint, std::uint64_t seed);
   // Throws InputError for an action of the wrong size or NaN, Error before reset().
+  // Info: "true_baro", "indentation_mm", "offset_mm" (executed command), "stance_offset_mm"
+  // (where the arm stands along N from p_i: command + the episode's bias) and
+  // "contact_nx", "contact_ny", "contact_nz" (the settled face's normal, base frame).
   StepResult step(const Action& action) override;
 
   // The noise-free barometer level of the current episode's module at an offset (mm)
   // along the waypoint's normal (settled statically): the env's "documented curve".
   double static_baro_counts(double offset_mm) const;
   const PressureWaypoint& waypoint() const;
+  const PressureSurface& surface() const { return *surface_; }
 
  private:
   struct Contact {
@@ -164,6 +189,7 @@ class PressureControlEnv : public Env {
     double baro_counts = 0.0;
   };
   Contact settle(double offset_mm) const;
+  std::pair<Obs, Info> begin_episode();  // after rng_ is seeded and waypoint_ drawn
   Obs observe(double offset_mm, const Contact& contact, double indentation_rate);
 
   std::shared_ptr<const PressureSurface> surface_;
