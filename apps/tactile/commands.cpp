@@ -22,6 +22,8 @@ void register_commands(CLI::App& app) {
   registry().push_back(add_pipeline_command(app));
   // Checked before `experiment` itself, whose runner knows only its own subcommands.
   registry().insert(registry().begin(), add_section55_command(*app.get_subcommand("experiment")));
+  registry().push_back(add_trajectory_command(app));
+  registry().insert(registry().begin(), add_table54_command(*app.get_subcommand("experiment")));
 #else
   // Listed in `tactile --help`; main() hands them to tactile-ml before parsing.
   for (const auto& [name, help] : ml_commands()) {
@@ -32,6 +34,11 @@ void register_commands(CLI::App& app) {
       ->add_subcommand("section-5.5", "Texture recognition 2 x 2 comparison (tactile-ml)")
       ->allow_extras()
       ->prefix_command();
+  app.get_subcommand("experiment")
+      ->add_subcommand("table-5.4",
+                       "Reconstruction with alignment and pressure adjustment (tactile-ml)")
+      ->allow_extras()
+      ->prefix_command();
 #endif
 }
 
@@ -40,6 +47,7 @@ const std::vector<std::pair<std::string, std::string>>& ml_commands() {
       {"rl", "Pressure control with PPO: train and evaluate policies (LibTorch)"},
       {"texture", "Texture data sets and the LSTM classifier: import, train, eval, classify"},
       {"pipeline", "Every stage into one run folder with a self-contained report.html"},
+      {"trajectory", "Exploratory trajectories: plan on a reconstruction, adjust the pressure"},
   };
   return commands;
 }

@@ -24,6 +24,9 @@ Command add_rl_command(CLI::App& parent);
 Command add_texture_command(CLI::App& parent);
 // `experiment section-5.5` (tactile-ml only), added to the `experiment` command.
 Command add_section55_command(CLI::App& experiment);
+// `experiment table-5.4` (tactile-ml only), added to the `experiment` command.
+Command add_table54_command(CLI::App& experiment);
+Command add_trajectory_command(CLI::App& parent);
 Command add_probe_command(CLI::App& parent);
 Command add_experiment_command(CLI::App& parent);
 Command add_pipeline_command(CLI::App& parent);

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     for (const auto& command : tactile::cli::ml_commands()) {
       if (command.first == argv[1]) return run_as_ml(argv);
     }
-    if (argc > 2 && std::string(argv[1]) == "experiment" && std::string(argv[2]) == "section-5.5")
+    if (argc > 2 && std::string(argv[1]) == "experiment" &&
+        (std::string(argv[2]) == "section-5.5" || std::string(argv[2]) == "table-5.4"))
       return run_as_ml(argv);
   }
 #endif

@@ -1,0 +1,266 @@
+// tactile experiment table-5.4: the thesis' Table 5.4 (Section 5.3) in simulation, the
+// reconstruction "with alignment of the manipulator and the surface normal and pressure
+// adjustment". Per surface: the first pass is table-5.1's probing (vertical approaches,
+// same seeds, hence the same numbers); its reconstruction is the estimate. At each of
+// its grid points the arm then stands on the estimate with the tool aligned with the
+// estimated normal as far as its 4 DoF allow, a controller (trained policy or the tuned
+// proportional baseline) adjusts the pressure in the pressure env's contact (libsense's
+// compliant module on the true surface), and the contact is taken at the hold: position
+// from the forward kinematics, normal from the settled module. Those contacts are
+// reconstructed and evaluated against the truth. Runs in tactile-ml. Writes RUN/table.json,
+// RUN/table-5.4.md, RUN/SURFACE_adjusted.csv (the second pass's contacts).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "eval_report.hpp"
+#include "experiments.hpp"
+#include "pressure_controller_cli.hpp"
+#include "report_util.hpp"
+#include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/error.hpp"
+#include "tactile/geom/patch_grid.hpp"
+
+namespace tactile::cli {
+namespace {
+
+struct Table54Options {
+  ExperimentSettings settings;
+  ControllerSettings controller;
+  std::string method = "hermite";
+  std::string surfaces = "1,2,3,4,5";
+};
+
+// Table 5.4 of the thesis (tactile with alignment and pressure adjustment), mean and std.
+const std::vector<std::vector<ThesisValue>> kThesisTable54 = {
+    {{0.96, 0.96}, {0.037, 1.15}, {0.88, 0.74}, {0.01, 0.27}, {0.06, 0.38}, {-0.012, 0.51}},
+    {{0.99, 0.52}, {0.017, 1.02}, {0.54, 0.68}, {0.01, 0.28}, {0.09, 0.74}, {0.015, 0.61}},
+    {{0.49, 0.40}, {0.014, 0.95}, {0.47, 0.37}, {0.04, 0.36}, {0.003, 0.75}, {0.012, 0.12}},
+    {{0.70, 0.55}, {0.009, 0.78}, {0.65, 0.49}, {0.007, 0.64}, {-0.008, 0.66}, {0.011, 0.10}},
+    {{1.03, 0.68}, {0.009, 0.95}, {0.67, 0.4}, {0.011, 0.29}, {0.019, 0.37}, {0.015, 0.57}},
+};
+
+// How the second pass went on one surface.
+struct AdjustmentSummary {
+  int grid_points = 0;
+  int aligned = 0;  // reachable within +-6 mm along the normal, face over the truth
+  int settled = 0;  // their contacts replace the first pass's
+  double mean_steps = 0.0;
+  double mean_tilt_deg = 0.0;  // residual tilt of the aligned ones
+  double max_tilt_deg = 0.0;
+  double mean_offset_mm = 0.0;  // of the settled ones, along N from the estimate
+
+  nlohmann::json to_json() const {
+    return {{"grid_points", grid_points},
+            {"aligned", aligned},
+            {"settled", settled},
+            {"mean_steps", mean_steps},
+            {"mean_tilt_deg", mean_tilt_deg},
+            {"max_tilt_deg", max_tilt_deg},
+            {"mean_offset_mm", mean_offset_mm}};
+  }
+};
+
+struct SurfaceResult {
+  SurfaceCase surface;
+  SurfaceEvaluation first;     // table-5.1: vertical approaches, no adjustment
+  SurfaceEvaluation adjusted;  // this experiment
+  std::vector<geom::Contact> contacts;
+  AdjustmentSummary summary;
+};
+
+// The estimate's point and normal at every grid node (r, c) of the first pass.
+void estimate_nodes(const geom::ContactGrid& grid, const geom::PatchGrid& estimate,
+                    std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals) {
+  for (const geom::Contact& k : grid.contacts()) {
+    const int r = std::min(k.row, estimate.rows() - 1);
+    const int c = std::min(k.col, estimate.cols() - 1);
+    const geom::PatchGrid::Sample s = estimate.sample(r, c, k.row - r, k.col - c);
+    points.push_back(s.point);
+    normals.push_back(s.normal.normalized());
+  }
+}
+
+// The second pass: aligned approach, pressure adjustment, contact at the hold. Returns
+// the controller's description.
+nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
+                              const Table54Options& o, std::uint64_t seed) {
+  const geom::ContactGrid grid =
+      geom::assemble_contact_grid(probed.contacts.contacts, "first-pass contacts");
+  geom::PatchGridOptions grid_options;
+  grid_options.method = geom::parse_patch_method(o.method);
+  const geom::PatchGrid estimate(grid, grid_options);
+  std::vector<Eigen::Vector3d> points, normals;
+  estimate_nodes(grid, estimate, points, normals);
+  rl::PressureSurfaceOptions surface_options = rl::PressureSurfaceOptions::defaults();
+  surface_options.module_offset_mm = r.surface.module_offset_mm;
+  std::vector<int> kept;
+  const std::shared_ptr<const rl::PressureSurface> surface =
+      rl::PressureSurface::from_waypoints(probed.truth, points, normals, surface_options, &kept);
+  const LoadedController controller = load_controller(o.controller, surface);
+  rl::AdjustmentOptions adjustment = controller.adjustment;
+  adjustment.seed = seed;
+  const std::vector<rl::AdjustedWaypoint> adjusted =
+      rl::adjust_waypoints(surface, controller.act, adjustment);
+
+  r.contacts = grid.contacts();
+  AdjustmentSummary& s = r.summary;
+  s.grid_points = static_cast<int>(points.size());
+  s.aligned = static_cast<int>(adjusted.size());
+  for (std::size_t j = 0; j < adjusted.size(); ++j) {
+    const rl::AdjustedWaypoint& a = adjusted[j];
+    const double tilt = a.residual_tilt_rad * 180.0 / M_PI;
+    s.mean_tilt_deg += tilt / adjusted.size();
+    s.max_tilt_deg = std::max(s.max_tilt_deg, tilt);
+    s.mean_steps += static_cast<double>(a.steps) / adjusted.size();
+    if (!a.success()) continue;  // the first pass's contact stays
+    geom::Contact& k = r.contacts[kept[j]];
+    k.position = a.position;
+    k.normal = a.contact_normal.normalized();
+    k.orientation.reset();
+    ++s.settled;
+    s.mean_offset_mm += a.offset_mm;
+  }
+  if (s.settled > 0) s.mean_offset_mm /= s.settled;
+  return controller.description;
+}
+
+std::string summary_markdown(const std::vector<SurfaceResult>& results) {
+  std::ostringstream out;
+  out << "| Surface | grid points | aligned | settled in [150, 250] | mean steps | residual "
+         "tilt mean / max (°) | mean offset along N (mm) |\n"
+      << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const SurfaceResult& r : results) {
+    const AdjustmentSummary& s = r.summary;
+    out << "| " << r.surface.reference << " | " << s.grid_points << " | " << s.aligned << " | "
+        << s.settled << " | " << format_number(s.mean_steps) << " | "
+        << format_number(s.mean_tilt_deg) << " / " << format_number(s.max_tilt_deg) << " | "
+        << format_number(s.mean_offset_mm) << " |\n";
+  }
+  return out.str();
+}
+
+std::string markdown(const std::vector<SurfaceResult>& results, const Table54Options& o,
+                     const nlohmann::json& controller) {
+  std::vector<eval::ThesisTableRow> adjusted, first, thesis;
+  std::string failures;
+  for (const SurfaceResult& r : results) {
+    const int number = r.surface.reference[0] - '0';
+    thesis.push_back(thesis_values_row(r.surface.reference, kThesisTable54[number - 1]));
+    for (const auto& [evaluation, rows] :
+         {std::make_pair(&r.adjusted, &adjusted), std::make_pair(&r.first, &first)}) {
+      if (evaluation->evaluation) {
+        rows->push_back(thesis_row(r.surface.reference, *evaluation->evaluation));
+      } else {
+        failures += "- " + r.surface.name + ": " + evaluation->error + "\n";
+      }
+    }
+  }
+  std::ostringstream out;
+  out << "# Table 5.4 in simulation\n\n"
+      << "Reconstruction with alignment of the manipulator and the surface normal and pressure "
+         "adjustment, against the ground truth after alignment. Mean ± standard deviation "
+         "(mm). Controller: "
+      << controller.dump() << "; grid " << o.settings.spacing << " mm, seed " << o.settings.seed
+      << ", patch method " << o.method << ".\n\n"
+      << "## This run, with alignment and pressure adjustment\n\n"
+      << eval::thesis_table_markdown(adjusted, eval::ThesisTableLayout::Full, "Surfaces", 3)
+      << "\n## Thesis, Table 5.4\n\n"
+      << eval::thesis_table_markdown(thesis, eval::ThesisTableLayout::Full, "Surfaces", 3)
+      << "\n## This run, first pass (vertical approaches, no adjustment: table-5.1)\n\n"
+      << eval::thesis_table_markdown(first, eval::ThesisTableLayout::Full, "Surfaces", 3)
+      << "\n## The second pass\n\n"
+      << summary_markdown(results)
+      << "\nWaypoints that could not be aligned (out of reach within ±6 mm along the normal, "
+         "or the face not wholly over the surface) or whose barometer did not settle keep "
+         "their first-pass contact.\n";
+  if (!failures.empty()) out << "\n## Not evaluated\n\n" << failures;
+  return out.str();
+}
+
+int run_table54(const Table54Options& o) {
+  const ExperimentSettings& s = o.settings;
+  const std::vector<SurfaceCase> surfaces = select_thesis_surfaces(o.surfaces);
+  if (o.controller.policy.empty() == o.controller.controller.empty()) {
+    throw InputError("--policy", "give either a policy directory or --controller proportional");
+  }
+  std::vector<SurfaceResult> results;
+  nlohmann::json controller_description;
+  std::uint64_t index = 0;
+  for (const SurfaceCase& surface : surfaces) {
+    SurfaceResult r;
+    r.surface = surface;
+    const std::uint64_t seed = s.seed + 1000 * index++;  // table-5.1's seed of this surface
+    log_stage(surface.name + ": first pass (probing, table-5.1)");
+    const ProbedSurface probed = probe_surface(surface, s, seed);
+    r.first = reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s);
+    log_stage(surface.name + ": aligned approaches and pressure adjustment");
+    controller_description = adjust_surface(r, probed, o, seed);
+    log_stage(surface.name + ": " + std::to_string(r.summary.settled) + " of " +
+              std::to_string(r.summary.grid_points) +
+              " contacts adjusted; reconstruct and evaluate");
+    r.adjusted = reconstruct_and_evaluate(probed.truth, r.contacts, o.method, s);
+    results.push_back(std::move(r));
+  }
+  nlohmann::json rows = nlohmann::json::array(), first_rows = nlohmann::json::array();
+  for (const SurfaceResult& r : results) {
+    nlohmann::json row = table_row_json(r.surface.name, r.adjusted);
+    row["adjustment"] = r.summary.to_json();
+    rows.push_back(row);
+    first_rows.push_back(table_row_json(r.surface.name, r.first));
+  }
+  const rl::AdjustmentOptions& a = o.controller.adjustment;
+  const nlohmann::json table = {{"experiment", "table-5.4"},
+                                {"rows", rows},
+                                {"rows_first_pass", first_rows},
+                                {"settings",
+                                 {{"seed", s.seed},
+                                  {"spacing_mm", s.spacing},
+                                  {"noise", s.noise.profile},
+                                  {"resolution_mm", s.resolution},
+                                  {"eval_samples", s.eval_samples},
+                                  {"align", s.align},
+                                  {"method", o.method},
+                                  {"controller", controller_description},
+                                  {"band", {a.band_min_counts, a.band_max_counts}},
+                                  {"settle_readings", a.settle_readings},
+                                  {"max_steps", a.max_steps}}}};
+
+  std::filesystem::create_directories(s.output);
+  const std::filesystem::path dir(s.output);
+  geom::StagedOutputs outputs;
+  outputs.stage((dir / "table.json").string(),
+                [&](const std::string& tmp) { write_json(tmp, table); });
+  const std::string md = markdown(results, o, controller_description);
+  outputs.stage((dir / "table-5.4.md").string(),
+                [&](const std::string& tmp) { write_text(tmp, md); });
+  for (const SurfaceResult& r : results) {
+    outputs.stage((dir / (r.surface.name + "_adjusted.csv")).string(),
+                  [&](const std::string& tmp) { geom::write_contact_list_csv(tmp, r.contacts); });
+  }
+  outputs.commit();
+  log_stage("done");
+  std::fputs(md.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+Command add_table54_command(CLI::App& experiment) {
+  auto o = std::make_shared<Table54Options>();
+  CLI::App* app = experiment.add_subcommand(
+      "table-5.4",
+      "Thesis Table 5.4: probing with alignment and pressure adjustment -> reconstruction vs "
+      "the truth, next to the first pass (table-5.1)");
+  add_experiment_options(*app, o->settings);
+  add_controller_options(*app, o->controller);
+  add_patch_method_option(*app, o->method);
+  app->add_option("--surfaces", o->surfaces, "which surfaces, e.g. 1,3")->capture_default_str();
+  return {app, [o] { return run_table54(*o); }};
+}
+
+}  // namespace tactile::cli

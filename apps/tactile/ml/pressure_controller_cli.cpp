@@ -1,0 +1,78 @@
+#include "pressure_controller_cli.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "tactile/geom/error.hpp"
+
+namespace tactile::cli {
+
+void add_controller_options(CLI::App& app, ControllerSettings& s) {
+  app.add_option("--policy", s.policy,
+                 "trained policy directory (tactile rl train --env pressure)");
+  app.add_option("--controller", s.controller,
+                 "a hand-made controller instead: proportional (the tuned baseline)")
+      ->check(CLI::IsMember({"proportional"}));
+  app.add_option("--bias", s.bias, "proportional: a0 (action at the target level)")
+      ->capture_default_str();
+  app.add_option("--gain", s.gain, "proportional: gain per 100 counts of barometer error")
+      ->capture_default_str();
+  app.add_option("--settle", s.adjustment.settle_readings,
+                 "consecutive readings in [150, 250] that end an adjustment")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-steps", s.adjustment.max_steps, "control steps before giving up")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+namespace {
+
+// DIR/env.json's "incremental" (written by `tactile rl train`); false when absent.
+bool trained_incremental(const std::string& directory) {
+  const std::filesystem::path path = std::filesystem::path(directory) / "env.json";
+  std::ifstream in(path);
+  if (!in) return false;
+  try {
+    return nlohmann::json::parse(in).value("incremental", false);
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path.string(), "not valid JSON");
+  }
+}
+
+}  // namespace
+
+LoadedController load_controller(const ControllerSettings& s,
+                                 std::shared_ptr<const rl::PressureSurface> surface) {
+  if (s.policy.empty() == s.controller.empty()) {
+    throw InputError("--policy", "give either a policy directory or --controller proportional");
+  }
+  LoadedController out;
+  out.adjustment = s.adjustment;
+  if (!s.controller.empty()) {
+    rl::ProportionalPressureController p;
+    p.bias = s.bias;
+    p.gain = s.gain;
+    out.act = p;
+    out.description = {
+        {"kind", "proportional"}, {"bias", s.bias}, {"gain", s.gain}, {"target", p.target}};
+    return out;
+  }
+  out.policy = std::make_shared<const rl::SavedPolicy>(rl::SavedPolicy::load(s.policy));
+  out.adjustment.env.incremental = trained_incremental(s.policy);
+  const rl::PressureControlEnv env(std::move(surface), out.adjustment.env);
+  if (out.policy->observation_size() != env.observation_space().size() ||
+      out.policy->action_size() != env.action_space().size()) {
+    throw InputError(s.policy, "policy for observations of size " +
+                                   std::to_string(out.policy->observation_size()) +
+                                   ", the pressure env has " +
+                                   std::to_string(env.observation_space().size()));
+  }
+  std::shared_ptr<const rl::SavedPolicy> policy = out.policy;
+  out.act = [policy](const rl::Obs& obs) { return policy->act(obs); };
+  out.description = {
+      {"kind", "policy"}, {"policy", s.policy}, {"incremental", out.adjustment.env.incremental}};
+  return out;
+}
+
+}  // namespace tactile::cli
