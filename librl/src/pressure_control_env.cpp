@@ -73,7 +73,9 @@ std::optional<PressureWaypoint> aligned_waypoint(
   w.profile = sense::cast_footprint(query, pose, footprint, options.module.cast_height_mm);
   const bool whole_face_supported = std::all_of(w.profile.height.begin(), w.profile.height.end(),
                                                 [](double h) { return std::isfinite(h); });
-  if (!whole_face_supported) return std::nullopt;
+  if (options.require_whole_face ? !whole_face_supported : !std::isfinite(w.profile.max_height())) {
+    return std::nullopt;
+  }
   w.true_gap_mm = -w.profile.max_height();
   return w;
 }

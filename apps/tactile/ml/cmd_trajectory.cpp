@@ -213,6 +213,7 @@ int run_adjust(const AdjustOptions& o) {
   const geom::Mesh truth = plan.truth.load();
   rl::PressureSurfaceOptions surface_options = rl::PressureSurfaceOptions::defaults();
   surface_options.module_offset_mm = plan.truth.module_offset_mm;
+  surface_options.require_whole_face = false;
   std::vector<int> kept;
   const std::shared_ptr<const rl::PressureSurface> surface =
       rl::PressureSurface::from_waypoints(truth, plan.points, plan.normals, surface_options, &kept);
@@ -228,7 +229,7 @@ int run_adjust(const AdjustOptions& o) {
                          {"adjusted", false},
                          {"reason",
                           "not reachable within +-6 mm along the normal with one "
-                          "pitch, or the face is not wholly over the surface"}});
+                          "pitch, or no surface under the face"}});
   }
   int settled = 0;
   double steps = 0.0;

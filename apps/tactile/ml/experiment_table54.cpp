@@ -35,6 +35,9 @@ struct Table54Options {
   std::string surfaces = "1,2,3,4,5";
 };
 
+// ProbingMotionOptions' default contact trigger: a hold reading at least this touches.
+constexpr double kContactTriggerCounts = 30.0;
+
 // Table 5.4 of the thesis (tactile with alignment and pressure adjustment), mean and std.
 const std::vector<std::vector<ThesisValue>> kThesisTable54 = {
     {{0.96, 0.96}, {0.037, 1.15}, {0.88, 0.74}, {0.01, 0.27}, {0.06, 0.38}, {-0.012, 0.51}},
@@ -47,21 +50,19 @@ const std::vector<std::vector<ThesisValue>> kThesisTable54 = {
 // How the second pass went on one surface.
 struct AdjustmentSummary {
   int grid_points = 0;
-  int aligned = 0;  // reachable within +-6 mm along the normal, face over the truth
-  int settled = 0;  // their contacts replace the first pass's
+  int aligned = 0;     // reachable within +-6 mm along the normal, face over the truth
+  int in_contact = 0;  // held in contact: their contacts replace the first pass's
+  int settled = 0;     // of those, the barometer settled in the band
   double mean_steps = 0.0;
   double mean_tilt_deg = 0.0;  // residual tilt of the aligned ones
   double max_tilt_deg = 0.0;
   double mean_offset_mm = 0.0;  // of the settled ones, along N from the estimate
 
   nlohmann::json to_json() const {
-    return {{"grid_points", grid_points},
-            {"aligned", aligned},
-            {"settled", settled},
-            {"mean_steps", mean_steps},
-            {"mean_tilt_deg", mean_tilt_deg},
-            {"max_tilt_deg", max_tilt_deg},
-            {"mean_offset_mm", mean_offset_mm}};
+    return {{"grid_points", grid_points},   {"aligned", aligned},
+            {"in_contact", in_contact},     {"settled", settled},
+            {"mean_steps", mean_steps},     {"mean_tilt_deg", mean_tilt_deg},
+            {"max_tilt_deg", max_tilt_deg}, {"mean_offset_mm", mean_offset_mm}};
   }
 };
 
@@ -98,6 +99,7 @@ nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
   estimate_nodes(grid, estimate, points, normals);
   rl::PressureSurfaceOptions surface_options = rl::PressureSurfaceOptions::defaults();
   surface_options.module_offset_mm = r.surface.module_offset_mm;
+  surface_options.require_whole_face = false;  // the border points were probed too
   std::vector<int> kept;
   const std::shared_ptr<const rl::PressureSurface> surface =
       rl::PressureSurface::from_waypoints(probed.truth, points, normals, surface_options, &kept);
@@ -117,11 +119,19 @@ nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
     s.mean_tilt_deg += tilt / adjusted.size();
     s.max_tilt_deg = std::max(s.max_tilt_deg, tilt);
     s.mean_steps += static_cast<double>(a.steps) / adjusted.size();
-    if (!a.success()) continue;  // the first pass's contact stays
+    // A hold that kept contact (the reading at least the probing's contact trigger) is an
+    // aligned contact even when the pressure did not settle; a lost one keeps the first
+    // pass's contact.
+    if (!a.success() &&
+        !(a.end == rl::AdjustmentEnd::step_cap && a.baro_counts >= kContactTriggerCounts)) {
+      continue;
+    }
     geom::Contact& k = r.contacts[kept[j]];
     k.position = a.position;
     k.normal = a.contact_normal.normalized();
     k.orientation.reset();
+    ++s.in_contact;
+    if (!a.success()) continue;
     ++s.settled;
     s.mean_offset_mm += a.offset_mm;
   }
@@ -131,13 +141,13 @@ nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
 
 std::string summary_markdown(const std::vector<SurfaceResult>& results) {
   std::ostringstream out;
-  out << "| Surface | grid points | aligned | settled in [150, 250] | mean steps | residual "
-         "tilt mean / max (°) | mean offset along N (mm) |\n"
-      << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  out << "| Surface | grid points | aligned | held in contact | settled in [150, 250] | mean "
+         "steps | residual tilt mean / max (°) | mean offset along N, settled (mm) |\n"
+      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const SurfaceResult& r : results) {
     const AdjustmentSummary& s = r.summary;
     out << "| " << r.surface.reference << " | " << s.grid_points << " | " << s.aligned << " | "
-        << s.settled << " | " << format_number(s.mean_steps) << " | "
+        << s.in_contact << " | " << s.settled << " | " << format_number(s.mean_steps) << " | "
         << format_number(s.mean_tilt_deg) << " / " << format_number(s.max_tilt_deg) << " | "
         << format_number(s.mean_offset_mm) << " |\n";
   }
@@ -175,8 +185,11 @@ std::string markdown(const std::vector<SurfaceResult>& results, const Table54Opt
       << eval::thesis_table_markdown(first, eval::ThesisTableLayout::Full, "Surfaces", 3)
       << "\n## The second pass\n\n"
       << summary_markdown(results)
-      << "\nWaypoints that could not be aligned (out of reach within ±6 mm along the normal, "
-         "or the face not wholly over the surface) or whose barometer did not settle keep "
+      << "\nA contact of the second pass is taken at the hold when the module is still in "
+         "contact there (settled, or the step cap reached with the reading at least "
+      << kContactTriggerCounts
+      << " counts); grid points that could not be aligned (out of reach within ±6 mm along "
+         "the normal with one pitch, or no surface under the face) or that lost contact keep "
          "their first-pass contact.\n";
   if (!failures.empty()) out << "\n## Not evaluated\n\n" << failures;
   return out.str();
@@ -200,9 +213,9 @@ int run_table54(const Table54Options& o) {
     r.first = reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s);
     log_stage(surface.name + ": aligned approaches and pressure adjustment");
     controller_description = adjust_surface(r, probed, o, seed);
-    log_stage(surface.name + ": " + std::to_string(r.summary.settled) + " of " +
-              std::to_string(r.summary.grid_points) +
-              " contacts adjusted; reconstruct and evaluate");
+    log_stage(surface.name + ": " + std::to_string(r.summary.in_contact) + " of " +
+              std::to_string(r.summary.grid_points) + " contacts aligned (" +
+              std::to_string(r.summary.settled) + " settled); reconstruct and evaluate");
     r.adjusted = reconstruct_and_evaluate(probed.truth, r.contacts, o.method, s);
     results.push_back(std::move(r));
   }

@@ -69,6 +69,10 @@ struct PressureSurfaceOptions {
                                          // reconstruction's outer border (the estimate
                                          // is worst where it extrapolates)
   std::uint64_t waypoint_seed = 7;
+  // Keep only waypoints with the whole face over the truth (training: episodes about
+  // pressure, not about the border). false: some support suffices (adjusting a given
+  // trajectory or probing grid, whose border points the thesis probed too).
+  bool require_whole_face = true;
   sense::CompliantModuleOptions module;  // footprint used for the precomputed profiles
   sense::OmxGeometry arm;
 
@@ -98,8 +102,8 @@ class PressureSurface {
   // Given waypoints instead of sampled ones (a planned trajectory, the nodes of a probing
   // grid): points[k] with the estimate's unit normal normals[k] on `truth` (base frame,
   // mm). Each is aligned and kept under the constructor's rules (reachable within ±6 mm
-  // along the normal, whole face over the truth); kept[j] is the input index of
-  // waypoints()[j]. The probing options of `options` are unused. Throws InputError(
+  // along the normal, the face over the truth as require_whole_face says); kept[j] is the input
+  // index of waypoints()[j]. The probing options of `options` are unused. Throws InputError(
   // "pressure surface", ...) for sizes that differ or when no waypoint is kept.
   static std::shared_ptr<const PressureSurface> from_waypoints(
       const geom::Mesh& truth, const std::vector<Eigen::Vector3d>& points,
