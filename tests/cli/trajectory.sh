@@ -19,6 +19,9 @@ grep -q "of 4 waypoints settled in the band" "$tmp/stdout" || { cat "$tmp/stdout
 grep -q '"format": "tactile-trajectory-adjusted"' "$tmp/adjusted.json"
 grep -q '"pose_i"' "$tmp/adjusted.json"
 grep -q '"kind": "proportional"' "$tmp/adjusted.json"
+"$tactile" trajectory adjust --plan "$tmp/plan.json" --controller integral \
+  -o "$tmp/adjusted_i.json" >/dev/null 2>&1
+grep -q '"gain": 0.15' "$tmp/adjusted_i.json"
 
 "$tactile" experiment table-5.4 --surfaces 3 --resolution 4 --eval-samples 2000 --align icp \
   --controller proportional -o "$tmp/run" >"$tmp/stdout" 2>/dev/null

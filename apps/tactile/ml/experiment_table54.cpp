@@ -6,7 +6,8 @@
 // estimated normal as far as its 4 DoF allow, a controller (trained policy or the tuned
 // proportional baseline) adjusts the pressure in the pressure env's contact (libsense's
 // compliant module on the true surface), and the contact is taken at the hold: position
-// from the forward kinematics, normal from the settled module. Those contacts are
+// from the forward kinematics, normal from the accelerometer over the hold (the first
+// pass's MARG model and device). Those contacts are
 // reconstructed and evaluated against the truth. Runs in tactile-ml. Writes RUN/table.json,
 // RUN/table-5.4.md, RUN/SURFACE_adjusted.csv (the second pass's contacts).
 #include <cstdio>
@@ -24,6 +25,8 @@
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/patch_grid.hpp"
+#include "tactile/sense/marg_model.hpp"
+#include "tactile/sense/probing_contacts.hpp"
 
 namespace tactile::cli {
 namespace {
@@ -86,6 +89,43 @@ void estimate_nodes(const geom::ContactGrid& grid, const geom::PatchGrid& estima
   }
 }
 
+// The second pass's contact normal, measured as the first pass measures it
+// (extract_contacts' default): the mean accelerometer reading over the hold, through the
+// accelerometer quaternion and the base yaw (Eqs 4.2-4.6), from the same MARG model and
+// device (the first pass's options and seed, hence its biases). The settled face's exact
+// normal would hand the second pass a noise-free normal the first pass never had.
+class HoldNormalSensor {
+ public:
+  HoldNormalSensor(const ExperimentSettings& settings, std::uint64_t seed)
+      : options_(simulation_options(settings.noise, seed)),
+        marg_(marg_at_probing_rate(options_), options_.seed),
+        frames_(std::max(1, static_cast<int>(options_.motion.hold_s * options_.motion.rate_hz))) {}
+
+  // `module_axes`: the unloaded sensor axes (base) at the waypoint; the settled face's
+  // normal tilts them; joint 1 of the hold pose gives the yaw.
+  Eigen::Vector3d measure(const Eigen::Matrix3d& module_axes, const rl::AdjustedWaypoint& a) {
+    sense::MargMotion motion;
+    motion.sensor_to_base =
+        Eigen::Quaterniond::FromTwoVectors(module_axes.col(2), a.contact_normal.normalized())
+            .toRotationMatrix() *
+        module_axes;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < frames_; ++i) sum += marg_.read(motion).acc;
+    const Eigen::Quaterniond q = sense::module_orientation(sum / frames_, a.joints(0));
+    return q * Eigen::Vector3d::UnitZ();  // the sensor's z is the face normal
+  }
+
+ private:
+  static sense::MargOptions marg_at_probing_rate(const sense::ProbingSimulationOptions& o) {
+    sense::MargOptions m = o.marg;
+    m.rate_hz = o.motion.rate_hz;
+    return m;
+  }
+  sense::ProbingSimulationOptions options_;
+  sense::MargSimulator marg_;
+  int frames_;
+};
+
 // The second pass: aligned approach, pressure adjustment, contact at the hold. Returns
 // the controller's description.
 nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
@@ -110,6 +150,7 @@ nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
       rl::adjust_waypoints(surface, controller.act, adjustment);
 
   r.contacts = grid.contacts();
+  HoldNormalSensor normal_sensor(o.settings, seed);
   AdjustmentSummary& s = r.summary;
   s.grid_points = static_cast<int>(points.size());
   s.aligned = static_cast<int>(adjusted.size());
@@ -128,7 +169,7 @@ nlohmann::json adjust_surface(SurfaceResult& r, const ProbedSurface& probed,
     }
     geom::Contact& k = r.contacts[kept[j]];
     k.position = a.position;
-    k.normal = a.contact_normal.normalized();
+    k.normal = normal_sensor.measure(surface->waypoints()[a.waypoint].module_axes, a);
     k.orientation.reset();
     ++s.in_contact;
     if (!a.success()) continue;

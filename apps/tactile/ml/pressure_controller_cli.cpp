@@ -11,12 +11,14 @@ void add_controller_options(CLI::App& app, ControllerSettings& s) {
   app.add_option("--policy", s.policy,
                  "trained policy directory (tactile rl train --env pressure)");
   app.add_option("--controller", s.controller,
-                 "a hand-made controller instead: proportional (the tuned baseline)")
-      ->check(CLI::IsMember({"proportional"}));
+                 "a hand-made controller instead: proportional or integral (tuned baselines)")
+      ->check(CLI::IsMember({"proportional", "integral"}));
   app.add_option("--bias", s.bias, "proportional: a0 (action at the target level)")
       ->capture_default_str();
-  app.add_option("--gain", s.gain, "proportional: gain per 100 counts of barometer error")
-      ->capture_default_str();
+  app.add_option("--gain", s.gain,
+                 "proportional: gain per 100 counts of barometer error (default 0.05); "
+                 "integral: per 100 counts and step (default 0.15)")
+      ->each([&s](const std::string&) { s.gain_set = true; });
   app.add_option("--settle", s.adjustment.settle_readings,
                  "consecutive readings in [150, 250] that end an adjustment")
       ->check(CLI::PositiveNumber)
@@ -28,13 +30,16 @@ void add_controller_options(CLI::App& app, ControllerSettings& s) {
 
 namespace {
 
-// DIR/env.json's "incremental" (written by `tactile rl train`); false when absent.
-bool trained_incremental(const std::string& directory) {
+// The env variant a policy was trained on: DIR/env.json's "incremental" and
+// "thesis_observation" (written by `tactile rl train`); the defaults when absent.
+void trained_env_variant(const std::string& directory, rl::PressureControlOptions& env) {
   const std::filesystem::path path = std::filesystem::path(directory) / "env.json";
   std::ifstream in(path);
-  if (!in) return false;
+  if (!in) return;
   try {
-    return nlohmann::json::parse(in).value("incremental", false);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    env.incremental = j.value("incremental", false);
+    env.observe_command = !j.value("thesis_observation", false);
   } catch (const nlohmann::json::exception&) {
     throw InputError(path.string(), "not valid JSON");
   }
@@ -49,6 +54,13 @@ LoadedController load_controller(const ControllerSettings& s,
   }
   LoadedController out;
   out.adjustment = s.adjustment;
+  if (s.controller == "integral") {
+    rl::IntegralPressureController c;
+    c.gain = s.gain_set ? s.gain : c.gain;
+    out.act = c;
+    out.description = {{"kind", "integral"}, {"gain", c.gain}, {"target", c.target}};
+    return out;
+  }
   if (!s.controller.empty()) {
     rl::ProportionalPressureController p;
     p.bias = s.bias;
@@ -59,7 +71,7 @@ LoadedController load_controller(const ControllerSettings& s,
     return out;
   }
   out.policy = std::make_shared<const rl::SavedPolicy>(rl::SavedPolicy::load(s.policy));
-  out.adjustment.env.incremental = trained_incremental(s.policy);
+  trained_env_variant(s.policy, out.adjustment.env);
   const rl::PressureControlEnv env(std::move(surface), out.adjustment.env);
   if (out.policy->observation_size() != env.observation_space().size() ||
       out.policy->action_size() != env.action_space().size()) {

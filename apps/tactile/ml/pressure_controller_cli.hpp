@@ -1,7 +1,7 @@
 #pragma once
 // What `tactile trajectory adjust` and `tactile experiment table-5.4` share: the
 // controller that adjusts the waypoints (a trained policy directory, or the tuned
-// proportional baseline) and the adjustment's options on the command line.
+// proportional or integral baseline) and the adjustment's options on the command line.
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -15,10 +15,12 @@ namespace tactile::cli {
 
 struct ControllerSettings {
   std::string policy;      // a `tactile rl train` directory
-  std::string controller;  // "proportional"
-  // doc/results.md: the proportional baseline tuned on surface 3's training episodes.
+  std::string controller;  // "proportional" or "integral"
+  // doc/results.md: the baselines tuned on surface 3's training episodes (proportional
+  // a0 -0.5, gain 0.05; integral gain 0.15, its default when --gain is not given).
   double bias = -0.5;
   double gain = 0.05;
+  bool gain_set = false;
   rl::AdjustmentOptions adjustment;
 };
 
@@ -26,7 +28,8 @@ struct ControllerSettings {
 void add_controller_options(CLI::App& app, ControllerSettings& settings);
 
 // The chosen controller, ready to act; the policy is loaded once. For a policy trained
-// with `--incremental` (DIR/env.json), the adjustment's env takes the incremental variant.
+// with `--incremental` or `--thesis-observation` (DIR/env.json), the adjustment's env
+// takes that variant.
 struct LoadedController {
   std::shared_ptr<const rl::SavedPolicy> policy;
   rl::PressureController act;

@@ -31,7 +31,7 @@ struct TunedController {
 
 // Integral action in velocity form: the last command carries the integral of the error.
 struct IntegralPressureController {
-  double gain = 0.3;      // per 100 counts of error and step
+  double gain = 0.15;     // per 100 counts of error and step (tuned on surface 3)
   double target = 200.0;  // counts
   // Throws InputError when obs has no kCommand component (observe_command = false).
   Action operator()(const Obs& obs) const;
