@@ -73,7 +73,8 @@ for f in config.yaml run.json report.html tables/table-5.1.md tables/table-5.1.j
   figures/figure-5.1.png figures/surface3_kinect_c2m.png figures/mug_tactile_c2m.png \
   figures/surface3_c2m.png figures/sensitivity_spacing.png figures/sensitivity_orientation.png \
   figures/rl_reach_training.png tables/rl-pressure.md tables/rl-pressure.json \
-  figures/reward_curve.png figures/episode_length_curve.png; do
+  figures/reward_curve.png figures/episode_length_curve.png tables/table-5.4.md \
+  tables/table-5.4.json; do
   [ -s "$tmp/run/$f" ] || { echo "missing or empty: $f"; exit 1; }
 done
 for f in "$tmp"/run/figures/*.png; do
@@ -97,12 +98,14 @@ assert [x["status"] for x in info["stages"]] == ["ran"] * len(info["stages"]), i
 p = json.load(open(run + "/tables/rl-pressure.json"))
 assert p["policy"]["episodes"] == 5 and 0 <= p["policy"]["mean_episode_reward"] <= 50, p
 assert 0 < p["baselines"]["integral"]["mean_episode_reward"] <= 50, p["baselines"]
+t54 = json.load(open(run + "/tables/table-5.4.json"))
+assert t54["rows"][0]["adjustment"]["aligned"] > 0 and 0 < t54["rows"][0]["c2m"]["mean"] < 5, t54
 PY
 grep -q 'data:image/png;base64,' "$tmp/run/report.html"
 ! grep -q 'src="http' "$tmp/run/report.html" || { echo "report loads from the network"; exit 1; }
 
 second=$(run "$tmp/run")
-for stage in table-5.1 sensitivity table-5.2 table-5.3 rl-reach rl-pressure; do
+for stage in table-5.1 sensitivity table-5.2 table-5.3 rl-reach rl-pressure table-5.4; do
   [ "$(status_of "$tmp/run" $stage)" = reused ] || { echo "second run did not reuse $stage"; exit 1; }
 done
 [ "$second" -lt 10000 ] || { echo "second run took $second ms"; exit 1; }
@@ -124,6 +127,7 @@ run "$tmp/run" "$tmp/ci4.yaml" >/dev/null
 [ "$(status_of "$tmp/run" table-5.3)" = ran ] || { echo "table-5.3 was not rerun"; exit 1; }
 [ "$(status_of "$tmp/run" table-5.1)" = reused ] || { echo "table-5.1 was rerun"; exit 1; }
 [ "$(status_of "$tmp/run" rl-reach)" = reused ] || { echo "rl-reach was rerun"; exit 1; }
+[ "$(status_of "$tmp/run" table-5.4)" = reused ] || { echo "table-5.4 was rerun"; exit 1; }
 # A damaged stage output is noticed by its content hash and the stage runs again.
 echo damaged >>"$tmp/run/stages/sensitivity/sensitivity.md"
 run "$tmp/run" "$tmp/ci3.yaml" >/dev/null

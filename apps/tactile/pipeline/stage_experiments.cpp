@@ -123,6 +123,33 @@ void add_heat_maps(StageOutputs& out, const StageContext& c, const std::vector<s
 
 }  // namespace
 
+// Table 5.4: the first pass again (table-5.1's seeds), then aligned approaches whose
+// pressure rl-pressure's policy (upstream) adjusts.
+StageOutputs run_table54_stage(const StageContext& c) {
+  std::vector<std::string> args = {"experiment", "table-5.4"};
+  for (const std::string& a : experiment_arguments(c)) args.push_back(a);
+  for (const std::string& a :
+       {std::string("--surfaces"), argument(c.config.at("surfaces.names")), std::string("--policy"),
+        c.upstream_folders.at("rl-pressure") + "/policy"}) {
+    args.push_back(a);
+  }
+  c.progress.step(0, 1, "first pass, aligned approaches with pressure adjustment, evaluation");
+  const std::string log = c.folder + "/log.txt";
+  require_success(run_subcommand(
+                      [](CLI::App& root) {
+                        return add_table54_command(*root.add_subcommand("experiment", ""));
+                      },
+                      args, log),
+                  "table-5.4", log);
+  StageOutputs out;
+  out.tables.push_back(
+      {"Table 5.4 in simulation: alignment and pressure adjustment (thesis "
+       "and first pass beside)",
+       "table-5.4.md", "table.json"});
+  c.progress.step(1, 1);
+  return out;
+}
+
 // Table 5.2 and Figure 5.1: the tactile side is table-5.1's table.json (upstream stage).
 StageOutputs run_table52_stage(const StageContext& c) {
   std::vector<std::string> args = {"experiment", "table-5.2"};

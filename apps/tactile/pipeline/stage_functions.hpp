@@ -11,6 +11,8 @@ StageOutputs run_table51_stage(const StageContext& context);
 StageOutputs run_sensitivity_stage(const StageContext& context);
 StageOutputs run_table52_stage(const StageContext& context);
 StageOutputs run_table53_stage(const StageContext& context);
+// `tactile experiment table-5.4 --policy` with rl-pressure's policy (stage_experiments.cpp).
+StageOutputs run_table54_stage(const StageContext& context);
 // `tactile rl train --env reach` and `tactile rl eval` (stage_rl.cpp).
 StageOutputs run_rl_reach_stage(const StageContext& context);
 // `tactile rl train|eval|baselines --env pressure` (stage_rl.cpp): the policy in

@@ -51,7 +51,14 @@ const std::vector<Stage>& pipeline_stages() {
        {},
        1,
        run_rl_pressure_stage},
-      // table-5.4, texture collection and section-5.5 join here.
+      {"table-5.4",
+       "Table 5.4: probing with alignment and pressure adjustment by the trained policy",
+       {"seed", "surfaces.names", "surfaces.resolution_mm", "probing.", "reconstruction.method",
+        "evaluation."},
+       {"rl-pressure"},
+       1,
+       run_table54_stage},
+      // texture collection, classifiers and section-5.5 join here.
   };
   return stages;
 }
