@@ -124,26 +124,69 @@ Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& r) {
   return aa.axis() * aa.angle();
 }
 
-// The tangential stick-slip resonator y'' + 2 zeta w y' + w^2 y = w^2 u (semi-implicit
-// Euler with 8 substeps per frame, stable at 25 Hz and 120 Hz frames).
-class Resonator {
+// The face on the body's shear spring: m y'' + c y' + k y = F with k = m w0^2 and
+// c = 2 zeta m w0 (semi-implicit Euler, 8 substeps per frame, F held over the frame: a
+// release between two frames is a step). Returns the face's acceleration (m/s^2) at the
+// end of the frame; velocity() is its tangential speed (m/s).
+class FaceResonator {
  public:
-  Resonator(double hz, double zeta, double dt) : w_(2.0 * M_PI * hz), zeta_(zeta), dt_(dt) {}
-  double step(double input) {
+  FaceResonator(const StickSlipOptions& o, double dt)
+      : w_(2.0 * M_PI * o.resonance_hz), zeta_(o.damping_ratio), m_(o.moving_mass_kg), dt_(dt) {}
+  double step(double force_N) {
     const int sub = 8;
     const double h = dt_ / sub;
+    double acc = 0.0;
     for (int k = 0; k < sub; ++k) {
-      const double acc = w_ * w_ * (input - y_) - 2.0 * zeta_ * w_ * v_;
+      acc = force_N / m_ - w_ * w_ * y_ - 2.0 * zeta_ * w_ * v_;
       v_ += h * acc;
       y_ += h * v_;
     }
-    return y_;
+    return force_N / m_ - w_ * w_ * y_ - 2.0 * zeta_ * w_ * v_;
   }
-  double w() const { return w_; }
+  double velocity() const { return v_; }
 
  private:
-  double w_, zeta_, dt_;
+  double w_, zeta_, m_, dt_;
   double y_ = 0.0, v_ = 0.0;
+};
+
+// The leading edge's grip on the texture (doc/simulators.md "Sliding"): while the interlock
+// force rises the skin sticks and carries it (measured from the valley it started from);
+// once it has fallen release_fraction of that rise below its peak the skin snaps free and
+// carries nothing until the interlock rises again.
+class StickSlipSkin {
+ public:
+  explicit StickSlipSkin(double release_fraction) : release_(release_fraction) {}
+  // Force carried to the face (N, >= 0); released_N() is what this step let go (0: none).
+  double step(double interlock_N) {
+    released_ = 0.0;
+    if (!initialised_) {
+      initialised_ = true;
+      base_ = peak_ = interlock_N;
+    }
+    if (stuck_ && interlock_N <= base_) {
+      base_ = peak_ = interlock_N;  // still in the valley: nothing carried yet
+    } else if (stuck_) {
+      peak_ = std::max(peak_, interlock_N);
+      if (peak_ > base_ && interlock_N < peak_ - release_ * (peak_ - base_)) {
+        stuck_ = false;
+        released_ = interlock_N - base_;
+        base_ = interlock_N;
+      }
+    } else if (interlock_N > base_) {
+      stuck_ = true;
+      peak_ = interlock_N;
+    } else {
+      base_ = interlock_N;  // sliding down the far flank: the next rise starts here
+    }
+    return stuck_ ? interlock_N - base_ : 0.0;
+  }
+  double released_N() const { return released_; }
+
+ private:
+  double release_;
+  bool initialised_ = false, stuck_ = true;
+  double base_ = 0.0, peak_ = 0.0, released_ = 0.0;
 };
 
 // Level-dependent transmission: none without contact, fading below full contact,
@@ -154,6 +197,55 @@ double transmission(bool touching, double counts, const StickSlipOptions& o) {
   if (counts > o.excessive_counts)
     g *= std::exp(-(counts - o.excessive_counts) / o.excessive_decay_counts);
   return g;
+}
+
+// Points of the rim's leading arc in the plate's own frame for sliding along +u: angles
+// within +-half_angle of the sliding direction (rotated per frame by the caller).
+std::vector<Eigen::Vector2d> leading_arc(const StickSlipOptions& o) {
+  std::vector<Eigen::Vector2d> out;
+  const double half = o.leading_arc_half_angle_deg * M_PI / 180.0;
+  for (int j = 0; j < o.leading_arc_samples; ++j) {
+    const double a =
+        o.leading_arc_samples == 1 ? 0.0 : -half + 2.0 * half * j / (o.leading_arc_samples - 1);
+    out.emplace_back(std::cos(a), std::sin(a));
+  }
+  return out;
+}
+
+// Mean uphill texture slope along the sliding direction over the leading arc of the rim
+// (radius R) of the unloaded face at `pose`; 0 when the direction has no component in the
+// face's plane. A normal load on a facet of slope s pushes back along the slide s times as
+// hard, so f_e N times this is the interlock force.
+double leading_arc_slope(const PlacedSurface& surface, const ModulePose& pose,
+                         const Eigen::Vector3d& dir, const std::vector<Eigen::Vector2d>& arc,
+                         double radius_mm) {
+  const Eigen::Vector2d e(dir.dot(pose.axes.col(0)), dir.dot(pose.axes.col(1)));
+  if (e.norm() < 1e-6) return 0.0;
+  const Eigen::Vector2d u = e.normalized();
+  const Eigen::Vector2d w(-u.y(), u.x());
+  double slope = 0.0;
+  for (const Eigen::Vector2d& c : arc) {
+    const Eigen::Vector2d uv = radius_mm * (c.x() * u + c.y() * w);
+    const Eigen::Vector3d p = pose.centre + pose.axes.col(0) * uv.x() + pose.axes.col(1) * uv.y();
+    slope += surface.texture_gradient(p.head<2>()).dot(dir.head<2>());
+  }
+  return slope / static_cast<double>(arc.size());
+}
+
+// A bias-free reading plus the device's biases, rounded to the LSBs when the options say so.
+MargReading with_device_biases(MargReading r, const MargBiases& b, const MargOptions& o) {
+  r.acc += b.acc_mps2;
+  r.gyro += b.gyro_radps;
+  r.mag = b.soft_iron * r.mag + b.hard_iron_uT;
+  if (o.quantise) {
+    auto round_to = [](const Eigen::Vector3d& v, double lsb) -> Eigen::Vector3d {
+      return lsb > 0.0 ? Eigen::Vector3d((v / lsb).array().round() * lsb) : v;
+    };
+    r.acc = round_to(r.acc, o.acc.lsb_mps2);
+    r.gyro = round_to(r.gyro, o.gyro.lsb_radps);
+    r.mag = round_to(r.mag, o.mag.lsb_uT);
+  }
+  return r;
 }
 
 }  // namespace
@@ -170,6 +262,27 @@ void SlidingMotionOptions::validate() const {
   require(std::isfinite(jitter_std_ticks) && jitter_std_ticks >= 0.0,
           "jitter must be finite and non-negative");
   require(positive(jitter_time_constant_s), "jitter time constant must be positive");
+}
+
+void StickSlipOptions::validate() const {
+  auto require = [](bool ok, const char* reason) {
+    if (!ok) throw InputError("stick-slip", reason);
+  };
+  require(positive(moving_mass_kg) && positive(resonance_hz) && positive(rocking_lever_mm),
+          "mass, resonance and lever must be positive");
+  require(positive(full_contact_counts) && positive(excessive_counts) &&
+              positive(excessive_decay_counts),
+          "levels and decay scale must be positive");
+  require(positive(leading_arc_half_angle_deg) && leading_arc_half_angle_deg <= 90.0,
+          "leading arc half angle must lie in (0, 90] degrees");
+  require(leading_arc_samples >= 1, "leading arc needs at least one sample");
+  require(std::isfinite(damping_ratio) && damping_ratio >= 0.0 && damping_ratio <= 2.0,
+          "damping ratio must lie in [0, 2]");
+  require(std::isfinite(edge_load_fraction) && edge_load_fraction >= 0.0 &&
+              edge_load_fraction <= 1.0,
+          "edge load fraction must lie in [0, 1]");
+  require(positive(release_fraction) && release_fraction < 1.0,
+          "release fraction must lie in (0, 1)");
 }
 
 CompliantModuleOptions SlidingSimulationOptions::dense_footprint() {
@@ -282,17 +395,32 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
            a * q_way[static_cast<std::size_t>(k) + 1];
   };
 
-  // Servo jitter: a first-order Gauss-Markov offset per joint, in radians.
+  // Servo jitter: a first-order Gauss-Markov offset per joint, in radians, low-passed once
+  // more with the same time constant (the arm's inertia: the joint cannot follow a
+  // white-noise velocity, and the second difference of an unfiltered Gauss-Markov offset
+  // would put about 0.5 m/s^2 of spurious acceleration on the accelerometer).
   const double tick = 2.0 * M_PI / kOmxEncoderTicksPerRevolution;
   const double phi = std::exp(-dt / m.jitter_time_constant_s);
   const double jitter_innovation = m.jitter_std_ticks * tick * std::sqrt(1.0 - phi * phi);
   Eigen::Vector4d jitter = Eigen::Vector4d::Zero();
   for (int j = 0; j < 4; ++j) jitter[j] = m.jitter_std_ticks * tick * normal01(rng);
+  Eigen::Vector4d smooth_jitter = jitter;
 
-  MargSimulator marg(options.marg, options.seed * 2 + 1);
+  // Noise per execution, biases per device: the execution's sensor reads without biases and
+  // rounding, the device's biases are added and the sum rounded (marg_model.cpp's order).
+  MargOptions noise_only = options.marg;
+  noise_only.bias = false;
+  noise_only.quantise = false;
+  MargSimulator marg(noise_only, options.seed * 2 + 1);
+  const MargBiases device =
+      options.marg.bias ? MargSimulator(options.marg, options.device_seed * 2 + 7).biases()
+                        : MargBiases{};
   BarometerSimulator baro(options.barometer, options.seed * 2 + 2);
   const StickSlipOptions& ss = options.stick_slip;
-  Resonator resonator(ss.resonance_hz, ss.damping_ratio, dt);
+  ss.validate();
+  FaceResonator face_mode(ss, dt);
+  StickSlipSkin skin(ss.release_fraction);
+  const std::vector<Eigen::Vector2d> arc = leading_arc(ss);
 
   // Pass 1: poses and settling of every frame (the MARG needs neighbours for derivatives).
   std::vector<Eigen::Vector4d> q(static_cast<std::size_t>(frames));
@@ -304,7 +432,8 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
   for (int i = 0; i < frames; ++i) {
     const double t = i * dt;
     for (int j = 0; j < 4; ++j) jitter[j] = phi * jitter[j] + jitter_innovation * normal01(rng);
-    q[static_cast<std::size_t>(i)] = commanded(t) + jitter;
+    smooth_jitter = phi * smooth_jitter + (1.0 - phi) * jitter;
+    q[static_cast<std::size_t>(i)] = commanded(t) + smooth_jitter;
     const ToolPose tool = arm.forward(q[static_cast<std::size_t>(i)]);
     ModulePose pose;
     pose.centre = tool.position;
@@ -342,29 +471,18 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
     const double counts = barometer_response_counts(d, options.module);
     const double force = contact_force_N(d, rate, options.module);
 
-    // Stick-slip: mean texture slope along the sliding direction under the leading edge.
-    const Eigen::Matrix3d& axes = poses[k].axes;
-    const Eigen::Vector3d dir = slide_dir[k];
-    const Eigen::Vector2d dir_uv(dir.dot(axes.col(0)), dir.dot(axes.col(1)));
-    double slope = 0.0, weight = 0.0;
     const bool moving_now = i > 0 && (q[k] - q[k - 1]).norm() > 0.0 && t > m.still_before_s &&
                             t < m.still_before_s + slide_s;
-    if (s.touching && dir_uv.norm() > 1e-6) {
-      const Eigen::Vector2d e = dir_uv.normalized();
-      for (const FootprintSample& fs : disk) {
-        if (fs.uv.dot(e) < options.module.radius_mm - ss.leading_edge_mm) continue;
-        const Eigen::Vector3d p =
-            poses[k].centre + axes.col(0) * fs.uv.x() + axes.col(1) * fs.uv.y();
-        slope += fs.weight * surface.texture_gradient(p.head<2>()).dot(dir.head<2>());
-        weight += fs.weight;
-      }
-      if (weight > 0.0) slope /= weight;
-    }
-    const double drive =
-        moving_now ? ss.coupling_mps2_per_N * force * slope * transmission(s.touching, counts, ss)
-                   : 0.0;
-    const double tangential = resonator.step(drive);
+    // Stick-slip: the interlock on the leading arc, carried by the skin until it slips.
+    const double interlock =
+        ss.edge_load_fraction * force *
+        leading_arc_slope(surface, poses[k], slide_dir[k], arc, options.module.radius_mm) *
+        transmission(s.touching, counts, ss);
+    const double carried = skin.step(interlock);
+    const double tangential = face_mode.step(carried);
     out.vibration_mps2.push_back(tangential);
+    out.interlock_N.push_back(interlock);
+    out.slip_N.push_back(skin.released_N());
 
     // Rigid-body motion of the settled face: second differences of its centre (mm -> m),
     // rotation between neighbouring orientations.
@@ -376,19 +494,20 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
     if (hi > lo)
       omega_base = rotation_vector(orientation[hi] * orientation[lo].transpose()) /
                    (dt * static_cast<double>(hi - lo));
-    // Stick-slip: tangential acceleration along the sliding direction, and the face rocking
-    // about normal x sliding with rate y / (w L) (harmonic rocking at the resonance).
+    // Stick-slip: the face's tangential acceleration along the sliding direction, and its
+    // rocking about normal x sliding with the rate (tangential speed) / lever.
+    const Eigen::Vector3d& dir = slide_dir[k];
     const Eigen::Vector3d nrm = orientation[k].col(2);
     const Eigen::Vector3d rock_axis = nrm.cross(dir);
     lin += dir * tangential;
-    omega_base += rock_axis * (tangential / (resonator.w() * ss.rocking_lever_mm * 1e-3));
+    omega_base += rock_axis * (face_mode.velocity() / (ss.rocking_lever_mm * 1e-3));
 
     MargMotion motion;
     motion.sensor_to_base = orientation[k];
     motion.angular_velocity_sensor = orientation[k].transpose() * omega_base;
     motion.linear_acceleration_base = lin;
     motion.moving = moving_now;
-    const MargReading r = marg.read(motion);
+    const MargReading r = with_device_biases(marg.read(motion), device, options.marg);
 
     SensorFrame f;
     f.t = t;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -16,20 +17,6 @@ SlidingSimulation slide(const std::string& surface, bool adjust, std::uint64_t s
   o.seed = seed;
   o.reconstruction_seed = 5;
   return simulate_sliding(surface, thesis_trajectories(3)[1], o);
-}
-
-// Dominant frequency (Hz) of the tangential vibration while sliding, by a plain DFT scan.
-double dominant_hz(const std::vector<double>& x, double rate) {
-  double best = 0.0, best_power = -1.0;
-  for (double f = 0.5; f <= 10.0; f += 0.05) {
-    double re = 0.0, im = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      re += x[i] * std::cos(2.0 * M_PI * f * i / rate);
-      im += x[i] * std::sin(2.0 * M_PI * f * i / rate);
-    }
-    if (re * re + im * im > best_power) best_power = re * re + im * im, best = f;
-  }
-  return best;
 }
 
 TEST(SlidingSimulator, RecordsAt120HzWithAllChannels) {
@@ -50,13 +37,54 @@ TEST(SlidingSimulator, AdjustedPressureStaysNearTheBand) {
   EXPECT_LT(hi, 300.0);
 }
 
-TEST(SlidingSimulator, VibrationFrequencyIsSpeedOverPitch) {
-  // 6 mm/s across 2 mm ridges: 3 Hz; 5 mm ridges: 1.2 Hz.
-  for (const auto& [surface, pitch] : {std::pair<const char*, double>{"3c", 2.0}, {"3a", 5.0}}) {
+// Slips that release at least a third of the largest release, while sliding at constant
+// speed (after the start ramp, before the stop); jitter adds many small ones.
+int slips_at_constant_speed(const SlidingSimulation& s) {
+  const double largest = *std::max_element(s.slip_N.begin(), s.slip_N.end());
+  int n = 0;
+  for (std::size_t i = 90; i + 90 < s.slip_N.size(); ++i) n += s.slip_N[i] > largest / 3.0;
+  return n;
+}
+
+// RMS of the stick-slip vibration over the same frames.
+double vibration_rms(const SlidingSimulation& s) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 90; i + 90 < s.vibration_mps2.size(); ++i, ++n)
+    sum += s.vibration_mps2[i] * s.vibration_mps2[i];
+  return std::sqrt(sum / static_cast<double>(n));
+}
+
+TEST(SlidingSimulator, SkinSlipsOncePerRidgeAtSpeedOverPitch) {
+  // 6 mm/s: 5 mm ridges slip 1.2 times a second, 2 mm ridges 3 times.
+  for (const auto& [surface, pitch] :
+       {std::pair<const char*, double>{"3a", 5.0}, {"3b", 3.0}, {"3c", 2.0}}) {
     const SlidingSimulation s = slide(surface, true);
-    const std::vector<double> v(s.vibration_mps2.begin() + 60, s.vibration_mps2.end() - 60);
-    EXPECT_NEAR(dominant_hz(v, 120.0), 6.0 / pitch, 0.35) << surface;
+    const double seconds = (s.slip_N.size() - 180.0) / 120.0;
+    EXPECT_NEAR(slips_at_constant_speed(s) / seconds, 6.0 / pitch, 0.25 * 6.0 / pitch) << surface;
   }
+}
+
+TEST(SlidingSimulator, SlipsRingTheFaceAtTenthsOfAG) {
+  const SlidingSimulation s = slide("3b", true);
+  const double rms = vibration_rms(s);
+  EXPECT_GT(rms, 0.2);
+  EXPECT_LT(rms, 3.0);
+}
+
+TEST(SlidingSimulator, VibrationFallsUnderExcessivePressureAndWithoutContact) {
+  // The same slide pressed to 200 counts, to 400 (the skin locks into the ridges) and
+  // barely touching at 40 counts.
+  auto pressed = [](double counts) {
+    SlidingSimulationOptions o;
+    o.seed = 3;
+    o.adjustment.on = true;
+    o.adjustment.band_min_counts = o.adjustment.band_max_counts = counts;
+    return vibration_rms(simulate_sliding("3b", thesis_trajectories(3)[1], o));
+  };
+  const double moderate = pressed(200.0);
+  EXPECT_LT(pressed(400.0), 0.4 * moderate);
+  EXPECT_LT(pressed(40.0), 0.5 * moderate);
 }
 
 TEST(SlidingSimulator, SameSeedSameBitsOtherSeedOtherNoise) {
@@ -84,6 +112,32 @@ TEST(SlidingSimulator, WithoutAdjustmentPressureVariesMore) {
     }
   }
   EXPECT_GT(spread_off, 1.5 * spread_on);
+}
+
+// Mean gyro x over the first standing phase (frames 5..25): the bias plus averaged noise.
+double standing_gyro_x(std::uint64_t seed, std::uint64_t device_seed) {
+  SlidingSimulationOptions o;
+  o.seed = seed;
+  o.device_seed = device_seed;
+  const SlidingSimulation s = simulate_sliding("3a", thesis_trajectories(1)[0], o);
+  double sum = 0.0;
+  for (int i = 5; i < 25; ++i) sum += s.recording.frames[static_cast<std::size_t>(i)].gyro.x();
+  return sum / 20.0;
+}
+
+TEST(SlidingSimulator, ExecutionsOfOneDeviceShareTheirBiases) {
+  // Gyro noise averaged over 20 frames: ~0.0005 rad/s; biases are drawn in +-0.17 rad/s.
+  EXPECT_NEAR(standing_gyro_x(1, 4), standing_gyro_x(2, 4), 0.003);
+  EXPECT_GT(std::abs(standing_gyro_x(1, 4) - standing_gyro_x(1, 5)), 0.003);
+}
+
+TEST(SlidingSimulator, RejectsInvalidStickSlipOptions) {
+  SlidingSimulationOptions o;
+  o.stick_slip.moving_mass_kg = 0.0;
+  EXPECT_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o), InputError);
+  o = {};
+  o.stick_slip.release_fraction = 1.0;
+  EXPECT_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o), InputError);
 }
 
 TEST(SlidingSimulator, RejectsFlatSurfaceNamesAndOffSurfaceWaypoints) {

@@ -2,6 +2,7 @@
 // adjustment on/off x plain LSTM / VAE encoder head) on simulated sliding data, with the
 // confusion matrices (Figures 5.10, 5.11) and the barometer and MARG plots (Figures
 // 5.7-5.9). Runs in tactile-ml; the light `tactile` hands `experiment section-5.5` over.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "tactile/classify/metrics.hpp"
 #include "tactile/classify/plots.hpp"
 #include "tactile/classify/preprocess.hpp"
+#include "tactile/classify/spectral_baseline.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/sense/sliding_simulator.hpp"
 #include "texture_collect.hpp"
@@ -32,9 +34,9 @@ struct Section55Flags {
   std::string output;
   bool quick = false;
   CollectOptions collect;
-  int hidden = 200;
-  int epochs = 200;
-  int patience = 10;
+  int hidden = 32;
+  int epochs = 20;
+  int patience = 6;
   int stride = 50;
   int threads = 2;
   std::uint64_t seed = 1;
@@ -43,10 +45,50 @@ struct Section55Flags {
 struct CellResult {
   double plain = 0.0;
   double encoder = 0.0;
+  std::vector<std::pair<std::string, double>> spectral;  // band powers + logistic, per group
   std::size_t train_windows = 0;
   std::size_t val_windows = 0;
   double seconds = 0.0;
 };
+
+// The windows' channels named in `keep`, in that order (for per-group baselines).
+WindowSet select_channels(const WindowSet& w, const std::vector<std::string>& keep) {
+  WindowSet out = w;
+  out.channels = keep;
+  out.values.clear();
+  std::vector<std::size_t> index;
+  for (const std::string& c : keep)
+    index.push_back(static_cast<std::size_t>(
+        std::find(w.channels.begin(), w.channels.end(), c) - w.channels.begin()));
+  for (std::size_t i = 0; i < w.size(); ++i)
+    for (int t = 0; t < w.length; ++t)
+      for (std::size_t c : index)
+        out.values.push_back(
+            w.window(i)[static_cast<std::size_t>(t) * w.channel_count() + c]);
+  return out;
+}
+
+// How separable the windows are without a network: log band powers (with window mean and
+// std) and a logistic regression per channel group, validation top-1.
+std::vector<std::pair<std::string, double>> spectral_separability(const WindowSet& train,
+                                                                  const WindowSet& val) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> groups = {
+      {"acc", {"ax", "ay", "az"}},
+      {"gyro", {"gx", "gy", "gz"}},
+      {"mag", {"mx", "my", "mz"}},
+      {"baro", {"baro"}},
+      {"all", train.channels}};
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [name, channels] : groups) {
+    const WindowSet a = select_channels(train, channels), b = select_channels(val, channels);
+    LogisticRegression lr;
+    lr.fit(spectral_features(a, {}), a.labels, static_cast<int>(a.classes.size()));
+    const ConfusionMatrix cm =
+        confusion_matrix(b.labels, lr.predict(spectral_features(b, {})), b.classes);
+    out.emplace_back(name, cm.accuracy());
+  }
+  return out;
+}
 
 // One row of the comparison: collect, train the plain classifier, then the encoder head.
 CellResult run_condition(const Section55Flags& f, bool adjust, const std::string& name) {
@@ -57,7 +99,13 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   const std::string dir = (fs::path(f.output) / ("data-" + name)).string();
   collect_texture_dataset(dir, c);
   const Dataset d = read_dataset(dir);
-  PreprocessOptions p;  // the thesis' filters: motion only, baro <= 350
+  // The thesis' barometer filter (baro <= 350). Not its motion filter: the simulated joints
+  // are encoder ticks, and at 6 mm/s a joint moves one tick every ~6 frames, so the
+  // two-frame central difference reads 0 on ~17 % of the sliding frames, scattered, and
+  // dropping them splices the series and blurs the slip timing (doc/results.md). The
+  // 0.25 s standing at each end stays in instead.
+  PreprocessOptions p;
+  p.filter.motion_only = false;
   p.window.length = 200;
   p.window.stride = f.stride;
   p.window.skip_short = true;  // an execution that lost contact or pressed too hard
@@ -80,6 +128,7 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   e.patience = f.patience;
   model.train_encoder(train, val, e);
   CellResult r;
+  r.spectral = spectral_separability(train, val);
   r.train_windows = train.size();
   r.val_windows = val.size();
   for (Head head : {Head::Plain, Head::Encoder}) {
@@ -90,8 +139,10 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
                         cm, name + ", " + h + " head, validation");
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%s: plain %.3f, encoder %.3f (%zu train / %zu val windows, %.0f s)\n", name.c_str(),
-              r.plain, r.encoder, r.train_windows, r.val_windows, r.seconds);
+  std::printf("%s: plain %.3f, encoder %.3f (%zu train / %zu val windows, %.0f s); spectral:",
+              name.c_str(), r.plain, r.encoder, r.train_windows, r.val_windows, r.seconds);
+  for (const auto& [group, a] : r.spectral) std::printf(" %s %.3f", group.c_str(), a);
+  std::printf("\n");
   std::fflush(stdout);
   return r;
 }
@@ -152,7 +203,7 @@ int run_section55(Section55Flags f) {
     f.collect.val_runs = 2;
     f.collect.trajectories = 1;
     f.hidden = 16;
-    f.epochs = 8;
+    f.epochs = 6;
     f.patience = 3;
     f.stride = 100;
   }
@@ -161,7 +212,10 @@ int run_section55(Section55Flags f) {
   const CellResult off = run_condition(f, false, "unadjusted");
   write_signal_figures(f);
   auto cell = [](const CellResult& r) {
+    nlohmann::json spectral;
+    for (const auto& [group, a] : r.spectral) spectral[group] = a;
     return nlohmann::json{{"plain", r.plain},
+                          {"spectral_baseline", spectral},
                           {"encoder", r.encoder},
                           {"train_windows", r.train_windows},
                           {"val_windows", r.val_windows},
@@ -186,10 +240,13 @@ int run_section55(Section55Flags f) {
   std::ostringstream md;
   md.precision(3);
   md << "# Section 5.5: validation top-1 (simulation, seed " << f.seed << ")\n\n"
-     << "| pressure adjustment | plain LSTM | VAE encoder | thesis plain | thesis encoder |\n"
-     << "| --- | --- | --- | --- | --- |\n"
-     << "| with | " << on.plain << " | " << on.encoder << " | 0.87 | 0.91 |\n"
-     << "| without | " << off.plain << " | " << off.encoder << " | 0.57 | 0.63 |\n";
+     << "| pressure adjustment | plain LSTM | VAE encoder | band powers + logistic | thesis plain | "
+        "thesis encoder |\n"
+     << "| --- | --- | --- | --- | --- | --- |\n"
+     << "| with | " << on.plain << " | " << on.encoder << " | " << on.spectral.back().second
+     << " | 0.87 | 0.91 |\n"
+     << "| without | " << off.plain << " | " << off.encoder << " | " << off.spectral.back().second
+     << " | 0.57 | 0.63 |\n";
   geom::write_file_atomically((fs::path(f.output) / "section-5.5.md").string(),
                               [&](std::ostream& out) { out << md.str(); });
   std::fputs(md.str().c_str(), stdout);

@@ -50,6 +50,8 @@ classify::DatasetManifest collect_texture_dataset(const std::string& dir, const 
           // One reconstruction per trajectory, shared by the four textures (the same shape printed
           // four times): a per-texture error would let the barometer profile name the texture.
           sim.reconstruction_seed = execution_seed(o.seed, "", k, 9, 0);
+          // One module and one session per data set: the MARG biases are shared.
+          sim.device_seed = execution_seed(o.seed, "", 0, 7, 0);
           const sense::SlidingSimulation s = sense::simulate_sliding(texture, path, sim);
           char name[96];
           std::snprintf(name, sizeof name, "%s_%s_%s_%02d.csv", texture.c_str(), path.name.c_str(),

@@ -51,19 +51,32 @@ struct PressureAdjustmentOptions {
   double repeatability_std_mm = 0.2;
 };
 
-// Stick-slip and texture vibration (doc/simulators.md "Sliding"): the skin's leading edge
-// meets the texture; the tangential force fluctuates as c N s(t) with s the mean texture
-// slope along the sliding direction under the leading edge, N the normal force, and rings
-// at the skin's resonance; the face rocks about the axis normal x sliding.
+// Stick-slip and texture vibration (doc/simulators.md "Sliding"). The skin meets the texture
+// along the leading arc of the disk's rim; there the texture's facets resist the slide with
+// the interlock force F = f_e N s(t) (N the normal force, f_e the share of it on the leading
+// edge, s the mean uphill texture slope along the sliding direction over the arc). While F
+// rises the skin sticks and the body's shear carries F to the face; once F has fallen
+// `release_fraction` of its rise below its peak the skin snaps free and the carried force
+// drops to zero at once. Each drop rings the face (mass m on the body's shear spring,
+// resonance f0, damping zeta): the accelerometer sees the face's tangential acceleration,
+// the gyroscope its rocking about normal x sliding. The transmission fades without full
+// contact and decays under excessive pressure (the skin locks into the texture).
 struct StickSlipOptions {
-  double leading_edge_mm = 2.0;          // width of the leading-edge band of the disk
-  double coupling_mps2_per_N = 0.3;      // c: tangential acceleration per N per unit slope
-  double resonance_hz = 25.0;            // skin/mount resonance
-  double damping_ratio = 0.2;            // of that resonance
-  double rocking_lever_mm = 20.0;        // face centre to the mount's pivot
-  double full_contact_counts = 150.0;    // below: the signal fades with the level
-  double excessive_counts = 250.0;       // above: the skin locks into the texture ...
-  double excessive_decay_counts = 80.0;  // ... and the vibration decays with this scale
+  double leading_arc_half_angle_deg = 30.0;  // the arc of the rim, around the sliding direction
+  int leading_arc_samples = 31;              // points along that arc
+  double edge_load_fraction = 0.25;          // f_e
+  double release_fraction = 0.1;             // of the interlock's rise, before the skin slips
+  double moving_mass_kg = 0.15;              // m: face, MARG board and the body moving with it
+  double resonance_hz = 25.0;                // f0, the face on the body's shear (and the mount)
+  double damping_ratio = 0.2;                // zeta
+  double rocking_lever_mm = 20.0;            // face centre to the mount's pivot
+  double full_contact_counts = 150.0;        // below: the signal fades with the level
+  double excessive_counts = 250.0;           // above: the skin locks into the texture ...
+  double excessive_decay_counts = 80.0;      // ... and the vibration decays with this scale
+  // Throws InputError("stick-slip", ...) for a non-positive or non-finite mass, resonance,
+  // lever, level or decay scale, an arc outside (0, 90] degrees or with < 1 sample, or a
+  // damping ratio, load or release fraction outside their ranges ([0, 2], [0, 1], (0, 1)).
+  void validate() const;
 };
 
 struct SlidingMotionOptions {
@@ -90,7 +103,11 @@ struct SlidingSimulationOptions {
   bool quantise_joints = true;
   // Where the surface stands: its footprint centred on this point of the base frame.
   Eigen::Vector2d centre_xy_mm{150.0, 0.0};
-  std::uint64_t seed = 1;                 // this execution: sensors, jitter, band targets
+  std::uint64_t seed = 1;                 // this execution: sensor noise, jitter, band targets
+  // The module's constants: MARG turn-on biases, hard and soft iron. They belong to the
+  // device and the session, not to one execution: a data set recorded in one session shares
+  // them (with a bias drawn per execution a classifier can learn the executions' offsets).
+  std::uint64_t device_seed = 1;
   std::uint64_t reconstruction_seed = 1;  // the reconstruction error (one per trajectory)
 
   // The contact model with 10 footprint rings (330 samples, 1 mm apart), so that the
@@ -103,6 +120,8 @@ struct SlidingSimulation {
   Recording recording;                 // channels: acc, gyro, mag, baro, joints
   std::vector<double> true_counts;     // noise-free barometer level per frame
   std::vector<double> vibration_mps2;  // tangential stick-slip acceleration per frame
+  std::vector<double> interlock_N;     // the texture's interlock force F per frame
+  std::vector<double> slip_N;          // force released when the skin snapped free (else 0)
   std::vector<bool> touching;          // the face touches per frame
 };
 
