@@ -278,9 +278,9 @@ void StickSlipOptions::validate() const {
   require(leading_arc_samples >= 1, "leading arc needs at least one sample");
   require(std::isfinite(damping_ratio) && damping_ratio >= 0.0 && damping_ratio <= 2.0,
           "damping ratio must lie in [0, 2]");
-  require(std::isfinite(edge_load_fraction) && edge_load_fraction >= 0.0 &&
-              edge_load_fraction <= 1.0,
-          "edge load fraction must lie in [0, 1]");
+  require(
+      std::isfinite(edge_load_fraction) && edge_load_fraction >= 0.0 && edge_load_fraction <= 1.0,
+      "edge load fraction must lie in [0, 1]");
   require(positive(release_fraction) && release_fraction < 1.0,
           "release fraction must lie in (0, 1)");
 }
@@ -412,9 +412,9 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
   noise_only.bias = false;
   noise_only.quantise = false;
   MargSimulator marg(noise_only, options.seed * 2 + 1);
-  const MargBiases device =
-      options.marg.bias ? MargSimulator(options.marg, options.device_seed * 2 + 7).biases()
-                        : MargBiases{};
+  const MargBiases device = options.marg.bias
+                                ? MargSimulator(options.marg, options.device_seed * 2 + 7).biases()
+                                : MargBiases{};
   BarometerSimulator baro(options.barometer, options.seed * 2 + 2);
   const StickSlipOptions& ss = options.stick_slip;
   ss.validate();

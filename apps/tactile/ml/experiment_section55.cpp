@@ -58,13 +58,12 @@ WindowSet select_channels(const WindowSet& w, const std::vector<std::string>& ke
   out.values.clear();
   std::vector<std::size_t> index;
   for (const std::string& c : keep)
-    index.push_back(static_cast<std::size_t>(
-        std::find(w.channels.begin(), w.channels.end(), c) - w.channels.begin()));
+    index.push_back(static_cast<std::size_t>(std::find(w.channels.begin(), w.channels.end(), c) -
+                                             w.channels.begin()));
   for (std::size_t i = 0; i < w.size(); ++i)
     for (int t = 0; t < w.length; ++t)
       for (std::size_t c : index)
-        out.values.push_back(
-            w.window(i)[static_cast<std::size_t>(t) * w.channel_count() + c]);
+        out.values.push_back(w.window(i)[static_cast<std::size_t>(t) * w.channel_count() + c]);
   return out;
 }
 
@@ -240,7 +239,8 @@ int run_section55(Section55Flags f) {
   std::ostringstream md;
   md.precision(3);
   md << "# Section 5.5: validation top-1 (simulation, seed " << f.seed << ")\n\n"
-     << "| pressure adjustment | plain LSTM | VAE encoder | band powers + logistic | thesis plain | "
+     << "| pressure adjustment | plain LSTM | VAE encoder | band powers + logistic | thesis plain "
+        "| "
         "thesis encoder |\n"
      << "| --- | --- | --- | --- | --- | --- |\n"
      << "| with | " << on.plain << " | " << on.encoder << " | " << on.spectral.back().second

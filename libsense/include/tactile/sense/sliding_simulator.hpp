@@ -103,7 +103,7 @@ struct SlidingSimulationOptions {
   bool quantise_joints = true;
   // Where the surface stands: its footprint centred on this point of the base frame.
   Eigen::Vector2d centre_xy_mm{150.0, 0.0};
-  std::uint64_t seed = 1;                 // this execution: sensor noise, jitter, band targets
+  std::uint64_t seed = 1;  // this execution: sensor noise, jitter, band targets
   // The module's constants: MARG turn-on biases, hard and soft iron. They belong to the
   // device and the session, not to one execution: a data set recorded in one session shares
   // them (with a bias drawn per execution a classifier can learn the executions' offsets).
