@@ -38,7 +38,7 @@ struct Section55Flags {
   int epochs = 20;
   int patience = 6;
   int stride = 50;
-  int threads = 2;
+  int threads = 1;  // measured: 2 threads cost 2.8x the CPU time of 1 on the shared machine
   std::uint64_t seed = 1;
 };
 
