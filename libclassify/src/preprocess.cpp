@@ -40,21 +40,33 @@ int class_index(const std::vector<std::string>& classes, const std::string& labe
   return it == classes.end() ? -1 : static_cast<int>(it - classes.begin());
 }
 
-void check_window_options(const WindowOptions& w) {
-  if (w.length < 1) throw InputError("windows", "the window length must be at least 1 frame");
-  if (w.stride < 1) throw InputError("windows", "the stride must be at least 1 frame");
+void check_preprocess_options(const PreprocessOptions& o) {
+  if (o.window.length < 1)
+    throw InputError("windows", "the window length must be at least 1 frame");
+  if (o.window.stride < 1) throw InputError("windows", "the stride must be at least 1 frame");
+  if (o.decimation < 1) throw InputError("decimation", "the factor must be at least 1");
 }
 
-// Appends the windows of one block of usable values (frames x channels).
+// The usable values of a series, decimated as the options ask (frames x channels).
+Eigen::MatrixXd window_input(const Series& s, const std::vector<std::string>& channels,
+                             const PreprocessOptions& o) {
+  return decimate(usable_values(s, channels, o.filter), o.decimation);
+}
+
+// Appends the windows of one block of usable values (frames x channels); with `center`
+// each window's own channel means are subtracted.
 void append_windows(WindowSet& out, const Eigen::MatrixXd& values, int label,
-                    const std::string& execution, int recording, int stride) {
+                    const std::string& execution, int recording, int stride, bool center) {
   const std::size_t count =
       window_count(static_cast<std::size_t>(values.rows()), out.length, stride);
   for (std::size_t w = 0; w < count; ++w) {
     const auto first = static_cast<Eigen::Index>(w * static_cast<std::size_t>(stride));
-    for (Eigen::Index f = first; f < first + out.length; ++f)
+    const auto frames = values.middleRows(first, out.length);
+    const Eigen::RowVectorXd level = center ? Eigen::RowVectorXd(frames.colwise().mean())
+                                            : Eigen::RowVectorXd::Zero(values.cols());
+    for (Eigen::Index f = 0; f < out.length; ++f)
       for (Eigen::Index c = 0; c < values.cols(); ++c)
-        out.values.push_back(static_cast<float>(values(f, c)));
+        out.values.push_back(static_cast<float>(frames(f, c) - level[c]));
     out.labels.push_back(label);
     out.execution.push_back(execution);
     out.recording.push_back(recording);
@@ -62,6 +74,16 @@ void append_windows(WindowSet& out, const Eigen::MatrixXd& values, int label,
 }
 
 }  // namespace
+
+Eigen::MatrixXd decimate(const Eigen::MatrixXd& frames, int factor) {
+  if (factor < 1) throw InputError("decimation", "the factor must be at least 1");
+  if (factor == 1) return frames;
+  const Eigen::Index rows = frames.rows() / factor;
+  Eigen::MatrixXd out(rows, frames.cols());
+  for (Eigen::Index i = 0; i < rows; ++i)
+    out.row(i) = frames.middleRows(i * factor, factor).colwise().mean();
+  return out;
+}
 
 std::size_t window_count(std::size_t frames, int length, int stride) {
   if (length < 1 || stride < 1 || frames < static_cast<std::size_t>(length)) return 0;
@@ -136,6 +158,30 @@ ChannelStats fit_channel_stats(const Dataset& d, const std::vector<int>& recordi
   return stats;
 }
 
+ChannelStats fit_channel_stats(const WindowSet& w) {
+  const std::size_t k = w.channel_count();
+  if (w.values.empty() || k == 0) throw InputError("windows", "no windows to fit the z-score on");
+  const auto n = static_cast<Eigen::Index>(w.values.size() / k);
+  // Frames x channels view of all windows' frames, in double for the two-pass fit.
+  const Eigen::MatrixXd frames =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          w.values.data(), n, static_cast<Eigen::Index>(k))
+          .cast<double>();
+  ChannelStats stats;
+  stats.channels = w.channels;
+  stats.mean = frames.colwise().mean().transpose();
+  stats.stddev = ((frames.rowwise() - stats.mean.transpose()).array().square().colwise().sum() /
+                  static_cast<double>(n))
+                     .sqrt()
+                     .matrix()
+                     .transpose();
+  for (std::size_t c = 0; c < k; ++c) {
+    const auto i = static_cast<Eigen::Index>(c);
+    if (!(stats.stddev[i] >= kMinStddev)) stats.stddev[i] = 1.0;
+  }
+  return stats;
+}
+
 ChannelStats fit_channel_stats(const Dataset& d, Split split, const FrameFilterOptions& o) {
   return fit_channel_stats(d, recordings_of(d, split), o);
 }
@@ -152,7 +198,7 @@ void zscore(WindowSet& w, const ChannelStats& stats) {
 
 WindowSet make_windows(const Dataset& d, const std::vector<int>& recordings,
                        const PreprocessOptions& o) {
-  check_window_options(o.window);
+  check_preprocess_options(o);
   WindowSet out;
   out.length = o.window.length;
   out.channels = d.manifest.channels;
@@ -160,7 +206,7 @@ WindowSet make_windows(const Dataset& d, const std::vector<int>& recordings,
   for (int r : recordings) {
     const DatasetEntry& entry = d.manifest.recordings.at(static_cast<std::size_t>(r));
     const Series& s = d.recordings.at(static_cast<std::size_t>(r));
-    const Eigen::MatrixXd values = usable_values(s, out.channels, o.filter);
+    const Eigen::MatrixXd values = window_input(s, out.channels, o);
     if (values.rows() < o.window.length) {
       if (o.window.skip_short) {
         out.skipped.push_back(entry.file);
@@ -170,7 +216,7 @@ WindowSet make_windows(const Dataset& d, const std::vector<int>& recordings,
                                    std::to_string(o.window.length) + " of a window");
     }
     append_windows(out, values, class_index(out.classes, entry.label), execution_of(entry), r,
-                   o.window.stride);
+                   o.window.stride, o.window.center);
   }
   return out;
 }
@@ -181,16 +227,16 @@ WindowSet make_windows(const Dataset& d, Split split, const PreprocessOptions& o
 
 WindowSet make_windows(const Series& s, const std::vector<std::string>& channels,
                        const PreprocessOptions& o) {
-  check_window_options(o.window);
+  check_preprocess_options(o);
   WindowSet out;
   out.length = o.window.length;
   out.channels = channels;
-  const Eigen::MatrixXd values = usable_values(s, channels, o.filter);
+  const Eigen::MatrixXd values = window_input(s, channels, o);
   if (values.rows() < o.window.length) {
     throw InputError(s.name, std::to_string(values.rows()) + " usable frames, fewer than the " +
                                  std::to_string(o.window.length) + " of a window");
   }
-  append_windows(out, values, -1, s.name, 0, o.window.stride);
+  append_windows(out, values, -1, s.name, 0, o.window.stride, o.window.center);
   return out;
 }
 

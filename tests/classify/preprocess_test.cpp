@@ -78,6 +78,72 @@ TEST(ClassifyPreprocess, WindowsHoldConsecutiveUsableFramesOfOneRecording) {
   EXPECT_FLOAT_EQ(w.window(1)[2], 8.0f);
 }
 
+TEST(ClassifyPreprocess, DecimationAveragesBlocksAndDropsTheRemainder) {
+  Eigen::MatrixXd frames(7, 2);
+  for (int f = 0; f < 7; ++f) frames.row(f) << f, 10.0 * f;
+  const Eigen::MatrixXd d = decimate(frames, 3);  // blocks 0-2, 3-5; frame 6 dropped
+  ASSERT_EQ(d.rows(), 2);
+  EXPECT_DOUBLE_EQ(d(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(d(1, 0), 4.0);
+  EXPECT_DOUBLE_EQ(d(1, 1), 40.0);
+  EXPECT_EQ(decimate(frames, 1), frames);
+  EXPECT_THROW(decimate(frames, 0), InputError);
+}
+
+TEST(ClassifyPreprocess, DecimatedWindowsCountAndHoldDecimatedFrames) {
+  Series s = hand_made();
+  PreprocessOptions o;
+  o.filter.baro_max = 1e9;  // usable x = 4..9, decimated by 2: 4.5, 6.5, 8.5
+  o.decimation = 2;
+  o.window.length = 2;
+  o.window.stride = 1;
+  const WindowSet w = make_windows(s, {"x"}, o);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_FLOAT_EQ(w.window(0)[0], 4.5f);
+  EXPECT_FLOAT_EQ(w.window(0)[1], 6.5f);
+  EXPECT_FLOAT_EQ(w.window(1)[1], 8.5f);
+  o.window.length = 4;  // 3 decimated frames are fewer than a window
+  EXPECT_THROW(make_windows(s, {"x"}, o), InputError);
+  o.decimation = 0;
+  o.window.length = 2;
+  EXPECT_THROW(make_windows(s, {"x"}, o), InputError);
+}
+
+TEST(ClassifyPreprocess, CenteredWindowsLoseTheirLevelAndKeepTheirShape) {
+  Series s = hand_made();
+  PreprocessOptions o;
+  o.filter.baro_max = 1e9;  // usable x = 4..9
+  o.window.length = 3;
+  o.window.stride = 3;
+  o.window.center = true;
+  const WindowSet w = make_windows(s, {"x"}, o);
+  ASSERT_EQ(w.size(), 2u);  // x = 4, 5, 6 and 7, 8, 9, each minus its own mean
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_FLOAT_EQ(w.window(i)[0], -1.0f);
+    EXPECT_FLOAT_EQ(w.window(i)[1], 0.0f);
+    EXPECT_FLOAT_EQ(w.window(i)[2], 1.0f);
+  }
+}
+
+TEST(ClassifyPreprocess, DefaultsKeepTheThesisProtocol) {
+  const PreprocessOptions o;
+  EXPECT_EQ(o.decimation, 1);
+  EXPECT_FALSE(o.window.center);
+}
+
+TEST(ClassifyPreprocess, WindowStatisticsArePopulationMeanAndStdOfTheWindowsFrames) {
+  Series s = hand_made();
+  PreprocessOptions o;
+  o.filter.baro_max = 1e9;  // usable x = 4..9
+  o.window.length = 3;
+  o.window.stride = 3;  // frames 4..9, each once
+  const ChannelStats stats = fit_channel_stats(make_windows(s, {"x"}, o));
+  ASSERT_EQ(stats.channels, std::vector<std::string>{"x"});
+  EXPECT_NEAR(stats.mean[0], 6.5, 1e-12);
+  EXPECT_NEAR(stats.stddev[0], std::sqrt(35.0 / 12.0), 1e-6);  // population std of 4..9
+  EXPECT_THROW(fit_channel_stats(WindowSet{}), InputError);
+}
+
 TEST(ClassifyPreprocess, ZScoreIsFittedOnTheTrainingSplitOnly) {
   Dataset d = testing::sine_dataset(2, 4, 300, 2, 1);
   // Offset the validation recordings: the training statistics must not move.

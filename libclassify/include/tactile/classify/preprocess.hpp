@@ -43,12 +43,29 @@ struct WindowOptions {
   // A recording with fewer usable frames than `length` is an InputError, or is skipped
   // (and listed in WindowSet::skipped) when this is true.
   bool skip_short = false;
+  // Subtract each window's own per-channel mean from its frames, so that a window keeps its
+  // shape and amplitude but loses its level (for data whose level drifts with nuisance
+  // conditions such as speed or force; fabricslide, doc/texture.md). Off in the thesis'
+  // protocol. The z-score should then be fitted on centred windows (fit_channel_stats of a
+  // WindowSet). TextureClassifier does not store this flag: windows given to a model must
+  // be made with the same options (streaming inference does not centre).
+  bool center = false;
 };
 
 struct PreprocessOptions {
   FrameFilterOptions filter;
   WindowOptions window;
+  // Decimation of the usable frames before windowing: each output frame is the mean of
+  // `decimation` consecutive usable frames (a boxcar low-pass, first null at rate /
+  // decimation, against aliasing), a remainder of fewer frames at the end is dropped. The
+  // window length and stride then count decimated frames. 1 = off (the thesis' protocol).
+  int decimation = 1;
 };
+
+// Block means of `factor` consecutive rows (frames x channels): row i of the result is the
+// mean of rows i*factor .. i*factor+factor-1; floor(rows / factor) rows. Throws
+// InputError("decimation", ...) for factor < 1.
+Eigen::MatrixXd decimate(const Eigen::MatrixXd& frames, int factor);
 
 // Windows of raw (un-normalised) channel values, ready for a classifier: window i holds
 // `length` consecutive usable frames of one recording (filtered frames are dropped and the
@@ -84,13 +101,18 @@ ChannelStats fit_channel_stats(const Dataset& dataset, Split split,
 ChannelStats fit_channel_stats(const Dataset& dataset, const std::vector<int>& recordings,
                                const FrameFilterOptions& options);
 
+// Same on the frames of a window set (every frame of every window, so overlapping windows
+// weight the frames they share; for centred or decimated windows, whose values are not the
+// recordings'). Throws InputError("windows", ...) for an empty set.
+ChannelStats fit_channel_stats(const WindowSet& windows);
+
 // Eq 4.27 in place on raw windows (values -> (values - mean) / std). Throws InputError when
 // the channels differ from the statistics'.
 void zscore(WindowSet& windows, const ChannelStats& stats);
 
 // Windows of the recordings of one split. Throws InputError for: a window length < 1, a
-// stride < 1, a recording (named) with fewer usable frames than the window length (unless
-// skip_short) or without a manifest channel.
+// stride < 1, a decimation < 1, a recording (named) with fewer usable (decimated) frames
+// than the window length (unless skip_short) or without a manifest channel.
 WindowSet make_windows(const Dataset& dataset, Split split, const PreprocessOptions& options);
 
 // Windows of the given recordings (indices into dataset.recordings), any split.
