@@ -4,6 +4,7 @@
 // doc/texture.md). Prints a Markdown table; --json writes the figures.
 //
 //   build/bin/tactile_fabricslide_pitch [--data DIR] [--json PATH] [--figures DIR]
+//       [--decimation 4 --window 40 --stride 2 --center|--no-center] [--only-speed V]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -32,11 +33,18 @@ struct Options {
   std::string data = std::string(TACTILE_SHARED_DIR) + "/data/tactile/fabricslide/board";
   std::string json;
   std::string figures;
-  int window = 128;
-  int stride = 16;
+  // The LSTM's input (doc/texture.md, "Real data"): decimated by 4 (35.6 -> 8.9 Hz),
+  // windows of 40 decimated frames (4.5 s), stride 2, each window centred.
+  int decimation = 4;
+  int window = 40;
+  int stride = 2;
+  bool center = true;
+  // The baselines' windows: raw frames, 128 long (3.6 s), stride 16 (the first protocol).
+  int baseline_window = 128;
+  int baseline_stride = 16;
   int hidden = 200;
-  int epochs = 30;
-  int patience = 6;
+  int epochs = 60;
+  int patience = 10;
   std::string val_force = "F135";
   std::string only_speed;  // run one fold only (quick checks)
   std::uint64_t seed = 1;
@@ -45,7 +53,10 @@ struct Options {
 struct FoldResult {
   std::string speed;
   std::size_t train_windows = 0, val_windows = 0, test_windows = 0;
+  std::size_t baseline_fit_windows = 0, baseline_test_windows = 0;
   double majority = 0.0, spectral = 0.0, spectral_moments = 0.0, lstm = 0.0, encoder = 0.0;
+  double moments_same_input = 0.0;  // band powers, mean, std + logistic on the LSTM's windows
+  double val_accuracy = 0.0;        // LSTM on the validation windows (training speeds)
   int best_epoch = 0;
   double seconds = 0.0;
 };
@@ -78,38 +89,51 @@ FoldResult run_fold(const Dataset& all, const std::string& test_speed, const Opt
     else
       train.push_back(index);
   }
-  PreprocessOptions p;
-  p.window.length = o.window;
-  p.window.stride = o.stride;
-  const WindowSet train_w = make_windows(all, train, p);
-  const WindowSet val_w = make_windows(all, val, p);
-  const WindowSet test_w = make_windows(all, test, p);
   FoldResult r;
   r.speed = test_speed;
-  r.train_windows = train_w.size();
-  r.val_windows = val_w.size();
-  r.test_windows = test_w.size();
 
-  // Baseline 1: the majority class of the training windows.
-  const int majority = majority_class(train_w.labels, static_cast<int>(train_w.classes.size()));
-  r.majority = accuracy(test_w, std::vector<int>(test_w.size(), majority));
-
-  // Baseline 2: log FFT band powers per channel + logistic regression, fitted on training
-  // + validation windows (it needs no early stopping, so it gets all the non-test data);
-  // also with each channel's window mean and log std appended (a stronger variant).
-  const WindowSet fit_w = joined(train_w, val_w);
-  const auto spectral = [&](bool moments) {
+  // Baselines on raw windows (no decimation, no centring), fitted on training +
+  // validation windows (they need no early stopping, so they get all the non-test data).
+  PreprocessOptions bp;
+  bp.window.length = o.baseline_window;
+  bp.window.stride = o.baseline_stride;
+  const WindowSet fit_w = joined(make_windows(all, train, bp), make_windows(all, val, bp));
+  const WindowSet base_test_w = make_windows(all, test, bp);
+  r.baseline_fit_windows = fit_w.size();
+  r.baseline_test_windows = base_test_w.size();
+  // Baseline 1: the majority class of the fitted windows.
+  const int majority = majority_class(fit_w.labels, static_cast<int>(fit_w.classes.size()));
+  r.majority = accuracy(base_test_w, std::vector<int>(base_test_w.size(), majority));
+  // Baseline 2: log FFT band powers per channel + logistic regression; also with each
+  // channel's window mean and log std appended (a stronger variant).
+  const auto spectral = [](const WindowSet& fit, const WindowSet& scored, bool moments) {
     SpectralFeatureOptions f;
     f.add_mean_and_std = moments;
     LogisticRegression lr;
-    lr.fit(spectral_features(fit_w, f), fit_w.labels, static_cast<int>(fit_w.classes.size()));
-    return accuracy(test_w, lr.predict(spectral_features(test_w, f)));
+    lr.fit(spectral_features(fit, f), fit.labels, static_cast<int>(fit.classes.size()));
+    return accuracy(scored, lr.predict(spectral_features(scored, f)));
   };
-  r.spectral = spectral(false);
-  r.spectral_moments = spectral(true);
+  r.spectral = spectral(fit_w, base_test_w, false);
+  r.spectral_moments = spectral(fit_w, base_test_w, true);
 
-  // The LSTM of Section 4.3.5, z-score fitted on the training recordings only.
-  const ChannelStats stats = fit_channel_stats(all, train, p.filter);
+  // The LSTM's windows: decimated, centred (options above).
+  PreprocessOptions p;
+  p.decimation = o.decimation;
+  p.window.length = o.window;
+  p.window.stride = o.stride;
+  p.window.center = o.center;
+  const WindowSet train_w = make_windows(all, train, p);
+  const WindowSet val_w = make_windows(all, val, p);
+  const WindowSet test_w = make_windows(all, test, p);
+  r.train_windows = train_w.size();
+  r.val_windows = val_w.size();
+  r.test_windows = test_w.size();
+  r.moments_same_input = spectral(joined(train_w, val_w), test_w, true);
+
+  // The LSTM of Section 4.3.5, z-score fitted on the training recordings only (on their
+  // windows when centred: the recordings' level is gone from the input).
+  const ChannelStats stats =
+      o.center ? fit_channel_stats(train_w) : fit_channel_stats(all, train, p.filter);
   ClassifierArchitecture arch;
   arch.hidden = o.hidden;
   TextureClassifier model(all.manifest.channels, all.manifest.classes, stats, o.window, arch,
@@ -126,6 +150,7 @@ FoldResult run_fold(const Dataset& all, const std::string& test_speed, const Opt
   };
   const TrainingHistory h = model.train(train_w, val_w, t);
   r.best_epoch = h.best_epoch;
+  r.val_accuracy = accuracy(val_w, model.predict(val_w));
   const std::vector<int> predicted = model.predict(test_w);
   r.lstm = accuracy(test_w, predicted);
 
@@ -176,30 +201,41 @@ int run(const Options& o) {
   std::printf("fabricslide board pitch: %zu recordings, %zu channels, classes", files.size(),
               all.manifest.channels.size());
   for (const std::string& c : all.manifest.classes) std::printf(" %s", c.c_str());
-  std::printf(", %.1f Hz; window %d frames, stride %d, LSTM %d-%d, <= %d epochs (patience %d)\n\n",
-              all.manifest.rate_hz, o.window, o.stride, o.hidden, o.hidden, o.epochs, o.patience);
   std::printf(
-      "| test speed | train / val / test windows | majority | band powers + logistic | "
-      "band powers, mean, std + logistic | LSTM | LSTM + VAE encoder | kept epoch | s |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+      ", %.1f Hz; LSTM input: decimation %d, window %d, stride %d, %s; LSTM %d-%d, <= %d "
+      "epochs (patience %d), seed %llu; baselines: raw windows of %d, stride %d\n\n",
+      all.manifest.rate_hz, o.decimation, o.window, o.stride, o.center ? "centred" : "not centred",
+      o.hidden, o.hidden, o.epochs, o.patience, static_cast<unsigned long long>(o.seed),
+      o.baseline_window, o.baseline_stride);
+  std::printf(
+      "| test speed | baseline fit / test windows | majority | band powers + logistic | "
+      "band powers, mean, std + logistic | LSTM train / val / test windows | same features on "
+      "the LSTM's windows | LSTM (val) | LSTM | LSTM + VAE encoder | kept epoch | s |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   std::vector<FoldResult> folds;
   nlohmann::json report;
   for (const std::string& speed : speeds) {
     if (!o.only_speed.empty() && speed != o.only_speed) continue;
     folds.push_back(run_fold(all, speed, o));
     const FoldResult& r = folds.back();
-    std::printf("| %s mm/s | %zu / %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %d | %.0f |\n",
-                r.speed.c_str(), r.train_windows, r.val_windows, r.test_windows, r.majority,
-                r.spectral, r.spectral_moments, r.lstm, r.encoder, r.best_epoch, r.seconds);
+    std::printf(
+        "| %s mm/s | %zu / %zu | %.3f | %.3f | %.3f | %zu / %zu / %zu | %.3f | %.3f | %.3f | "
+        "%.3f | %d | %.0f |\n",
+        r.speed.c_str(), r.baseline_fit_windows, r.baseline_test_windows, r.majority, r.spectral,
+        r.spectral_moments, r.train_windows, r.val_windows, r.test_windows, r.moments_same_input,
+        r.val_accuracy, r.lstm, r.encoder, r.best_epoch, r.seconds);
     std::fflush(stdout);
     report["folds"].push_back(
         {{"test_speed_mmps", std::stoi(r.speed)},
          {"windows",
           {{"train", r.train_windows}, {"val", r.val_windows}, {"test", r.test_windows}}},
+         {"baseline_windows", {{"fit", r.baseline_fit_windows}, {"test", r.baseline_test_windows}}},
+         {"lstm_val_accuracy", r.val_accuracy},
          {"accuracy",
           {{"majority", r.majority},
            {"spectral_logistic", r.spectral},
            {"spectral_moments_logistic", r.spectral_moments},
+           {"spectral_moments_logistic_lstm_windows", r.moments_same_input},
            {"lstm", r.lstm},
            {"lstm_vae_encoder", r.encoder}}},
          {"best_epoch", r.best_epoch},
@@ -213,19 +249,31 @@ int run(const Options& o) {
   double seconds = 0.0;
   for (const FoldResult& r : folds) seconds += r.seconds;
   if (folds.empty()) throw tactile::InputError(o.data, "no fold at speed " + o.only_speed);
-  std::printf("| mean | | %.3f | %.3f | %.3f | %.3f | %.3f | | %.0f |\n",
+  std::printf("| mean | | %.3f | %.3f | %.3f | | %.3f | %.3f | %.3f | %.3f | | %.0f |\n",
               mean(&FoldResult::majority), mean(&FoldResult::spectral),
-              mean(&FoldResult::spectral_moments), mean(&FoldResult::lstm),
-              mean(&FoldResult::encoder), seconds);
-  report["mean_accuracy"] = {{"majority", mean(&FoldResult::majority)},
-                             {"spectral_logistic", mean(&FoldResult::spectral)},
-                             {"spectral_moments_logistic", mean(&FoldResult::spectral_moments)},
-                             {"lstm", mean(&FoldResult::lstm)},
-                             {"lstm_vae_encoder", mean(&FoldResult::encoder)}};
-  report["settings"] = {{"window", o.window},     {"stride", o.stride},
-                        {"hidden", o.hidden},     {"max_epochs", o.epochs},
-                        {"patience", o.patience}, {"val_force", o.val_force},
-                        {"seed", o.seed},         {"data", o.data}};
+              mean(&FoldResult::spectral_moments), mean(&FoldResult::moments_same_input),
+              mean(&FoldResult::val_accuracy), mean(&FoldResult::lstm), mean(&FoldResult::encoder),
+              seconds);
+  report["mean_accuracy"] = {
+      {"majority", mean(&FoldResult::majority)},
+      {"spectral_logistic", mean(&FoldResult::spectral)},
+      {"spectral_moments_logistic", mean(&FoldResult::spectral_moments)},
+      {"spectral_moments_logistic_lstm_windows", mean(&FoldResult::moments_same_input)},
+      {"lstm_val", mean(&FoldResult::val_accuracy)},
+      {"lstm", mean(&FoldResult::lstm)},
+      {"lstm_vae_encoder", mean(&FoldResult::encoder)}};
+  report["settings"] = {{"decimation", o.decimation},
+                        {"center", o.center},
+                        {"baseline_window", o.baseline_window},
+                        {"baseline_stride", o.baseline_stride},
+                        {"window", o.window},
+                        {"stride", o.stride},
+                        {"hidden", o.hidden},
+                        {"max_epochs", o.epochs},
+                        {"patience", o.patience},
+                        {"val_force", o.val_force},
+                        {"seed", o.seed},
+                        {"data", o.data}};
   if (!o.json.empty()) {
     tactile::geom::write_file_atomically(o.json,
                                          [&](std::ostream& out) { out << report.dump(2) << '\n'; });
@@ -242,8 +290,18 @@ int main(int argc, char** argv) {
   app.add_option("--json", o.json, "write the figures as JSON here");
   app.add_option("--figures", o.figures,
                  "write confusion and training-curve PNGs into this folder");
-  app.add_option("--window", o.window, "frames per window")->check(CLI::PositiveNumber);
-  app.add_option("--stride", o.stride, "frames between window starts")->check(CLI::PositiveNumber);
+  app.add_option("--decimation", o.decimation, "LSTM input: block-mean decimation factor")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--window", o.window, "LSTM input: (decimated) frames per window")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stride", o.stride, "LSTM input: (decimated) frames between window starts")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--center,!--no-center", o.center,
+               "LSTM input: subtract each window's channel means (default on)");
+  app.add_option("--baseline-window", o.baseline_window, "baselines: raw frames per window")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--baseline-stride", o.baseline_stride, "baselines: raw frames between starts")
+      ->check(CLI::PositiveNumber);
   app.add_option("--hidden", o.hidden, "LSTM units per layer (thesis: 200)")
       ->check(CLI::PositiveNumber);
   app.add_option("--epochs", o.epochs, "maximum epochs")->check(CLI::PositiveNumber);
