@@ -45,6 +45,9 @@ struct Options {
   int hidden = 200;
   int epochs = 60;
   int patience = 10;
+  // A validation-loss gain below this is no gain: once the loss is ~1e-5 nats it keeps
+  // creeping down and patience would never end (runtime, not accuracy).
+  double min_delta = 1e-4;
   std::string val_force = "F135";
   std::string only_speed;  // run one fold only (quick checks)
   std::uint64_t seed = 1;
@@ -141,6 +144,7 @@ FoldResult run_fold(const Dataset& all, const std::string& test_speed, const Opt
   TrainOptions t;
   t.max_epochs = o.epochs;
   t.patience = o.patience;
+  t.min_delta = o.min_delta;
   t.seed = o.seed;
   t.on_epoch = [&](const EpochRecord& e) {
     std::fprintf(stderr,
@@ -203,10 +207,10 @@ int run(const Options& o) {
   for (const std::string& c : all.manifest.classes) std::printf(" %s", c.c_str());
   std::printf(
       ", %.1f Hz; LSTM input: decimation %d, window %d, stride %d, %s; LSTM %d-%d, <= %d "
-      "epochs (patience %d), seed %llu; baselines: raw windows of %d, stride %d\n\n",
+      "epochs (patience %d, min delta %g), seed %llu; baselines: raw windows of %d, stride %d\n\n",
       all.manifest.rate_hz, o.decimation, o.window, o.stride, o.center ? "centred" : "not centred",
-      o.hidden, o.hidden, o.epochs, o.patience, static_cast<unsigned long long>(o.seed),
-      o.baseline_window, o.baseline_stride);
+      o.hidden, o.hidden, o.epochs, o.patience, o.min_delta,
+      static_cast<unsigned long long>(o.seed), o.baseline_window, o.baseline_stride);
   std::printf(
       "| test speed | baseline fit / test windows | majority | band powers + logistic | "
       "band powers, mean, std + logistic | LSTM train / val / test windows | same features on "
@@ -271,6 +275,7 @@ int run(const Options& o) {
                         {"hidden", o.hidden},
                         {"max_epochs", o.epochs},
                         {"patience", o.patience},
+                        {"min_delta", o.min_delta},
                         {"val_force", o.val_force},
                         {"seed", o.seed},
                         {"data", o.data}};
@@ -307,6 +312,8 @@ int main(int argc, char** argv) {
   app.add_option("--epochs", o.epochs, "maximum epochs")->check(CLI::PositiveNumber);
   app.add_option("--patience", o.patience, "early-stopping patience (epochs)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--min-delta", o.min_delta, "early stopping: smallest validation-loss gain")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--val-force", o.val_force, "force level held out for early stopping");
   app.add_option("--only-speed", o.only_speed, "run only the fold that tests this speed (mm/s)");
   app.add_option("--seed", o.seed, "seed of initialisation, shuffling and dropout");
