@@ -29,6 +29,11 @@ rl:
 pressure:
   iterations: 4
   eval_episodes: 5
+texture:
+  runs: 2
+  val_runs: 1
+  epochs: 2
+  patience: 1
 YAML
 
 expect_config_error() {  # expect_config_error PATTERN CONFIG-TEXT
@@ -74,7 +79,8 @@ for f in config.yaml run.json report.html tables/table-5.1.md tables/table-5.1.j
   figures/surface3_c2m.png figures/sensitivity_spacing.png figures/sensitivity_orientation.png \
   figures/rl_reach_training.png tables/rl-pressure.md tables/rl-pressure.json \
   figures/reward_curve.png figures/episode_length_curve.png tables/table-5.4.md \
-  tables/table-5.4.json; do
+  tables/table-5.4.json tables/section-5.5.md tables/section-5.5.json \
+  figures/confusion-adjusted-plain.png figures/fig-5.7-baro-adjusted.png; do
   [ -s "$tmp/run/$f" ] || { echo "missing or empty: $f"; exit 1; }
 done
 for f in "$tmp"/run/figures/*.png; do
@@ -98,6 +104,8 @@ assert [x["status"] for x in info["stages"]] == ["ran"] * len(info["stages"]), i
 p = json.load(open(run + "/tables/rl-pressure.json"))
 assert p["policy"]["episodes"] == 5 and 0 <= p["policy"]["mean_episode_reward"] <= 50, p
 assert 0 < p["baselines"]["integral"]["mean_episode_reward"] <= 50, p["baselines"]
+s55 = json.load(open(run + "/tables/section-5.5.json"))
+assert all(0 <= s55[c][h] <= 1 for c in ("adjusted", "unadjusted") for h in ("plain", "encoder")), s55
 t54 = json.load(open(run + "/tables/table-5.4.json"))
 assert t54["rows"][0]["adjustment"]["aligned"] > 0 and 0 < t54["rows"][0]["c2m"]["mean"] < 5, t54
 PY
@@ -105,7 +113,7 @@ grep -q 'data:image/png;base64,' "$tmp/run/report.html"
 ! grep -q 'src="http' "$tmp/run/report.html" || { echo "report loads from the network"; exit 1; }
 
 second=$(run "$tmp/run")
-for stage in table-5.1 sensitivity table-5.2 table-5.3 rl-reach rl-pressure table-5.4; do
+for stage in table-5.1 sensitivity table-5.2 table-5.3 rl-reach rl-pressure table-5.4 section-5.5; do
   [ "$(status_of "$tmp/run" $stage)" = reused ] || { echo "second run did not reuse $stage"; exit 1; }
 done
 [ "$second" -lt 10000 ] || { echo "second run took $second ms"; exit 1; }

@@ -40,6 +40,7 @@ struct Section55Flags {
   int stride = 50;
   int threads = 1;  // measured: 2 threads cost 2.8x the CPU time of 1 on the shared machine
   std::uint64_t seed = 1;
+  bool center = false;  // WindowOptions::center for the LSTM's windows
 };
 
 struct CellResult {
@@ -108,9 +109,11 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   p.window.length = 200;
   p.window.stride = f.stride;
   p.window.skip_short = true;  // an execution that lost contact or pressed too hard
+  p.window.center = f.center;
   const WindowSet train = make_windows(d, Split::Train, p);
   const WindowSet val = make_windows(d, Split::Val, p);
-  const ChannelStats stats = fit_channel_stats(d, Split::Train, p.filter);
+  const ChannelStats stats =
+      f.center ? fit_channel_stats(train) : fit_channel_stats(d, Split::Train, p.filter);
   ClassifierArchitecture arch;
   arch.hidden = f.hidden;
   TextureClassifier model(d.manifest.channels, d.manifest.classes, stats, 200, arch, f.seed);
@@ -274,6 +277,9 @@ Command add_section55_command(CLI::App& experiment) {
       ->check(CLI::PositiveNumber);
   app->add_option("--threads", f->threads, "LibTorch threads")->check(CLI::PositiveNumber);
   app->add_option("--seed", f->seed, "seed of data and training");
+  app->add_flag("--center,!--no-center", f->center,
+                "subtract each window's per-channel mean before the LSTM (the pose's gravity "
+                "and field; doc/texture.md)");
   return {app, [f] { return run_section55(*f); }};
 }
 

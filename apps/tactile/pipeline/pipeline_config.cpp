@@ -99,6 +99,17 @@ std::vector<ConfigKey> make_schema() {
           "PPO updates of 2048 steps on the pressure task", 1, 100000),
       key("pressure.eval_episodes", Type::Integer, 100, 50,
           "held-out episodes of the policy's and the baselines' evaluation", 1, 100000),
+      key("texture.runs", Type::Integer, 25, 3, "training executions per trajectory and texture", 1,
+          1000),
+      key("texture.val_runs", Type::Integer, 5, 2,
+          "validation executions per trajectory and texture", 1, 1000),
+      key("texture.trajectories", Type::Integer, 3, 1, "trajectories per texture", 1, 20),
+      key("texture.hidden", Type::Integer, 32, 16, "LSTM units per layer (thesis: 200)", 1, 1024),
+      key("texture.epochs", Type::Integer, 20, 6, "maximum training epochs", 1, 1000),
+      key("texture.patience", Type::Integer, 6, 3, "early-stopping patience (epochs)", 1, 1000),
+      key("texture.stride", Type::Integer, 50, 100, "frames between training windows", 1, 200),
+      key("texture.center", Type::Boolean, false, false,
+          "subtract each window's per-channel mean before the LSTM"),
   };
 }
 

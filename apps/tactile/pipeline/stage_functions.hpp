@@ -18,6 +18,8 @@ StageOutputs run_rl_reach_stage(const StageContext& context);
 // `tactile rl train|eval|baselines --env pressure` (stage_rl.cpp): the policy in
 // FOLDER/policy/ is what the table-5.4 and texture stages adjust waypoints with.
 StageOutputs run_rl_pressure_stage(const StageContext& context);
+// `tactile experiment section-5.5` (stage_texture.cpp): texture data, classifiers, table.
+StageOutputs run_section55_stage(const StageContext& context);
 
 // Formats a configuration value as a command-line argument ("20", "1,3", "hermite").
 std::string argument(const nlohmann::json& value);

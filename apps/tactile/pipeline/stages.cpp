@@ -58,7 +58,13 @@ const std::vector<Stage>& pipeline_stages() {
        {"rl-pressure"},
        1,
        run_table54_stage},
-      // texture collection, classifiers and section-5.5 join here.
+      {"section-5.5",
+       "Section 5.5: texture data with and without adjustment, LSTM with and without the "
+       "VAE encoder",
+       {"seed", "texture."},
+       {},
+       1,
+       run_section55_stage},
   };
   return stages;
 }
