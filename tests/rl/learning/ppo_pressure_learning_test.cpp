@@ -26,7 +26,7 @@ constexpr int kMinSeedsReaching = 4;
 // shared CI machine is often loaded (wall 166-216 s per seed at a load of 8 on 2 cores,
 // about 45 s on an idle one).
 constexpr double kCpuBudgetSeconds = 180.0;
-constexpr std::int64_t kTrainingSteps = 80 * 2048;
+constexpr std::int64_t kTrainingSteps = 64 * 2048;
 
 std::shared_ptr<const PressureSurface> default_surface() {
   static const auto surface = PressureSurface::reference("3", PressureSurfaceOptions::defaults());
