@@ -95,7 +95,7 @@ class Session {
         query_(mesh),
         module_(module_options(options, plan)),
         cache_(query_, module_),
-        marg_(marg_options(options), options.seed),
+        marg_(probing_marg_options(options), options.seed),
         barometer_(options.barometer, options.seed ^ 0x9E3779B97F4A7C15ULL),
         dt_(1.0 / options.motion.rate_hz) {
     const geom::BoundingBox box = geom::bounding_box(mesh);
@@ -138,12 +138,6 @@ class Session {
                                                const GridPlan& plan) {
     CompliantModuleOptions m = o.module;
     m.case_setback_mm += std::max(0.0, plan.module_offset);
-    return m;
-  }
-
-  static MargOptions marg_options(const ProbingSimulationOptions& o) {
-    MargOptions m = o.marg;
-    m.rate_hz = o.motion.rate_hz;
     return m;
   }
 
@@ -391,6 +385,12 @@ GridPlan centred_grid_plan(const geom::Mesh& mesh, double spacing_mm, int rows, 
                                     Eigen::Vector2d(spacing_mm, 0.0));
   plan.spacing = spacing_mm;
   return plan;
+}
+
+MargOptions probing_marg_options(const ProbingSimulationOptions& options) {
+  MargOptions m = options.marg;
+  m.rate_hz = options.motion.rate_hz;
+  return m;
 }
 
 ProbingSimulation simulate_probing(const geom::Mesh& mesh, const GridPlan& plan,

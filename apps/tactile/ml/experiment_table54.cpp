@@ -98,7 +98,7 @@ class HoldNormalSensor {
  public:
   HoldNormalSensor(const ExperimentSettings& settings, std::uint64_t seed)
       : options_(simulation_options(settings.noise, seed)),
-        marg_(marg_at_probing_rate(options_), options_.seed),
+        marg_(sense::probing_marg_options(options_), options_.seed),
         frames_(std::max(1, static_cast<int>(options_.motion.hold_s * options_.motion.rate_hz))) {}
 
   // `module_axes`: the unloaded sensor axes (base) at the waypoint; the settled face's
@@ -116,11 +116,6 @@ class HoldNormalSensor {
   }
 
  private:
-  static sense::MargOptions marg_at_probing_rate(const sense::ProbingSimulationOptions& o) {
-    sense::MargOptions m = o.marg;
-    m.rate_hz = o.motion.rate_hz;
-    return m;
-  }
   sense::ProbingSimulationOptions options_;
   sense::MargSimulator marg_;
   int frames_;

@@ -113,6 +113,11 @@ struct ProbingSimulation {
 ProbingSimulation simulate_probing(const geom::Mesh& mesh, const GridPlan& plan,
                                    const ProbingSimulationOptions& options = {});
 
+// The MARG options a probing session runs its sensor with: `options.marg` read at the
+// session's frame rate. With options.seed, a MargSimulator built from them is the
+// session's device (the same drawn biases), e.g. for a later pass over the same surface.
+MargOptions probing_marg_options(const ProbingSimulationOptions& options);
+
 // Sensor axes (columns sensor x, y, z in base) of the unloaded module for a tool pose:
 // sensor x = tool z, y = tool y, z = -tool x (the mounting convention of doc/probing.md:
 // straight down at joint 1 = 0, the sensor frame is the base frame).
