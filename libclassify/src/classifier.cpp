@@ -3,6 +3,7 @@
 // compile), so that the rest of the library and its users build without it.
 #include "tactile/classify/classifier.hpp"
 
+#include <dlfcn.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -30,6 +31,21 @@ constexpr int kFormatVersion = 1;
 constexpr const char* kKind = "tactile-texture-classifier";
 constexpr std::int64_t kInferenceBatch = 256;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// LibTorch's CPU threads and those of the BLAS it calls for the LSTM's matrix products.
+// Debian's LibTorch links OpenBLAS, whose pthread build keeps its own pool of one thread per
+// core that torch::set_num_threads does not reach: a "one-thread" training then still wakes
+// every core, and trainings side by side contend for the cores (two section-5.5 trainings
+// in one process on the 2-core machine: 50-70 s per epoch; with OMP_NUM_THREADS=1, which
+// also sizes OpenBLAS' pool, 5 s). The pool is sized through OpenBLAS' C entry point,
+// looked up at run time so that another BLAS works as well.
+void set_cpu_threads(int threads) {
+  threads = std::max(1, threads);
+  torch::set_num_threads(threads);
+  using Setter = void (*)(int);
+  if (auto* set = reinterpret_cast<Setter>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(threads);
+}
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -411,7 +427,7 @@ TrainingHistory TextureClassifier::train(const WindowSet& train, const WindowSet
   const torch::Tensor yv = labels_tensor(val, classes, "validation windows");
   const torch::Tensor x = m.inputs(train);
   const torch::Tensor xv = m.inputs(val);
-  torch::set_num_threads(std::max(1, o.threads));
+  set_cpu_threads(o.threads);
   torch::manual_seed(o.seed);
   Network network = m.model->network;
   TrainingHistory h = fit(
@@ -444,7 +460,7 @@ EncoderHistory TextureClassifier::train_encoder(const WindowSet& train, const Wi
   const int classes = static_cast<int>(m.classes.size());
   const torch::Tensor y = labels_tensor(train, classes, "training windows");
   const torch::Tensor yv = labels_tensor(val, classes, "validation windows");
-  torch::set_num_threads(std::max(1, o.head.threads));
+  set_cpu_threads(o.head.threads);
   // 1. Features of the frozen extractor.
   const torch::Tensor f = m.features(m.inputs(train));
   const torch::Tensor fv = m.features(m.inputs(val));

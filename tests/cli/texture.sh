@@ -41,6 +41,28 @@ grep -q '"accuracy": 1.0' "$tmp/eval.json" || { cat "$tmp/eval.txt" "$tmp/train.
 cut -d, -f1,2,4 "$tmp/windows.csv" | diff - <(cut -d, -f1,2,4 "$tmp/stream.csv")
 [ "$(tail -n +2 "$tmp/windows.csv" | cut -d, -f4 | sort -u)" = high ]
 
+# Decimation and centring are stored with the model: eval and classify apply them, streaming
+# decimates as the windows do and refuses centred windows (they need the whole window).
+"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_d2" --window 20 --stride 5 --hidden 8 \
+  --decimation 2 --epochs 60 --patience 60 --lr 0.02 --batch 8 -q >/dev/null
+grep -q '"decimation": 2' "$tmp/model_d2/preprocess.json"
+"$tactile" texture eval --model "$tmp/model_d2" --data "$tmp/ds" --split train --json "$tmp/eval_d2.json" >/dev/null
+grep -q '"windows": 18' "$tmp/eval_d2.json"  # 6 training recordings x ((60 decimated - 20) / 20 + 1)
+"$tactile" texture classify --model "$tmp/model_d2" --recording "$tmp/ds/low_1.csv" --format series-csv \
+  --stride 10 -o "$tmp/windows_d2.csv" 2>/dev/null
+"$tactile" texture classify --model "$tmp/model_d2" --stdin --stride 10 <"$tmp/ds/low_1.csv" >"$tmp/stream_d2.csv"
+[ "$(wc -l <"$tmp/windows_d2.csv")" -eq 6 ]  # header + (60 - 20) / 10 + 1 windows
+head -2 "$tmp/windows_d2.csv" | tail -1 | grep -q '^0,39,'  # 20 decimated = usable frames 0..39
+cut -d, -f1,2,4 "$tmp/windows_d2.csv" | diff - <(cut -d, -f1,2,4 "$tmp/stream_d2.csv")
+"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_c" --window 40 --stride 10 --hidden 8 \
+  --center --epochs 5 --batch 8 -q >/dev/null
+grep -q '"center": true' "$tmp/model_c/preprocess.json"
+"$tactile" texture classify --model "$tmp/model_c" --recording "$tmp/ds/low_1.csv" --format series-csv \
+  -o "$tmp/windows_c.csv" 2>/dev/null
+[ "$(wc -l <"$tmp/windows_c.csv")" -eq 4 ]
+expect_error "trained on centred windows" "$tmp/stream_c.csv" texture classify --model "$tmp/model_c" \
+  --stdin -o "$tmp/stream_c.csv" <"$tmp/ds/low_1.csv"
+
 # Bad input.
 sed '1s/^ms,/t,/' "$tmp/raw/short_low.csv" >"$tmp/short.csv"  # a series CSV of 30 frames
 expect_error "fewer than the 40 of a window" "$tmp/out.csv" texture classify --model "$tmp/model" \

@@ -59,21 +59,27 @@ void add_filter_flags(CLI::App* app, FilterFlags& f) {
   app->add_option("--min-joint-speed", f.min_joint_speed, "motion filter threshold (rad/s)");
 }
 
-nlohmann::json filter_to_json(const FrameFilterOptions& f) {
-  nlohmann::json j = {{"motion_only", f.motion_only},
-                      {"min_joint_speed", f.min_joint_speed},
-                      {"baro_range", f.baro_range},
-                      {"baro_channel", f.baro_channel},
-                      {"baro_max", f.baro_max}};
+// MODEL/preprocess.json: what `train` did to the recordings before the network (frame
+// filters, decimation, window centring), so that eval and classify do the same.
+nlohmann::json preprocess_to_json(const PreprocessOptions& p) {
+  const FrameFilterOptions& f = p.filter;
+  nlohmann::json j = {{"motion_only", f.motion_only}, {"min_joint_speed", f.min_joint_speed},
+                      {"baro_range", f.baro_range},   {"baro_channel", f.baro_channel},
+                      {"baro_max", f.baro_max},       {"decimation", p.decimation},
+                      {"center", p.window.center}};
   j["baro_min"] = std::isfinite(f.baro_min) ? nlohmann::json(f.baro_min) : nlohmann::json(nullptr);
   return j;
 }
 
-FrameFilterOptions read_filter(const std::string& model_dir) {
-  FrameFilterOptions f;
+// The model's preprocessing; window length and stride are the caller's. A model saved by
+// the library alone has no preprocess.json: the defaults. Files written before decimation
+// and centring were stored lack those keys: off.
+PreprocessOptions read_preprocess(const std::string& model_dir) {
+  PreprocessOptions p;
+  FrameFilterOptions& f = p.filter;
   const std::string path = (fs::path(model_dir) / "preprocess.json").string();
   std::ifstream in(path);
-  if (!in) return f;  // a model saved by the library alone: the defaults
+  if (!in) return p;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     f.motion_only = j.at("motion_only").get<bool>();
@@ -82,10 +88,13 @@ FrameFilterOptions read_filter(const std::string& model_dir) {
     f.baro_channel = j.at("baro_channel").get<std::string>();
     f.baro_max = j.at("baro_max").get<double>();
     if (!j.at("baro_min").is_null()) f.baro_min = j.at("baro_min").get<double>();
+    p.decimation = j.value("decimation", 1);
+    p.window.center = j.value("center", false);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, std::string("malformed: ") + e.what());
   }
-  return f;
+  if (p.decimation < 1) throw InputError(path, "decimation must be at least 1");
+  return p;
 }
 
 Head parse_head(const std::string& s) { return s == "encoder" ? Head::Encoder : Head::Plain; }
@@ -197,6 +206,8 @@ struct TrainFlags {
   FilterFlags filter;
   int window = 200;
   int stride = 50;
+  int decimation = 1;
+  bool center = false;
   int hidden = 200;
   int layers = 2;
   double dropout = 0.2;
@@ -236,9 +247,15 @@ int run_train(const TrainFlags& f) {
   p.filter = f.filter.options();
   p.window.length = f.window;
   p.window.stride = f.stride;
+  p.window.center = f.center;
+  p.decimation = f.decimation;
   const WindowSet train = make_windows(d, Split::Train, p);
   const WindowSet val = make_windows(d, Split::Val, p);
-  const ChannelStats stats = fit_channel_stats(d, Split::Train, p.filter);
+  // The z-score is fitted on what the network sees: the usable frames, or the training
+  // windows themselves once they are decimated or centred.
+  const ChannelStats stats = f.center || f.decimation > 1
+                                 ? fit_channel_stats(train)
+                                 : fit_channel_stats(d, Split::Train, p.filter);
   ClassifierArchitecture arch;
   arch.hidden = f.hidden;
   arch.layers = f.layers;
@@ -285,9 +302,9 @@ int run_train(const TrainFlags& f) {
           confusion_matrix(val.labels, model.predict(val, Head::Encoder), val.classes).accuracy();
   }
   model.save(f.output);
-  const nlohmann::json filter = filter_to_json(p.filter);
+  const nlohmann::json preprocess = preprocess_to_json(p);
   geom::write_file_atomically((fs::path(f.output) / "preprocess.json").string(),
-                              [&](std::ostream& out) { out << filter.dump(2) << '\n'; });
+                              [&](std::ostream& out) { out << preprocess.dump(2) << '\n'; });
   write_training_curves_png((fs::path(f.output) / "training.png").string(), h,
                             "training: " + f.data);
   write_json((fs::path(f.output) / "training.json").string(), report);
@@ -308,6 +325,13 @@ Command add_train(CLI::App& texture) {
   app->add_option("-o,--output", f->output, "model folder to write")->required();
   add_filter_flags(app, f->filter);
   app->add_option("--window", f->window, "frames per window")->check(CLI::PositiveNumber);
+  app->add_option("--decimation", f->decimation,
+                  "average this many usable frames into one before windowing (window and stride "
+                  "then count decimated frames)")
+      ->check(CLI::PositiveNumber);
+  app->add_flag("--center", f->center,
+                "subtract each window's per-channel mean (level drifts with force or speed; "
+                "classify then needs whole windows: no --stdin)");
   app->add_option("--stride", f->stride, "frames between window starts")
       ->check(CLI::PositiveNumber);
   app->add_option("--hidden", f->hidden, "LSTM units per layer")->check(CLI::PositiveNumber);
@@ -342,8 +366,7 @@ int run_eval(const EvalFlags& f) {
   const TextureClassifier model = TextureClassifier::load(f.model);
   const Dataset d = read_dataset(f.data);
   model.require_compatible(d.manifest.channels, d.manifest.classes, f.data);
-  PreprocessOptions p;
-  p.filter = read_filter(f.model);
+  PreprocessOptions p = read_preprocess(f.model);
   p.window.length = model.window_length();
   p.window.stride = f.stride > 0 ? f.stride : model.window_length();
   const WindowSet w = make_windows(d, parse_split(f.split, "--split"), p);
@@ -433,7 +456,12 @@ std::string result_header(const std::vector<std::string>& classes) {
 // Streams a series CSV (header `t,<channels...>`) from stdin: each frame that passes the
 // barometer filter advances the classifier; one line per completed window on stdout.
 int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int stride) {
-  const FrameFilterOptions filter = read_filter(f.model);
+  const PreprocessOptions p = read_preprocess(f.model);
+  const FrameFilterOptions& filter = p.filter;
+  if (p.window.center)
+    throw InputError((fs::path(f.model) / "preprocess.json").string(),
+                     "the model was trained on centred windows, which need the window's mean "
+                     "before its first frame: classify a --recording instead of --stdin");
   StreamingClassifier stream = model.streaming(stride, parse_head(f.head));
   std::string line;
   if (!std::getline(std::cin, line)) throw InputError("stdin", "no header line");
@@ -450,6 +478,7 @@ int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int strid
   std::printf("%s\n", result_header(model.classes()).c_str());
   std::int64_t row = 0;
   std::int64_t used = 0;
+  Eigen::VectorXd block = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(columns.size()));
   while (std::getline(std::cin, line)) {
     ++row;
     if (line.empty() || line[0] == '#') continue;
@@ -463,16 +492,18 @@ int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int strid
       const double b = fields[static_cast<std::size_t>(baro - header.begin())];
       if (b > filter.baro_max || b < filter.baro_min) continue;
     }
-    Eigen::VectorXd frame(static_cast<Eigen::Index>(columns.size()));
     for (std::size_t k = 0; k < columns.size(); ++k)
-      frame[static_cast<Eigen::Index>(k)] = fields[static_cast<std::size_t>(columns[k])];
+      block[static_cast<Eigen::Index>(k)] += fields[static_cast<std::size_t>(columns[k])];
+    ++used;
+    if (used % p.decimation != 0) continue;  // the block mean of `decimation` usable frames
+    const Eigen::VectorXd frame = block / static_cast<double>(p.decimation);
+    block.setZero();
     if (const auto r = stream.push(frame)) {
-      std::printf("%s\n", result_line(used - model.window_length() + 1, used, fields[0],
-                                      r->probabilities, model.classes())
+      std::printf("%s\n", result_line(used - std::int64_t{model.window_length()} * p.decimation,
+                                      used - 1, fields[0], r->probabilities, model.classes())
                               .c_str());
       std::fflush(stdout);
     }
-    ++used;
   }
   return 0;
 }
@@ -483,8 +514,7 @@ int run_classify(const ClassifyFlags& f) {
   if (f.stream_stdin) return run_stream(f, model, stride);
   if (f.recording.empty()) throw InputError("--recording", "give a recording or --stdin");
   const Series s = read_series_file(f.recording, f.format);
-  PreprocessOptions p;
-  p.filter = read_filter(f.model);
+  PreprocessOptions p = read_preprocess(f.model);
   p.window.length = model.window_length();
   p.window.stride = stride;
   const WindowSet w = make_windows(s, model.channels(), p);
@@ -497,8 +527,9 @@ int run_classify(const ClassifyFlags& f) {
   std::string text = result_header(model.classes()) + "\n";
   Eigen::VectorXf mean = Eigen::VectorXf::Zero(prob.cols());
   for (Eigen::Index i = 0; i < prob.rows(); ++i) {
-    const std::int64_t first = i * stride;
-    const std::int64_t last = first + model.window_length() - 1;
+    // In usable (not decimated) frames: a decimated frame spans `decimation` of them.
+    const std::int64_t first = i * stride * p.decimation;
+    const std::int64_t last = (i * stride + model.window_length()) * p.decimation - 1;
     text += result_line(first, last, usable_t[static_cast<std::size_t>(last)],
                         prob.row(i).transpose(), model.classes()) +
             "\n";

@@ -2,10 +2,14 @@
 // adjustment on/off x plain LSTM / VAE encoder head) on simulated sliding data, with the
 // confusion matrices (Figures 5.10, 5.11) and the barometer and MARG plots (Figures
 // 5.7-5.9). Runs in tactile-ml; the light `tactile` hands `experiment section-5.5` over.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -21,6 +25,7 @@
 #include "tactile/classify/preprocess.hpp"
 #include "tactile/classify/spectral_baseline.hpp"
 #include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/error.hpp"
 #include "tactile/sense/sliding_simulator.hpp"
 #include "texture_collect.hpp"
 
@@ -34,13 +39,15 @@ struct Section55Flags {
   std::string output;
   bool quick = false;
   CollectOptions collect;
-  int hidden = 32;
-  int epochs = 20;
-  int patience = 6;
+  // Measured in doc/results.md: centred windows and 64 units trained up to 60 epochs reach
+  // >= 95 % with adjustment; 32 units, 20 epochs, raw windows stayed at 0.6.
+  int hidden = 64;
+  int epochs = 60;
+  int patience = 10;
   int stride = 50;
   int threads = 1;  // measured: 2 threads cost 2.8x the CPU time of 1 on the shared machine
   std::uint64_t seed = 1;
-  bool center = false;  // WindowOptions::center for the LSTM's windows
+  bool center = true;  // WindowOptions::center for the LSTM's windows
 };
 
 struct CellResult {
@@ -122,7 +129,14 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   t.patience = f.patience;
   t.threads = f.threads;
   t.seed = f.seed;
+  t.on_epoch = [&](const EpochRecord& e) {
+    std::fprintf(stderr,
+                 "%s: epoch %d/%d  train loss %.3f acc %.3f  val loss %.3f acc %.3f  (%.0f s)\n",
+                 name.c_str(), e.epoch, f.epochs, e.train_loss, e.train_accuracy, e.val_loss,
+                 e.val_accuracy, e.seconds);
+  };
   model.train(train, val, t);
+  t.on_epoch = nullptr;
   EncoderOptions e;
   e.seed = f.seed;
   e.head = t;
@@ -147,6 +161,100 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   std::printf("\n");
   std::fflush(stdout);
   return r;
+}
+
+nlohmann::json cell_to_json(const CellResult& r) {
+  nlohmann::json spectral;
+  for (const auto& [group, a] : r.spectral) spectral[group] = a;
+  return {{"plain", r.plain},
+          {"spectral_baseline", spectral},
+          {"encoder", r.encoder},
+          {"train_windows", r.train_windows},
+          {"val_windows", r.val_windows},
+          {"seconds", r.seconds}};
+}
+
+// A condition run in a child process (run_conditions). Its result, or its error, comes back
+// in a file: the spectral groups as pairs, to keep their order.
+struct ChildCondition {
+  pid_t pid = -1;
+  std::string result_path;
+};
+
+ChildCondition start_condition_in_child(const Section55Flags& f, bool adjust,
+                                        const std::string& name) {
+  ChildCondition c{-1, (fs::path(f.output) / ("." + name + "-result.json")).string()};
+  std::fflush(stdout);
+  std::fflush(stderr);
+  c.pid = fork();
+  if (c.pid < 0)
+    throw tactile::Error("section-5.5", "cannot start a process for the " + name + " condition");
+  if (c.pid > 0) return c;
+  nlohmann::json out;
+  int code = 0;
+  try {
+    const CellResult r = run_condition(f, adjust, name);
+    out = cell_to_json(r);
+    out["spectral_baseline"] = r.spectral;
+  } catch (const tactile::Error& e) {
+    out = {{"where", e.where()}, {"reason", e.reason()}};
+    code = 2;
+  } catch (const std::exception& e) {
+    out = {{"where", name}, {"reason", e.what()}};
+    code = 1;
+  }
+  try {
+    write_json(c.result_path, out);
+  } catch (...) {
+    code = 1;
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  _exit(code);
+}
+
+CellResult finish_condition(const ChildCondition& c) {
+  int status = 0;
+  waitpid(c.pid, &status, 0);
+  std::ifstream in(c.result_path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    throw tactile::Error(c.result_path, "the condition's process ended without a result");
+  }
+  fs::remove(c.result_path);
+  if (j.contains("reason")) {
+    const std::string where = j.at("where").get<std::string>();
+    const std::string reason = j.at("reason").get<std::string>();
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 2) throw tactile::InputError(where, reason);
+    throw tactile::Error(where, reason);
+  }
+  CellResult r;
+  r.plain = j.at("plain").get<double>();
+  r.encoder = j.at("encoder").get<double>();
+  r.spectral = j.at("spectral_baseline").get<std::vector<std::pair<std::string, double>>>();
+  r.train_windows = j.at("train_windows").get<std::size_t>();
+  r.val_windows = j.at("val_windows").get<std::size_t>();
+  r.seconds = j.at("seconds").get<double>();
+  return r;
+}
+
+// Both conditions side by side on two cores: the adjusted one in a child process forked
+// before LibTorch has run anything (no thread pools yet to lose in the fork), the unadjusted
+// one here. Each process has its own LibTorch generator, so the results are those of
+// running the two one after the other (in one process, two trainings side by side would
+// share the dropout's generator and not be reproducible).
+std::pair<CellResult, CellResult> run_conditions(const Section55Flags& f) {
+  const ChildCondition adjusted = start_condition_in_child(f, true, "adjusted");
+  CellResult off;
+  try {
+    off = run_condition(f, false, "unadjusted");
+  } catch (...) {
+    finish_condition(adjusted);
+    throw;
+  }
+  return {finish_condition(adjusted), off};
 }
 
 // Figures 5.7-5.9: the barometer during one execution per texture with and without
@@ -210,21 +318,10 @@ int run_section55(Section55Flags f) {
     f.stride = 100;
   }
   fs::create_directories(f.output);
-  const CellResult on = run_condition(f, true, "adjusted");
-  const CellResult off = run_condition(f, false, "unadjusted");
+  const auto [on, off] = run_conditions(f);
   write_signal_figures(f);
-  auto cell = [](const CellResult& r) {
-    nlohmann::json spectral;
-    for (const auto& [group, a] : r.spectral) spectral[group] = a;
-    return nlohmann::json{{"plain", r.plain},
-                          {"spectral_baseline", spectral},
-                          {"encoder", r.encoder},
-                          {"train_windows", r.train_windows},
-                          {"val_windows", r.val_windows},
-                          {"seconds", r.seconds}};
-  };
-  const nlohmann::json j = {{"adjusted", cell(on)},
-                            {"unadjusted", cell(off)},
+  const nlohmann::json j = {{"adjusted", cell_to_json(on)},
+                            {"unadjusted", cell_to_json(off)},
                             {"thesis",
                              {{"adjusted", {{"plain", 0.87}, {"encoder", 0.91}}},
                               {"unadjusted", {{"plain", 0.57}, {"encoder", 0.63}}}}},
@@ -237,6 +334,7 @@ int run_section55(Section55Flags f) {
                               {"epochs", f.epochs},
                               {"patience", f.patience},
                               {"stride", f.stride},
+                              {"center", f.center},
                               {"seed", f.seed}}}};
   write_json((fs::path(f.output) / "section-5.5.json").string(), j);
   std::ostringstream md;

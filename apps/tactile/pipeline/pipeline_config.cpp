@@ -104,11 +104,11 @@ std::vector<ConfigKey> make_schema() {
       key("texture.val_runs", Type::Integer, 5, 2,
           "validation executions per trajectory and texture", 1, 1000),
       key("texture.trajectories", Type::Integer, 3, 1, "trajectories per texture", 1, 20),
-      key("texture.hidden", Type::Integer, 32, 16, "LSTM units per layer (thesis: 200)", 1, 1024),
-      key("texture.epochs", Type::Integer, 20, 6, "maximum training epochs", 1, 1000),
-      key("texture.patience", Type::Integer, 6, 3, "early-stopping patience (epochs)", 1, 1000),
+      key("texture.hidden", Type::Integer, 64, 16, "LSTM units per layer (thesis: 200)", 1, 1024),
+      key("texture.epochs", Type::Integer, 60, 6, "maximum training epochs", 1, 1000),
+      key("texture.patience", Type::Integer, 10, 3, "early-stopping patience (epochs)", 1, 1000),
       key("texture.stride", Type::Integer, 50, 100, "frames between training windows", 1, 200),
-      key("texture.center", Type::Boolean, false, false,
+      key("texture.center", Type::Boolean, true, true,
           "subtract each window's per-channel mean before the LSTM"),
   };
 }

@@ -47,8 +47,9 @@ struct WindowOptions {
   // shape and amplitude but loses its level (for data whose level drifts with nuisance
   // conditions such as speed or force; fabricslide, doc/texture.md). Off in the thesis'
   // protocol. The z-score should then be fitted on centred windows (fit_channel_stats of a
-  // WindowSet). TextureClassifier does not store this flag: windows given to a model must
-  // be made with the same options (streaming inference does not centre).
+  // WindowSet). TextureClassifier does not store this flag (`tactile texture train` keeps it
+  // in the model's preprocess.json): windows given to a model must be made with the same
+  // options (streaming inference does not centre).
   bool center = false;
 };
 
