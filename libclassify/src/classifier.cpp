@@ -228,6 +228,8 @@ TrainingHistory fit(const std::vector<torch::Tensor>& parameters,
                     const torch::Tensor& yv, const TrainOptions& o) {
   if (o.max_epochs < 1 || o.batch_size < 1 || !(o.learning_rate > 0.0) || o.patience < 1)
     throw InputError("training", "epochs, batch size, learning rate and patience must be positive");
+  if (!(o.max_grad_norm >= 0.0))
+    throw InputError("training", "the gradient norm limit must be non-negative (0: off)");
   const auto start = Clock::now();
   torch::optim::Adam optimizer(parameters, torch::optim::AdamOptions(o.learning_rate));
   std::mt19937_64 rng(o.seed);
@@ -252,6 +254,7 @@ TrainingHistory fit(const std::vector<torch::Tensor>& parameters,
       const torch::Tensor logits = logits_of(xb);
       const torch::Tensor loss = torch::nn::functional::cross_entropy(logits, yb);
       loss.backward();
+      if (o.max_grad_norm > 0.0) torch::nn::utils::clip_grad_norm_(parameters, o.max_grad_norm);
       optimizer.step();
       loss_sum += loss.item<double>() * static_cast<double>(e - b);
       correct += logits.argmax(1).eq(yb).sum().item<std::int64_t>();

@@ -104,6 +104,24 @@ TEST(ClassifyLstm, TrainingIsDeterministicForASeed) {
   EXPECT_EQ(run(), run());
 }
 
+TEST(ClassifyLstm, GradientClippingChangesTheStepsAndRejectsNegativeLimits) {
+  const Tiny& t = tiny();
+  const auto run = [&](double limit) {
+    TextureClassifier m(t.data.manifest.channels, t.data.manifest.classes, t.stats, kWindow,
+                        tiny_architecture(), 5);
+    TrainOptions o = quick(3);
+    o.max_grad_norm = limit;
+    m.train(t.train, t.val, o);
+    return m.probabilities(t.val);
+  };
+  const Eigen::MatrixXf free = run(0.0);
+  // A limit far above the gradients' norm never acts; a tiny one rescales every step, which
+  // Adam's normalisation does not undo across steps of different sizes.
+  EXPECT_EQ(run(1e6), free);
+  EXPECT_NE(run(1e-4), free);
+  EXPECT_THROW(run(-1.0), InputError);
+}
+
 TEST(ClassifyLstm, ParameterCountsMatchTheFormulas) {
   const Tiny& t = tiny();
   const TextureClassifier m(t.data.manifest.channels, t.data.manifest.classes, t.stats, kWindow,

@@ -19,6 +19,8 @@ evaluation: {points: 1000}
 reconstruction: {compare_method: none}
 sensitivity: {surfaces: "3", spacings_mm: "25,30", tilts_deg: "0,4"}
 rl: {iterations: 1, n_steps: 128, eval_episodes: 1}
+pressure: {iterations: 2, eval_episodes: 5}
+texture: {runs: 2, val_runs: 1, epochs: 2, patience: 1}
 YAML
 "$tactile" pipeline --quick --config "$tmp/tiny.yaml" -o "$tmp/run" 2>"$tmp/progress.txt" ||
   { cat "$tmp/progress.txt"; exit 1; }

@@ -44,7 +44,7 @@ cut -d, -f1,2,4 "$tmp/windows.csv" | diff - <(cut -d, -f1,2,4 "$tmp/stream.csv")
 # Decimation and centring are stored with the model: eval and classify apply them, streaming
 # decimates as the windows do and refuses centred windows (they need the whole window).
 "$tactile" texture train --data "$tmp/ds" -o "$tmp/model_d2" --window 20 --stride 5 --hidden 8 \
-  --decimation 2 --epochs 60 --patience 60 --lr 0.02 --batch 8 -q >/dev/null
+  --decimation 2 --epochs 20 --patience 20 --lr 0.02 --batch 8 -q >/dev/null
 grep -q '"decimation": 2' "$tmp/model_d2/preprocess.json"
 "$tactile" texture eval --model "$tmp/model_d2" --data "$tmp/ds" --split train --json "$tmp/eval_d2.json" >/dev/null
 grep -q '"windows": 18' "$tmp/eval_d2.json"  # 6 training recordings x ((60 decimated - 20) / 20 + 1)

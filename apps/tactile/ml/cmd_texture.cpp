@@ -215,6 +215,7 @@ struct TrainFlags {
   int patience = 10;
   int batch = 32;
   double learning_rate = 1e-3;
+  double clip = 0.0;
   int threads = 1;
   bool encoder = false;
   std::uint64_t seed = 1;
@@ -266,6 +267,7 @@ int run_train(const TrainFlags& f) {
   t.patience = f.patience;
   t.batch_size = f.batch;
   t.learning_rate = f.learning_rate;
+  t.max_grad_norm = f.clip;
   t.threads = f.threads;
   t.seed = f.seed;
   if (!f.quiet) {
@@ -343,6 +345,10 @@ Command add_train(CLI::App& texture) {
       ->check(CLI::PositiveNumber);
   app->add_option("--batch", f->batch, "batch size")->check(CLI::PositiveNumber);
   app->add_option("--lr", f->learning_rate, "Adam learning rate")->check(CLI::PositiveNumber);
+  app->add_option("--clip", f->clip,
+                  "clip each step's gradient to this L2 norm (0: off, Keras' default; 1 steadies "
+                  "long LSTM trainings)")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--threads", f->threads, "LibTorch threads")->check(CLI::PositiveNumber);
   app->add_flag("--encoder", f->encoder, "also train the VAE feature encoder head (Figure 4.24)");
   app->add_option("--seed", f->seed, "seed of initialisation, shuffling and dropout");

@@ -48,6 +48,9 @@ struct Section55Flags {
   int threads = 1;  // measured: 2 threads cost 2.8x the CPU time of 1 on the shared machine
   std::uint64_t seed = 1;
   bool center = true;  // WindowOptions::center for the LSTM's windows
+  // Gradient clipping (TrainOptions::max_grad_norm): without it seed 5 diverged three times
+  // and stopped at 0.78 (doc/results.md).
+  double max_grad_norm = 1.0;
 };
 
 struct CellResult {
@@ -129,6 +132,7 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   t.patience = f.patience;
   t.threads = f.threads;
   t.seed = f.seed;
+  t.max_grad_norm = f.max_grad_norm;
   t.on_epoch = [&](const EpochRecord& e) {
     std::fprintf(stderr,
                  "%s: epoch %d/%d  train loss %.3f acc %.3f  val loss %.3f acc %.3f  (%.0f s)\n",
@@ -335,6 +339,7 @@ int run_section55(Section55Flags f) {
                               {"patience", f.patience},
                               {"stride", f.stride},
                               {"center", f.center},
+                              {"max_grad_norm", f.max_grad_norm},
                               {"seed", f.seed}}}};
   write_json((fs::path(f.output) / "section-5.5.json").string(), j);
   std::ostringstream md;
@@ -374,6 +379,9 @@ Command add_section55_command(CLI::App& experiment) {
   app->add_option("--stride", f->stride, "frames between training windows")
       ->check(CLI::PositiveNumber);
   app->add_option("--threads", f->threads, "LibTorch threads")->check(CLI::PositiveNumber);
+  app->add_option("--clip", f->max_grad_norm,
+                  "clip each step's gradient to this L2 norm (0: off, the thesis' Keras default)")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--seed", f->seed, "seed of data and training");
   app->add_flag("--center,!--no-center", f->center,
                 "subtract each window's per-channel mean before the LSTM (the pose's gravity "

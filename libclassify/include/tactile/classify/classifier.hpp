@@ -56,6 +56,11 @@ struct TrainOptions {
   // training loss is monitored instead.
   int patience = 10;
   double min_delta = 0.0;
+  // Rescale each step's gradient to at most this L2 norm over all parameters (0: off, as in
+  // Keras' defaults and the thesis). LSTMs trained with Adam at 1e-3 see occasional
+  // gradient bursts that throw the loss back to chance level (measured on section-5.5);
+  // clipping at 1 is the usual remedy.
+  double max_grad_norm = 0.0;
   std::uint64_t seed = 1;  // initialisation, shuffling and dropout
   int threads = 1;         // LibTorch intra-op threads (one is fastest for this size)
   std::function<void(const EpochRecord&)> on_epoch;  // progress, optional
