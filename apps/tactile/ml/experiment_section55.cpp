@@ -244,11 +244,12 @@ CellResult finish_condition(const ChildCondition& c) {
   return r;
 }
 
-// Both conditions side by side on two cores: the adjusted one in a child process forked
-// before LibTorch has run anything (no thread pools yet to lose in the fork), the unadjusted
-// one here. Each process has its own LibTorch generator, so the results are those of
-// running the two one after the other (in one process, two trainings side by side would
-// share the dropout's generator and not be reproducible).
+// Both conditions side by side on two cores: the adjusted one in a forked child process, the
+// unadjusted one here. Each process has its own LibTorch generator, so the results are
+// those of running the two one after the other (in one process, two trainings side by side
+// would share the dropout's generator and not be reproducible). The command alone forks
+// before LibTorch has run anything; the pipeline forks after its PPO stages, and the child
+// sets its own thread counts before it trains (tests/cli/pipeline.sh runs that path).
 std::pair<CellResult, CellResult> run_conditions(const Section55Flags& f) {
   const ChildCondition adjusted = start_condition_in_child(f, true, "adjusted");
   CellResult off;
