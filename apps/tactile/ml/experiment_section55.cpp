@@ -2,6 +2,7 @@
 // adjustment on/off x plain LSTM / VAE encoder head) on simulated sliding data, with the
 // confusion matrices (Figures 5.10, 5.11) and the barometer and MARG plots (Figures
 // 5.7-5.9). Runs in tactile-ml; the light `tactile` hands `experiment section-5.5` over.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -256,7 +257,12 @@ std::pair<CellResult, CellResult> run_conditions(const Section55Flags& f) {
   try {
     off = run_condition(f, false, "unadjusted");
   } catch (...) {
-    finish_condition(adjusted);
+    // The run has failed: stop the other condition instead of waiting minutes for a result
+    // nobody reads, and report this error, not the child's.
+    kill(adjusted.pid, SIGTERM);
+    waitpid(adjusted.pid, nullptr, 0);
+    std::error_code ignored;
+    fs::remove(adjusted.result_path, ignored);
     throw;
   }
   return {finish_condition(adjusted), off};
