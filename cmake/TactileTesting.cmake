@@ -1,8 +1,10 @@
 # tactile_add_gtest(NAME SOURCES... LIBS ...): one GoogleTest binary, registered with
-# ctest test by test (gtest_discover_tests) so that failures name the behaviour.
-include(GoogleTest OPTIONAL)
+# ctest suite by suite (NAME-without-_tests.Suite, listed after each build by
+# gtest_suites.cmake): a failure names its suite, and the output its test.
+set(TACTILE_GTEST_SUITES ${CMAKE_CURRENT_LIST_DIR}/gtest_suites.cmake)
+set(TACTILE_GTEST_RUNNER ${CMAKE_CURRENT_LIST_DIR}/run_gtest_suite.cmake)
 function(tactile_add_gtest name)
-  # LABEL: one ctest label (default "unit"); gtest_discover_tests cannot carry a list.
+  # LABEL: one ctest label (default "unit").
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   tactile_warnings(${name})
@@ -16,5 +18,19 @@ function(tactile_add_gtest name)
   if(ARG_LABEL)
     set(label ${ARG_LABEL})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  string(REGEX REPLACE "_tests$" "" prefix ${name})
+  set(suites ${CMAKE_CURRENT_BINARY_DIR}/${name}_suites.cmake)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${suites} -DPREFIX=${prefix}
+            -DLABEL=${label} -DRUNNER=${TACTILE_GTEST_RUNNER}
+            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${TACTILE_GTEST_SUITES}
+    BYPRODUCTS ${suites}
+    VERBATIM)
+  # A change to the lister relinks the binary, which reruns it.
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${TACTILE_GTEST_SUITES})
+  set(include ${CMAKE_CURRENT_BINARY_DIR}/${name}_include.cmake)
+  file(WRITE ${include}
+    "if(EXISTS \"${suites}\")\n  include(\"${suites}\")\nelse()\n"
+    "  add_test(${name}_NOT_BUILT ${name}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include})
 endfunction()

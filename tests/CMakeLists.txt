@@ -70,7 +70,8 @@ if(TACTILE_BUILD_TESTS)
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli.${name}
              COMMAND bash ${script} $<TARGET_FILE:tactile> ${CMAKE_SOURCE_DIR}/testdata)
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120)
+    # COST: after the learning suites, before the unit suites (seconds each, not tens).
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100)
   endforeach()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
   set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)

@@ -1,5 +1,6 @@
 #include "report_util.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "tactile/geom/atomic_file.hpp"
@@ -30,6 +31,13 @@ nlohmann::json mesh_summary(const geom::Mesh& mesh) {
   };
   if (edges.watertight()) out["volume_mm3"] = geom::signed_volume(mesh);
   return out;
+}
+
+nlohmann::json vector_json(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    a.push_back(std::isfinite(v(i)) ? nlohmann::json(v(i)) : nlohmann::json());
+  return a;
 }
 
 void write_json(const std::string& path, const nlohmann::json& value) {

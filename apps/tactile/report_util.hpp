@@ -1,5 +1,6 @@
 #pragma once
 // Small shared helpers of the subcommands: JSON output, summaries of values and meshes.
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@ nlohmann::json summarize_values(const std::vector<double>& values);
 
 // vertices, triangles, area, volume (closed meshes), bounding box, watertightness.
 nlohmann::json mesh_summary(const geom::Mesh& mesh);
+
+// A vector as a JSON array, a non-finite entry (e.g. the joints of an unreachable pose)
+// as null.
+nlohmann::json vector_json(const Eigen::VectorXd& v);
 
 // Pretty JSON, written atomically.
 void write_json(const std::string& path, const nlohmann::json& value);

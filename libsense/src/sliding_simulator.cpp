@@ -248,6 +248,77 @@ MargReading with_device_biases(MargReading r, const MargBiases& b, const MargOpt
   return r;
 }
 
+// Commanded waypoints from (x, y) on the surface: the unloaded face centre, below the true
+// or reconstructed smooth shape by the indentation of the target level (the idealised
+// adjustment and the modelled reconstruction of PressureAdjustmentOptions).
+std::vector<Eigen::Vector4d> place_waypoints(const PlacedSurface& surface,
+                                             const OpenManipulatorX& arm,
+                                             const SlidingTrajectory& trajectory,
+                                             const SlidingSimulationOptions& options,
+                                             std::mt19937_64& rng,
+                                             std::normal_distribution<double>& normal01) {
+  const PressureAdjustmentOptions& adj = options.adjustment;
+  std::mt19937_64 recon_rng(options.reconstruction_seed * 0xD1B54A32D192ED03ULL + 3);
+  std::uniform_real_distribution<double> band(adj.band_min_counts, adj.band_max_counts);
+  const std::vector<FootprintSample> disk =
+      disk_footprint(options.module.radius_mm, options.module.rings);
+  std::vector<Eigen::Vector4d> q_way;
+  for (const Eigen::Vector2d& w : trajectory.waypoints_xy) {
+    if (!surface.inside_field(w))
+      throw InputError("sliding", "a waypoint of '" + trajectory.name + "' is off the surface");
+    const Eigen::Vector3d p = surface.base_point(w);
+    const Eigen::Vector3d n = surface.base_normal(w);
+    const double recon_error = adj.reconstruction_error_std_mm * normal01(recon_rng);
+    double depth = 0.0;
+    if (adj.on) {
+      depth = indentation_for_counts(band(rng), options.module);
+    } else {
+      depth = indentation_for_counts(adj.nominal_counts, options.module) - recon_error;
+    }
+    depth += adj.repeatability_std_mm * normal01(rng);
+    // The face first touches the texture's crests, `first` mm behind the smooth shape (the
+    // highest surface sample under the footprint of the module placed on the smooth shape).
+    const double pitch = pitch_for_normal(p, n);
+    const ToolPose at_base = arm.forward(arm.inverse(p, pitch).joints);
+    const ModulePose on_base{at_base.position, module_axes(at_base)};
+    const double first = field_footprint(surface, on_base, disk).max_height();
+    Eigen::Vector3d target = p - on_base.axes.col(2) * (depth - first);
+    if (adj.on) {
+      // The policy closes the loop on the barometer: two corrections of the advance by the
+      // indentation error at the waypoint.
+      for (int it = 0; it < 2; ++it) {
+        const ToolPose tool = arm.forward(arm.inverse(target, pitch).joints);
+        const ModulePose at{tool.position, module_axes(tool)};
+        const DiskSettling st = settle_disk(field_footprint(surface, at, disk), options.module);
+        target -= at.axes.col(2) * (depth - (st.touching ? st.indentation_mm : 0.0));
+      }
+    }
+    q_way.push_back(arm.inverse(target, pitch).joints);
+  }
+  return q_way;
+}
+
+// Commanded waypoints from given joint poses: each moved along its tool axis by the arm's
+// repeatability (one draw per waypoint and execution), at the pose's own pitch.
+std::vector<Eigen::Vector4d> repeat_poses(const PlacedSurface& surface, const OpenManipulatorX& arm,
+                                          const SlidingTrajectory& trajectory,
+                                          const PressureAdjustmentOptions& adj,
+                                          std::mt19937_64& rng,
+                                          std::normal_distribution<double>& normal01) {
+  std::vector<Eigen::Vector4d> q_way;
+  for (const Eigen::Vector4d& pose : trajectory.joint_waypoints) {
+    if (!pose.allFinite())
+      throw InputError("sliding", "a joint pose of '" + trajectory.name + "' is not finite");
+    const ToolPose tool = arm.forward(pose);
+    if (!surface.inside(tool.position.head<2>()))
+      throw InputError("sliding", "a waypoint of '" + trajectory.name + "' is off the surface");
+    const Eigen::Vector3d target =
+        tool.position + module_axes(tool).col(2) * (adj.repeatability_std_mm * normal01(rng));
+    q_way.push_back(arm.inverse(target, tool.pitch).joints);
+  }
+  return q_way;
+}
+
 }  // namespace
 
 void SlidingMotionOptions::validate() const {
@@ -322,8 +393,6 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
                                    const SlidingSimulationOptions& options) {
   if (!geom::is_height_field_surface(surface_name))
     throw InputError("sliding", "surface '" + surface_name + "' is not a height field");
-  if (trajectory.waypoints_xy.size() < 2)
-    throw InputError("sliding", "trajectory '" + trajectory.name + "' needs two waypoints");
   options.module.validate();
   options.marg.validate();
   options.barometer.validate();
@@ -334,53 +403,25 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
   const PressureAdjustmentOptions& adj = options.adjustment;
 
   std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + 17);
-  std::mt19937_64 recon_rng(options.reconstruction_seed * 0xD1B54A32D192ED03ULL + 3);
   std::normal_distribution<double> normal01(0.0, 1.0);
-  std::uniform_real_distribution<double> band(adj.band_min_counts, adj.band_max_counts);
-
   const std::vector<FootprintSample> disk =
       disk_footprint(options.module.radius_mm, options.module.rings);
-  // Commanded waypoints: the unloaded face centre, below the (true or reconstructed)
-  // surface by the indentation of the target level.
-  std::vector<Eigen::Vector4d> q_way;
-  for (const Eigen::Vector2d& w : trajectory.waypoints_xy) {
-    if (!surface.inside_field(w))
-      throw InputError("sliding", "a waypoint of '" + trajectory.name + "' is off the surface");
-    const Eigen::Vector3d p = surface.base_point(w);
-    const Eigen::Vector3d n = surface.base_normal(w);
-    const double recon_error = adj.reconstruction_error_std_mm * normal01(recon_rng);
-    double depth = 0.0;
-    if (adj.on) {
-      depth = indentation_for_counts(band(rng), options.module);
-    } else {
-      depth = indentation_for_counts(adj.nominal_counts, options.module) - recon_error;
-    }
-    depth += adj.repeatability_std_mm * normal01(rng);
-    // The face first touches the texture's crests, `first` mm behind the smooth shape (the
-    // highest surface sample under the footprint of the module placed on the smooth shape).
-    const double pitch = pitch_for_normal(p, n);
-    const ToolPose at_base = arm.forward(arm.inverse(p, pitch).joints);
-    const ModulePose on_base{at_base.position, module_axes(at_base)};
-    const double first = field_footprint(surface, on_base, disk).max_height();
-    Eigen::Vector3d target = p - on_base.axes.col(2) * (depth - first);
-    if (adj.on) {
-      // The policy closes the loop on the barometer: two corrections of the advance by the
-      // indentation error at the waypoint.
-      for (int it = 0; it < 2; ++it) {
-        const ToolPose tool = arm.forward(arm.inverse(target, pitch).joints);
-        const ModulePose at{tool.position, module_axes(tool)};
-        const DiskSettling st = settle_disk(field_footprint(surface, at, disk), options.module);
-        target -= at.axes.col(2) * (depth - (st.touching ? st.indentation_mm : 0.0));
-      }
-    }
-    q_way.push_back(arm.inverse(target, pitch).joints);
-  }
-  // Joint-space path length measured by the Cartesian chord between waypoints.
+  const bool given_poses = !trajectory.joint_waypoints.empty();
+  if (given_poses ? trajectory.joint_waypoints.size() < 2 : trajectory.waypoints_xy.size() < 2)
+    throw InputError("sliding", "trajectory '" + trajectory.name + "' needs two waypoints");
+  const std::vector<Eigen::Vector4d> q_way =
+      given_poses ? repeat_poses(surface, arm, trajectory, adj, rng, normal01)
+                  : place_waypoints(surface, arm, trajectory, options, rng, normal01);
+  // Joint-space path length measured by the Cartesian chords between the waypoints: on the
+  // smooth shape for (x, y) waypoints, between the commanded face centres for poses.
   double length = 0.0;
-  for (std::size_t k = 1; k < trajectory.waypoints_xy.size(); ++k)
-    length += (surface.base_point(trajectory.waypoints_xy[k]) -
-               surface.base_point(trajectory.waypoints_xy[k - 1]))
-                  .norm();
+  for (std::size_t k = 1; k < q_way.size(); ++k) {
+    length += given_poses
+                  ? (arm.forward(q_way[k]).position - arm.forward(q_way[k - 1]).position).norm()
+                  : (surface.base_point(trajectory.waypoints_xy[k]) -
+                     surface.base_point(trajectory.waypoints_xy[k - 1]))
+                        .norm();
+  }
   const double slide_s = length / m.slide_speed_mm_per_s + m.ramp_s;
   const double total_s = m.still_before_s + slide_s + m.still_after_s;
   const double dt = 1.0 / m.rate_hz;

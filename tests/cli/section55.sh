@@ -19,11 +19,46 @@ for e in m["recordings"]:
 PY
 head -1 "$tmp/ds/3a_t1_train_01.csv" | grep -q 'baro' || { echo "no baro column"; exit 1; }
 
+# Planned waypoints (the default): the estimate and the plan are recorded; with adjustment
+# every texture's waypoints were adjusted by the default controller, and the recordings
+# slide through the adjusted poses: the first frame's joints are the first pose (quantised
+# to encoder ticks, plus repeatability and jitter).
+"$tactile" texture collect --adjust on --runs 1 --val-runs 0 --trajectories 2 -o "$tmp/on" >/dev/null
+/usr/bin/python3 - "$tmp/on" "$tmp/ds" <<'PY'
+import csv, json, os, sys
+on, off = sys.argv[1], sys.argv[2]
+w = json.load(open(os.path.join(on, "waypoints.json")))
+assert w["estimate"]["surface"] == "3" and w["estimate"]["contacts"] > 10, w["estimate"]
+assert w["controller"] == "integral", w["controller"]
+assert [t["name"] for t in w["trajectories"]] == ["t1", "t2"], w["trajectories"]
+for t in w["trajectories"]:
+    assert len(t["planned"]) == 3 and all(p["reachable"] for p in t["planned"]), t["planned"]
+    assert sorted(t["adjusted"]) == ["3a", "3b", "3c", "3d"], t["adjusted"].keys()
+    ends = [a["end"] for log in t["adjusted"].values() for a in log]
+    assert ends.count("settled") >= len(ends) - 2, ends
+pose = w["trajectories"][0]["adjusted"]["3b"][0]["pose"]
+row = next(csv.DictReader(l for l in open(os.path.join(on, "3b_t1_train_01.csv")) if not l.startswith("#")))
+for j in range(4):
+    assert abs(float(row["j%d" % (j + 1)]) - pose[j]) < 0.01, (j, row, pose)
+# Without adjustment the arm stands on the estimate's own points: no adjusted poses.
+wo = json.load(open(os.path.join(off, "waypoints.json")))
+assert all("adjusted" not in t for t in wo["trajectories"]), wo
+PY
+"$tactile" texture collect --waypoints ideal --runs 1 --val-runs 0 --trajectories 1 -o "$tmp/ideal" >/dev/null
+[ ! -e "$tmp/ideal/waypoints.json" ] || { echo "ideal waypoints wrote waypoints.json"; exit 1; }
+
 set +e
 "$tactile" texture collect --adjust maybe -o "$tmp/bad" 2>/dev/null
 rc=$?
 set -e
 [ "$rc" -eq 2 ] || { echo "expected exit 2 for --adjust maybe, got $rc"; exit 1; }
+set +e
+"$tactile" texture collect --policy "$tmp/no-such-policy" -o "$tmp/bad2" 2>"$tmp/err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "expected exit 2 for a missing policy, got $rc"; exit 1; }
+grep -q "no-such-policy" "$tmp/err" || { echo "error does not name the policy:"; cat "$tmp/err"; exit 1; }
+[ ! -e "$tmp/bad2/manifest.json" ] || { echo "a failed collect left a manifest"; exit 1; }
 
 "$tactile" experiment section-5.5 --quick -o "$tmp/run" >/dev/null
 for f in section-5.5.json section-5.5.md confusion-adjusted-plain.png confusion-unadjusted-encoder.png \

@@ -61,7 +61,14 @@ grep -q '"center": true' "$tmp/model_c/preprocess.json"
   -o "$tmp/windows_c.csv" 2>/dev/null
 [ "$(wc -l <"$tmp/windows_c.csv")" -eq 4 ]
 expect_error "trained on centred windows" "$tmp/stream_c.csv" texture classify --model "$tmp/model_c" \
-  --stdin -o "$tmp/stream_c.csv" <"$tmp/ds/low_1.csv"
+  --stdin <"$tmp/ds/low_1.csv"
+# Streaming writes its lines to stdout as windows complete: -o is refused, not ignored.
+expect_error "redirect stdout" "$tmp/stream_o.csv" texture classify --model "$tmp/model" \
+  --stdin -o "$tmp/stream_o.csv" <"$tmp/ds/low_1.csv"
+# A field that is not a number names its line.
+sed '5s/^\([^,]*\),[^,]*,/\1,abc,/' "$tmp/ds/low_1.csv" >"$tmp/bad_field.csv"
+expect_error "line 5: 'abc' is not a finite number" "$tmp/none.csv" texture classify \
+  --model "$tmp/model" --stdin <"$tmp/bad_field.csv"
 
 # Bad input.
 sed '1s/^ms,/t,/' "$tmp/raw/short_low.csv" >"$tmp/short.csv"  # a series CSV of 30 frames

@@ -142,9 +142,32 @@ TEST(SlidingSimulator, RejectsInvalidStickSlipOptions) {
 
 TEST(SlidingSimulator, RejectsFlatSurfaceNamesAndOffSurfaceWaypoints) {
   EXPECT_THROW(simulate_sliding("mug", thesis_trajectories(1)[0]), InputError);
-  SlidingTrajectory t{"bad", {{-20.0, 10.0}, {-10.0, 10.0}}};
+  SlidingTrajectory t{"bad", {{-20.0, 10.0}, {-10.0, 10.0}}, {}};
   EXPECT_THROW(simulate_sliding("3a", t), InputError);
   EXPECT_THROW(thesis_trajectories(0), InputError);
+}
+
+// Joint poses (librl's planned or adjusted pose_i) are commanded as they are: without
+// repeatability and jitter the arm starts and ends on them, and the pressure follows.
+TEST(SlidingSimulator, JointPosesAreCommandedAsGiven) {
+  const SlidingSimulation placed = slide("3c", true);
+  SlidingTrajectory poses{"poses", {}, {}};
+  poses.joint_waypoints = {placed.recording.frames.front().joints,
+                           placed.recording.frames.back().joints};
+  SlidingSimulationOptions o;
+  o.adjustment.repeatability_std_mm = 0.0;
+  o.motion.jitter_std_ticks = 0.0;
+  o.quantise_joints = false;
+  const SlidingSimulation s = simulate_sliding("3c", poses, o);
+  EXPECT_LT((s.recording.frames.front().joints - poses.joint_waypoints.front()).norm(), 1e-12);
+  EXPECT_LT((s.recording.frames.back().joints - poses.joint_waypoints.back()).norm(), 1e-12);
+  EXPECT_NEAR(s.true_counts.front(), placed.true_counts.front(), 40.0);
+  EXPECT_TRUE(std::all_of(s.touching.begin(), s.touching.end(), [](bool b) { return b; }));
+
+  poses.joint_waypoints.back()(1) = std::nan("");
+  EXPECT_THROW(simulate_sliding("3c", poses, o), InputError);
+  poses.joint_waypoints.pop_back();
+  EXPECT_THROW(simulate_sliding("3c", poses, o), InputError);
 }
 
 }  // namespace

@@ -194,6 +194,7 @@ Command add_collect(CLI::App& texture) {
                   "sliding speed (mm/s)")
       ->check(CLI::PositiveNumber);
   app->add_option("--seed", f->options.seed, "seed of the whole data set");
+  add_waypoint_options(*app, f->options);
   app->add_option("-o,--output", f->output, "data-set folder to write")->required();
   return {app, [f] { return run_collect(*f); }};
 }
@@ -490,8 +491,14 @@ int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int strid
     if (line.empty() || line[0] == '#') continue;
     std::vector<double> fields;
     std::stringstream ls(line);
-    for (std::string v; std::getline(ls, v, ',');)
-      fields.push_back(std::strtod(v.c_str(), nullptr));
+    for (std::string v; std::getline(ls, v, ',');) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !std::isfinite(x))
+        throw InputError(
+            "stdin", "line " + std::to_string(row + 1) + ": '" + v + "' is not a finite number");
+      fields.push_back(x);
+    }
     if (fields.size() != header.size())
       throw InputError("stdin", "line " + std::to_string(row + 1) + ": wrong field count");
     if (filter.baro_range && baro != header.end()) {
@@ -517,6 +524,10 @@ int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int strid
 int run_classify(const ClassifyFlags& f) {
   const TextureClassifier model = TextureClassifier::load(f.model);
   const int stride = f.stride > 0 ? f.stride : model.window_length();
+  if (f.stream_stdin && !f.output.empty())
+    throw InputError("-o",
+                     "--stdin streams one line per window to stdout as it completes; "
+                     "redirect stdout instead of giving -o");
   if (f.stream_stdin) return run_stream(f, model, stride);
   if (f.recording.empty()) throw InputError("--recording", "give a recording or --stdin");
   const Series s = read_series_file(f.recording, f.format);
@@ -566,7 +577,8 @@ Command add_classify(CLI::App& texture) {
   app->add_option("--stride", f->stride, "frames between window ends (default: the window length)");
   app->add_flag("--stdin", f->stream_stdin,
                 "stream CSV frames from stdin (header first), one line per window");
-  app->add_option("-o,--output", f->output, "write the CSV here instead of stdout");
+  app->add_option("-o,--output", f->output,
+                  "write the CSV here instead of stdout (--recording only)");
   return {app, [f] { return run_classify(*f); }};
 }
 

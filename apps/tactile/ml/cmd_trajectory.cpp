@@ -51,18 +51,6 @@ struct TruthChoice {
   }
 };
 
-nlohmann::json vector_json(const Eigen::VectorXd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (std::isfinite(v(i))) {
-      a.push_back(v(i));
-    } else {
-      a.push_back(nullptr);
-    }
-  }
-  return a;
-}
-
 struct PlanOptions {
   TruthChoice truth;
   ExperimentSettings settings;  // probing: --seed, --spacing, noise, --resolution

@@ -27,7 +27,7 @@
 #include "tactile/classify/spectral_baseline.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
-#include "tactile/sense/sliding_simulator.hpp"
+#include "tactile/sense/recording_csv.hpp"
 #include "texture_collect.hpp"
 
 namespace tactile::cli {
@@ -269,21 +269,19 @@ std::pair<CellResult, CellResult> run_conditions(const Section55Flags& f) {
 }
 
 // Figures 5.7-5.9: the barometer during one execution per texture with and without
-// adjustment, and the MARG channels of one adjusted execution per texture.
+// adjustment, and the MARG channels of one adjusted execution per texture: the first
+// training execution of trajectory t1 in each data set.
 void write_signal_figures(const Section55Flags& f) {
-  const sense::SlidingTrajectory path = sense::thesis_trajectories(1)[0];
   std::vector<PlotSeries> baro_on, baro_off, acc, gyro, mag;
   for (const std::string& texture : f.collect.textures) {
     for (bool adjust : {true, false}) {
-      sense::SlidingSimulationOptions o = f.collect.simulation;
-      o.adjustment.on = adjust;
-      o.seed = execution_seed(f.seed, texture, 0, 0, 1);
-      o.reconstruction_seed = execution_seed(f.seed, "", 0, 9, 0);
-      const sense::SlidingSimulation s = sense::simulate_sliding(texture, path, o);
+      const fs::path file = fs::path(f.output) / (adjust ? "data-adjusted" : "data-unadjusted") /
+                            (texture + "_t1_train_01.csv");
+      const sense::Recording recording = sense::read_recording_csv(file.string());
       PlotSeries b{texture, {}, {}};
       PlotSeries ax{texture + " ax", {}, {}}, gy{texture + " gy", {}, {}},
           mx{texture + " mx", {}, {}};
-      for (const sense::SensorFrame& fr : s.recording.frames) {
+      for (const sense::SensorFrame& fr : recording.frames) {
         b.x.push_back(fr.t);
         b.y.push_back(fr.baro);
         ax.x.push_back(fr.t);
@@ -341,6 +339,7 @@ int run_section55(Section55Flags f) {
                               {"runs", f.collect.runs},
                               {"val_runs", f.collect.val_runs},
                               {"trajectories", f.collect.trajectories},
+                              {"waypoints", f.collect.waypoints},
                               {"hidden", f.hidden},
                               {"epochs", f.epochs},
                               {"patience", f.patience},
@@ -380,6 +379,7 @@ Command add_section55_command(CLI::App& experiment) {
       ->check(CLI::PositiveNumber);
   app->add_option("--trajectories", f->collect.trajectories, "trajectories per texture")
       ->check(CLI::PositiveNumber);
+  add_waypoint_options(*app, f->collect);
   app->add_option("--hidden", f->hidden, "LSTM units per layer")->check(CLI::PositiveNumber);
   app->add_option("--epochs", f->epochs, "maximum epochs")->check(CLI::PositiveNumber);
   app->add_option("--patience", f->patience, "early stopping patience")->check(CLI::PositiveNumber);

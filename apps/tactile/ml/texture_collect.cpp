@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "report_util.hpp"
 #include "tactile/classify/series.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/sense/recording_csv.hpp"
@@ -26,10 +27,34 @@ std::uint64_t execution_seed(std::uint64_t seed, const std::string& texture, int
   return h;
 }
 
+void add_waypoint_options(CLI::App& app, CollectOptions& o) {
+  app.add_option("--waypoints", o.waypoints,
+                 "planned: librl's planner on a probed reconstruction of surface 3, adjusted "
+                 "by the controller; ideal: the simulator's own placement")
+      ->check(CLI::IsMember({"planned", "ideal"}))
+      ->capture_default_str();
+  app.add_option("--policy", o.planning.controller.policy,
+                 "adjust with this trained policy (tactile rl train --env pressure) instead of "
+                 "the tuned integral controller");
+  app.add_option("--controller", o.planning.controller.controller,
+                 "the baseline that adjusts when no --policy is given")
+      ->check(CLI::IsMember({"proportional", "integral"}))
+      ->capture_default_str();
+}
+
 classify::DatasetManifest collect_texture_dataset(const std::string& dir, const CollectOptions& o) {
   if (o.runs < 1) throw InputError("--runs", "needs at least one training execution");
   if (o.val_runs < 0) throw InputError("--val-runs", "must not be negative");
   if (o.trajectories < 1) throw InputError("--trajectories", "needs at least one trajectory");
+  if (o.waypoints != "planned" && o.waypoints != "ideal")
+    throw InputError("--waypoints", "must be planned or ideal, not '" + o.waypoints + "'");
+  const bool planned = o.waypoints == "planned";
+  PlannedSliding plan;
+  if (planned) {
+    PlannedSlidingOptions p = o.planning;
+    p.probing.seed = execution_seed(o.seed, "3", 0, 11, 0);  // one reconstruction per data set
+    plan = plan_sliding_trajectories(o.textures, o.trajectories, o.adjust, p);
+  }
   const std::vector<sense::SlidingTrajectory> paths = sense::thesis_trajectories(o.trajectories);
   std::filesystem::create_directories(dir);
   classify::DatasetManifest m;
@@ -37,10 +62,14 @@ classify::DatasetManifest collect_texture_dataset(const std::string& dir, const 
   m.classes = o.textures;
   m.rate_hz = o.simulation.motion.rate_hz;
   m.source = std::string("tactile texture collect (sliding simulator), adjustment ") +
-             (o.adjust ? "on" : "off") + ", seed " + std::to_string(o.seed);
+             (o.adjust ? "on" : "off") + ", " + o.waypoints + " waypoints, seed " +
+             std::to_string(o.seed);
   for (const std::string& texture : o.textures) {
     for (int k = 0; k < o.trajectories; ++k) {
-      const sense::SlidingTrajectory& path = paths[static_cast<std::size_t>(k)];
+      const std::size_t kk = static_cast<std::size_t>(k);
+      const sense::SlidingTrajectory& path = !planned   ? paths[kk]
+                                             : o.adjust ? plan.adjusted.at(texture)[kk]
+                                                        : plan.unadjusted[kk];
       for (int split = 0; split < 2; ++split) {
         const int count = split == 0 ? o.runs : o.val_runs;
         for (int run = 1; run <= count; ++run) {
@@ -71,6 +100,7 @@ classify::DatasetManifest collect_texture_dataset(const std::string& dir, const 
       }
     }
   }
+  if (planned) write_json((std::filesystem::path(dir) / "waypoints.json").string(), plan.summary);
   classify::write_manifest((std::filesystem::path(dir) / "manifest.json").string(), m);
   return m;
 }

@@ -1,5 +1,6 @@
 // The texture stage: `tactile experiment section-5.5` in process (ml/experiment_section55.cpp):
-// simulated sliding data sets with and without pressure adjustment (kept in the stage
+// simulated sliding data sets on waypoints planned on a probed estimate of surface 3, with
+// and without the adjustment by rl-pressure's policy (kept in the stage
 // folder as data-adjusted/ and data-unadjusted/), the LSTM with and without the VAE
 // encoder on each, the 2 x 2 table beside the thesis', confusion matrices (Figures 5.10,
 // 5.11) and the signal plots of Figures 5.7-5.9.
@@ -22,6 +23,9 @@ StageOutputs run_section55_stage(const StageContext& c) {
     args.push_back(argument(k.at(std::string("texture.") + key)));
   }
   args.push_back(k.at("texture.center").get<bool>() ? "--center" : "--no-center");
+  // The thesis' chain: rl-pressure's policy adjusts the waypoints planned on the estimate.
+  args.push_back("--policy");
+  args.push_back(c.upstream_folders.at("rl-pressure") + "/policy");
   args.push_back("-o");
   args.push_back(c.folder);
   c.progress.step(0, 1, "sliding data with and without adjustment, LSTM and VAE encoder");

@@ -62,7 +62,7 @@ const std::vector<Stage>& pipeline_stages() {
        "Section 5.5: texture data with and without adjustment, LSTM with and without the "
        "VAE encoder",
        {"seed", "texture."},
-       {},
+       {"rl-pressure"},
        1,
        run_section55_stage},
   };

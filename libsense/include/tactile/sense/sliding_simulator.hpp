@@ -19,11 +19,19 @@
 
 namespace tactile::sense {
 
-// A trajectory: waypoints (x, y) in the surface's own height-field coordinates (mm, the
-// footprint [0, 160] x [0, 50] of surface 3), visited in order.
+// A trajectory, visited in order, given one of two ways:
+// * waypoints (x, y) in the surface's own height-field coordinates (mm, the footprint
+//   [0, 160] x [0, 50] of surface 3): the simulator places each along the normal as
+//   PressureAdjustmentOptions says (an idealised adjustment, or a modelled reconstruction
+//   error);
+// * joint poses pose_i = [j1, j2, j3, j4] (rad; thesis Eqs 4.23-4.24), e.g. librl's planned
+//   waypoints on a reconstruction (unadjusted) or its adjusted ones: commanded as they are,
+//   with the arm's repeatability along the tool axis added per execution. When
+//   `joint_waypoints` is not empty it is used and `waypoints_xy` is ignored.
 struct SlidingTrajectory {
   std::string name;  // e.g. "t1"
   std::vector<Eigen::Vector2d> waypoints_xy;
+  std::vector<Eigen::Vector4d> joint_waypoints;
 };
 
 // The thesis protocol's trajectories (Section 5.4): `count` trajectories of `waypoints`
@@ -127,7 +135,8 @@ struct SlidingSimulation {
 
 // Slides over reference surface `surface` ("3a".."3d", or any height-field surface of
 // libgeom) along `trajectory`. Deterministic for given options. Throws InputError
-// ("sliding", ...) for an unknown surface or a waypoint off its footprint, InputError("ik",
+// ("sliding", ...) for an unknown surface, fewer than two waypoints, a waypoint off its
+// footprint or a non-finite joint pose, InputError("ik",
 // ...) for a waypoint out of the arm's reach, and InputError from the option validators.
 SlidingSimulation simulate_sliding(const std::string& surface, const SlidingTrajectory& trajectory,
                                    const SlidingSimulationOptions& options = {});
