@@ -129,7 +129,6 @@ PlannedSliding plan_sliding_trajectories(const std::vector<std::string>& texture
         {{"name", paths.back().name}, {"planned", paths.back().waypoints}});
   }
   if (!adjust) return out;
-  nlohmann::json controller;
   for (const std::string& texture : textures) {
     const geom::Mesh truth = placed_reference(texture, o.probing.resolution);
     for (std::size_t k = 0; k < paths.size(); ++k) {
