@@ -67,7 +67,7 @@ expect_error "redirect stdout" "$tmp/stream_o.csv" texture classify --model "$tm
   --stdin -o "$tmp/stream_o.csv" <"$tmp/ds/low_1.csv"
 # A field that is not a number names its line.
 sed '5s/^\([^,]*\),[^,]*,/\1,abc,/' "$tmp/ds/low_1.csv" >"$tmp/bad_field.csv"
-expect_error "line 5: 'abc' is not a finite number" "$tmp/none.csv" texture classify \
+expect_error "stdin, line 5: 'abc' is not a finite number" "$tmp/none.csv" texture classify \
   --model "$tmp/model" --stdin <"$tmp/bad_field.csv"
 
 # Bad input.

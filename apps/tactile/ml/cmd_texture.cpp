@@ -22,6 +22,7 @@
 #include "tactile/classify/plots.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/number_list.hpp"
 #include "texture_collect.hpp"
 
 namespace tactile::cli {
@@ -491,14 +492,8 @@ int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int strid
     if (line.empty() || line[0] == '#') continue;
     std::vector<double> fields;
     std::stringstream ls(line);
-    for (std::string v; std::getline(ls, v, ',');) {
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !std::isfinite(x))
-        throw InputError(
-            "stdin", "line " + std::to_string(row + 1) + ": '" + v + "' is not a finite number");
-      fields.push_back(x);
-    }
+    for (std::string v; std::getline(ls, v, ',');)
+      fields.push_back(geom::parse_finite_number(v, "stdin, line " + std::to_string(row + 1)));
     if (fields.size() != header.size())
       throw InputError("stdin", "line " + std::to_string(row + 1) + ": wrong field count");
     if (filter.baro_range && baro != header.end()) {
