@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-# C is enabled too: later parts pull PCL, whose VTK::mpi target needs MPI::MPI_C.
+# C is enabled too: PCL's VTK::mpi target needs MPI::MPI_C when the PCL part is on.
 project(tactile VERSION 0.1.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -10,8 +10,20 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
-option(TACTILE_BUILD_TESTS "Build the GoogleTest suites" ON)
+# Parts of the build (DESIGN.md, doc/build.md). The core (all of these OFF) is libgeom,
+# libeval, libsense and `tactile` on Eigen, Embree, TBB, assimp, CLI11, nlohmann-json and
+# libpng alone. Each heavy part is either a module loaded on demand
+# (libtactile_part_NAME.so, tactile/geom/optional_part.hpp) or an executable of its own
+# (tactile-ml), so that programs map only the libraries their commands use.
+option(TACTILE_WITH_ML "LibTorch: librl, libclassify and tactile-ml (rl, texture, pipeline)" ON)
+option(TACTILE_WITH_ROS "ROS 1 bags: recordings and point clouds (rosbag_storage)" ON)
+option(TACTILE_WITH_PCL "PCL: the Kinect cloud filters (plane, clusters, outliers)" ON)
+option(TACTILE_WITH_FREENECT "libfreenect: live Kinect v1 capture" ON)
+option(TACTILE_WITH_CAD "OpenCASCADE: IGES and STEP export and import" ON)
+option(TACTILE_WITH_CERES "Ceres: magnetometer ellipsoid calibration" ON)
+option(TACTILE_BUILD_TESTS "Build the GoogleTest suites, CLI tests and examples" ON)
 option(TACTILE_BUILD_BENCH "Build apps/bench (Google Benchmark)" ON)
 option(TACTILE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(TACTILE_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
@@ -27,45 +39,82 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(TactileWarnings)
 include(TactileSanitizers)
 include(TactileTesting)
+include(TactileParts)
 
+# Programs record only the shared libraries they really use (Debian's linker keeps every
+# library named on the command line otherwise): `tactile` then maps no Ceres, no ROS.
+add_link_options(LINKER:--as-needed)
+
+# The core.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
-find_package(OpenCASCADE REQUIRED)
+find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-# libeval
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features registration octree segmentation filters sample_consensus)
-find_package(CGAL REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-# libsense: ROS 1 bags. Its config pulls in pluginlib and ament_cmake_core, which run a
-# python3 that must have `ament_package`: Debian's, not the first one on PATH.
-if(EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 with ament_package")
-  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 with ament_package")
-endif()
-find_package(rosbag_storage REQUIRED)
-find_package(roscpp_serialization REQUIRED)  # ros::Header, ros::Time of the messages
 
-# librl and libclassify: LibTorch (Debian's libtorch-dev). Its CMake config adds flags
-# only to the targets that link ${TORCH_LIBRARIES}, which stay in those two libraries.
-find_package(Torch REQUIRED)
-# libsense: magnetometer calibration (Ceres stays inside libsense/src/magnetometer_calibration.cpp)
-find_package(Ceres 2 REQUIRED)
+# The optional parts.
+if(TACTILE_WITH_CAD)
+  find_package(OpenCASCADE REQUIRED)
+endif()
+if(TACTILE_WITH_PCL)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus
+                                            segmentation features registration octree)
+endif()
+# Transitional: OpenCV (heat maps, figures, depth PNGs) until the libpng port lands.
+find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+if(TACTILE_WITH_ROS)
+  # rosbag_storage's config pulls in pluginlib and ament_cmake_core, which run a python3
+  # that must have `ament_package`: Debian's, not the first one on PATH.
+  if(EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 with ament_package")
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 with ament_package")
+  endif()
+  find_package(rosbag_storage REQUIRED)
+  find_package(roscpp_serialization REQUIRED)  # ros::Header, ros::Time of the messages
+endif()
+if(TACTILE_WITH_FREENECT)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
+endif()
+if(TACTILE_WITH_CERES)
+  find_package(Ceres 2 REQUIRED)
+endif()
+if(TACTILE_WITH_ML)
+  # LibTorch (Debian's libtorch-dev). Its CMake config adds flags only to the targets that
+  # link ${TORCH_LIBRARIES}, which stay in librl and libclassify.
+  find_package(Torch REQUIRED)
+endif()
 
 add_subdirectory(libgeom)
 add_subdirectory(libeval)
 add_subdirectory(libsense)
-foreach(lib librl libclassify)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${lib}/CMakeLists.txt)
-    add_subdirectory(${lib})
-  endif()
-endforeach()
+if(TACTILE_WITH_ML)
+  add_subdirectory(librl)
+  add_subdirectory(libclassify)
+endif()
 add_subdirectory(apps)
 
 if(TACTILE_BUILD_TESTS OR TACTILE_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(TACTILE_BUILD_TESTS)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/examples/CMakeLists.txt)
+    add_subdirectory(examples)
+  endif()
+endif()
+
+include(TactileInstall)
+include(TactilePackaging)
+
+message(STATUS "tactile ${PROJECT_VERSION} parts: core (libgeom, libeval, libsense, tactile)")
+foreach(part ML ROS PCL FREENECT CAD CERES)
+  if(TACTILE_WITH_${part})
+    message(STATUS "  TACTILE_WITH_${part}: ON")
+  else()
+    message(STATUS "  TACTILE_WITH_${part}: OFF")
+  endif()
+endforeach()

@@ -1,6 +1,8 @@
 # Entry points. Every target installs what is missing first (scripts/install-deps.sh).
 #   make demo   build and run the main job on the embedded default data -> out/demo/
 #   make test   build and run the whole test suite (ctest)
+#   make core   configure, build and test the core alone (every TACTILE_WITH_* part off)
+#               in build-core/, with only scripts/install-deps.sh --core's packages needed
 #   make fuzz   build the libFuzzer targets with clang and run each for a bounded time
 #   make asan   build and run the libgeom suite under AddressSanitizer + UBSan
 #   make asan-all  the same for every suite (PCL/OpenCV translation units included)
@@ -8,7 +10,7 @@
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps build demo test fuzz asan asan-all bench format clean
+.PHONY: deps build demo test core fuzz asan asan-all bench startup format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -22,6 +24,15 @@ demo: build
 
 test: build
 	cd build && ctest --output-on-failure -j $(JOBS) -LE fuzz
+
+CORE_FLAGS = -DTACTILE_WITH_ML=OFF -DTACTILE_WITH_ROS=OFF -DTACTILE_WITH_PCL=OFF \
+  -DTACTILE_WITH_FREENECT=OFF -DTACTILE_WITH_CAD=OFF -DTACTILE_WITH_CERES=OFF \
+  -DTACTILE_WITH_PYTHON=OFF -DTACTILE_BUILD_BENCH=OFF
+core:
+	@bash scripts/install-deps.sh --core
+	cmake -S . -B build-core -G Ninja -DCMAKE_BUILD_TYPE=Release $(CORE_FLAGS)
+	cmake --build build-core -j $(JOBS)
+	cd build-core && ctest --output-on-failure -j $(JOBS) -LE fuzz
 
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -43,8 +54,11 @@ asan-all: deps
 bench: build
 	build/bin/tactile_bench
 
+startup: build
+	bash apps/bench/startup.sh build 10
+
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf build build-fuzz build-asan out
+	rm -rf build build-core build-fuzz build-asan out

@@ -8,6 +8,7 @@ function(tactile_add_gtest name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   tactile_warnings(${name})
+  tactile_uses_parts(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TACTILE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

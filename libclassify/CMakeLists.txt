@@ -4,7 +4,9 @@
 file(GLOB TACTILE_CLASSIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(tactile_classify ${TACTILE_CLASSIFY_SOURCES})
 add_library(tactile::classify ALIAS tactile_classify)
-target_include_directories(tactile_classify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(tactile_classify PROPERTIES EXPORT_NAME classify POSITION_INDEPENDENT_CODE ON)
+target_include_directories(tactile_classify PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 tactile_warnings(tactile_classify)
 target_link_libraries(tactile_classify
   PUBLIC tactile::sense

@@ -3,40 +3,59 @@
 # Idempotent: packages already present are skipped by apt-get; safe to run again.
 set -euo pipefail
 
+# --core: only what the core build needs (libgeom, libeval, libsense, `tactile`; every
+# TACTILE_WITH_* part off): the toolchain, Eigen, Embree, TBB, assimp, libpng, CLI11,
+# nlohmann-json. Without it: everything the full build, the tests and the oracles use.
+core_only=0
+for arg in "$@"; do
+  case "$arg" in
+    --core) core_only=1 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --core)" >&2; exit 2 ;;
+  esac
+done
+
+core_packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libembree-dev libassimp-dev libtbb-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
+)
 packages=(
-  # toolchain
-  build-essential cmake ninja-build pkg-config clang clang-format
-  # libgeom
-  libeigen3-dev libembree-dev libassimp-dev libtbb-dev
+  "${core_packages[@]}"
+  # toolchain extras: fuzzers (clang), formatting, ccache for worktrees
+  clang clang-format
+  # CAD part: IGES/STEP
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev
   # apps
-  libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  # libeval
+  libspdlog-dev libfmt-dev
+  # PCL part (Kinect cloud filters) and transitional image I/O
   libpcl-dev libopencv-dev
   # libsense: magnetometer calibration
   libceres-dev
-  # libsense: Kinect v1 (live capture; its fakenect library replays dumps in the tests)
+  # FREENECT part: Kinect v1 (live capture; its fakenect library replays dumps in the tests)
   libfreenect-dev
   # independent references in tests: CGAL (Hausdorff)
   libcgal-dev
   # oracles: CloudCompare (headless) and the helpers of ../shared/oracles
   cloudcompare python3-numpy
-  # librl, libclassify: LibTorch on OpenBLAS; PyTorch's Python front end for the LSTM
-  # benchmark's reference (apps/bench/bench_lstm_pytorch.py)
+  # ML part (librl, libclassify): LibTorch on OpenBLAS; PyTorch's Python front end for the
+  # LSTM benchmark's reference (apps/bench/bench_lstm_pytorch.py)
   libtorch-dev libopenblas0-pthread python3-torch
-  # tests, benchmarks and the independent NURBS oracle (SISL, linked into a test only)
-  libgtest-dev libgmock-dev libbenchmark-dev libsisl-dev
-  # libsense: ROS 1 bags (rosbag storage, message headers; CMake runs ament_package)
+  # benchmarks and the independent NURBS oracle (SISL, linked into a test only)
+  libbenchmark-dev libsisl-dev
+  # ROS part: ROS 1 bags (rosbag storage, message headers; CMake runs ament_package)
   librosbag-storage-dev libroscpp-core-dev libsensor-msgs-dev libstd-msgs-dev
   python3-ament-package
   # tactile pipeline: YAML configurations; three.js for the report (npm pack at configure
   # time); the report's browser test (headless Chromium)
   libyaml-cpp-dev chromium
 )
+if [ "$core_only" -eq 1 ]; then
+  packages=("${core_packages[@]}")
+fi
 # npm only when no npm is on PATH: images that ship Node.js from elsewhere (NodeSource)
 # conflict with Debian's npm package.
-command -v npm >/dev/null 2>&1 || packages+=(npm)
+[ "$core_only" -eq 1 ] || command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,29 +3,60 @@ find_package(GTest REQUIRED)
 if(TACTILE_BUILD_TESTS)
   # One GoogleTest binary per library.
   file(GLOB TACTILE_GEOM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/geom/*.cpp)
+  if(NOT TACTILE_WITH_CAD)  # the tests of a part are built with it
+    list(REMOVE_ITEM TACTILE_GEOM_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/geom/cad_export_test.cpp)
+  endif()
   tactile_add_gtest(geom_tests SOURCES ${TACTILE_GEOM_TESTS} LIBS tactile::geom)
 
   file(GLOB TACTILE_EVAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
+  # CGAL serves as an independent reference in one test (Hausdorff); without it that test
+  # skips with a message.
+  find_package(CGAL QUIET)
+  if(NOT CGAL_FOUND)
+    list(REMOVE_ITEM TACTILE_EVAL_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/eval/cgal_hausdorff.cpp)
+  endif()
   if(TACTILE_EVAL_TESTS)
     tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval)
-    # Test helpers may use the libraries libeval hides (OpenCV to read images back, CGAL
-    # (tests/eval/cgal_hausdorff.cpp cross-checks the Hausdorff distances)
-    # and PCL as independent references).
-    target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)  # CGAL: cgal_hausdorff.cpp
-    target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+    if(CGAL_FOUND)
+      target_link_libraries(eval_tests PRIVATE CGAL::CGAL)
+      target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_CGAL=1)
+    endif()
+    # Test helpers may use libraries libeval hides, as independent references.
+    if(OpenCV_FOUND)  # transitional: reading heat maps back
+      target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS})
+      target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    endif()
+    if(TACTILE_WITH_PCL)
+      target_link_libraries(eval_tests PRIVATE ${PCL_LIBRARIES})
+      target_include_directories(eval_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+      target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_PCL=1)
+    endif()
   endif()
 
   file(GLOB TACTILE_SENSE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sense/*.cpp)
+  # The tests of a part are built with it.
+  foreach(part_test ROS:bag_point_cloud_test ROS:bag_recording_test PCL:cloud_roi_test
+                    FREENECT:fakenect_test CERES:magnetometer_calibration_test)
+    string(REPLACE ":" ";" pair ${part_test})
+    list(GET pair 0 part)
+    list(GET pair 1 file)
+    if(NOT TACTILE_WITH_${part})
+      list(REMOVE_ITEM TACTILE_SENSE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/sense/${file}.cpp)
+    endif()
+  endforeach()
   if(TACTILE_SENSE_TESTS)
-    tactile_add_gtest(sense_tests SOURCES ${TACTILE_SENSE_TESTS} LIBS tactile::sense)
-    # The bag tests write their own bags with rosbag::Bag.
-    target_include_directories(sense_tests SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
-                                                          ${roscpp_serialization_INCLUDE_DIRS})
-    target_link_libraries(sense_tests PRIVATE ${rosbag_storage_LIBRARIES}
-                                              ${roscpp_serialization_LIBRARIES})
-    # Kinect tests read the reference PCD with libeval's reader, and replay a fakenect
-    # dump through libfreenect's fakenect library (tests/sense/fakenect_test.cpp).
-    target_link_libraries(sense_tests PRIVATE tactile::eval)
+    tactile_add_gtest(sense_tests SOURCES ${TACTILE_SENSE_TESTS} LIBS tactile::sense tactile::eval)
+    if(TACTILE_WITH_ROS)  # the bag tests write their own bags with rosbag::Bag
+      target_include_directories(sense_tests SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
+                                                            ${roscpp_serialization_INCLUDE_DIRS})
+      target_link_libraries(sense_tests PRIVATE ${rosbag_storage_LIBRARIES}
+                                                ${roscpp_serialization_LIBRARIES})
+    endif()
+    if(OpenCV_FOUND)  # transitional: depth PNGs
+      target_link_libraries(sense_tests PRIVATE ${OpenCV_LIBS})
+      target_include_directories(sense_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    endif()
+    # fakenect_test.cpp replays a fakenect dump through libfreenect's fakenect library.
     find_path(TACTILE_FAKENECT_DIR libfreenect.so.0.5
               PATHS /usr/lib/x86_64-linux-gnu/fakenect /usr/lib/fakenect NO_DEFAULT_PATH)
     if(TACTILE_FAKENECT_DIR)
@@ -65,18 +96,51 @@ if(TACTILE_BUILD_TESTS)
   endif()
 
   # End-to-end tests of the `tactile` command (shell scripts, one ctest each).
+  # The scripts of a part run when it is built (a core build runs the core's).
   file(GLOB TACTILE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+  set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_pressure section55 texture trajectory)
+  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare)
+  set(TACTILE_CLI_NEEDS_PCL kinect)
+  set(TACTILE_CLI_NEEDS_FREENECT kinect)
+  set(TACTILE_CLI_NEEDS_CAD reconstruct)
   foreach(script ${TACTILE_CLI_TESTS})
     get_filename_component(name ${script} NAME_WE)
+    set(part_missing FALSE)
+    foreach(part ML ROS PCL FREENECT CAD)
+      if(NOT TACTILE_WITH_${part} AND name IN_LIST TACTILE_CLI_NEEDS_${part})
+        set(part_missing TRUE)
+      endif()
+    endforeach()
+    if(part_missing)
+      continue()
+    endif()
     add_test(NAME cli.${name}
              COMMAND bash ${script} $<TARGET_FILE:tactile> ${CMAKE_SOURCE_DIR}/testdata)
     # COST: after the learning suites, before the unit suites (seconds each, not tens).
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100)
   endforeach()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
-  set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
+  if(TEST cli.pipeline)
+    set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 if(TACTILE_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+if(TACTILE_BUILD_TESTS)
+  # The installed package, used as a user would: a separate CMake project built against an
+  # install prefix, and the Debian packages installed with dpkg into a private root.
+  add_test(NAME install.consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR})
+  add_test(NAME install.package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/package.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(install.consumer install.package PROPERTIES
+                       LABELS install TIMEOUT 600 COST 200 SKIP_RETURN_CODE 77)
+  # cpack reinstalls every component: not beside the consumer's own install.
+  set_tests_properties(install.package PROPERTIES RUN_SERIAL FALSE RESOURCE_LOCK install_tree)
+  set_tests_properties(install.consumer PROPERTIES RESOURCE_LOCK install_tree)
 endif()

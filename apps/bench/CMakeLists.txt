@@ -1,21 +1,29 @@
 file(GLOB TACTILE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT TACTILE_BENCH_SOURCES)
-  return()
+# Benchmarks of the optional parts are built with their part.
+if(NOT TACTILE_WITH_PCL)  # bench_icp.cpp compares with PCL's ICP
+  list(REMOVE_ITEM TACTILE_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_icp.cpp)
+endif()
+if(NOT TARGET tactile_rl)
+  list(REMOVE_ITEM TACTILE_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_ppo.cpp)
+endif()
+if(NOT TARGET tactile_classify)
+  list(REMOVE_ITEM TACTILE_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_lstm.cpp)
 endif()
 add_executable(tactile_bench ${TACTILE_BENCH_SOURCES})
 tactile_warnings(tactile_bench)
-# PCL only for the baselines the benchmarks compare against (bench_icp.cpp).
-target_link_libraries(tactile_bench PRIVATE tactile::geom tactile::eval benchmark::benchmark
-                                            ${PCL_LIBRARIES})
-target_include_directories(tactile_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(tactile_bench PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(tactile_bench PRIVATE tactile::geom tactile::eval tactile::sense
+                                            benchmark::benchmark)
 # bench_distances_vs_cloudcompare.cpp finds the CloudCompare oracle under shared/.
 target_compile_definitions(tactile_bench PRIVATE TACTILE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
-# bench_madgwick.cpp: the orientation filters of libsense.
-target_link_libraries(tactile_bench PRIVATE tactile::sense)
-# bench_ppo.cpp: PPO and saved-policy latency (librl).
-target_link_libraries(tactile_bench PRIVATE tactile::rl)
-# bench_lstm.cpp: the texture classifier (LibTorch stays inside libclassify).
+if(TACTILE_WITH_PCL)
+  target_link_libraries(tactile_bench PRIVATE ${PCL_LIBRARIES})
+  target_include_directories(tactile_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(tactile_bench PRIVATE ${PCL_DEFINITIONS})
+endif()
+if(TARGET tactile_rl)
+  target_link_libraries(tactile_bench PRIVATE tactile::rl)
+endif()
 if(TARGET tactile_classify)
   target_link_libraries(tactile_bench PRIVATE tactile::classify)
 endif()
+tactile_uses_parts(tactile_bench)

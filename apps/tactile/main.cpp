@@ -14,8 +14,16 @@
 namespace {
 
 #ifndef TACTILE_ML
-// `tactile rl ...` continues as `tactile-ml rl ...` from the same folder.
+// `tactile rl ...` continues as `tactile-ml rl ...` from the same folder. A build without
+// the ML part (TACTILE_WITH_ML=OFF) has no tactile-ml: say so, as for any part that is off.
 int run_as_ml(char** argv) {
+#ifndef TACTILE_ML_EXECUTABLE
+  std::fprintf(stderr,
+               "tactile: '%s' needs LibTorch, which is not in this build (configure with "
+               "-DTACTILE_WITH_ML=ON)\n",
+               argv[1]);
+  return 2;
+#endif
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   std::string dir = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : std::string(argv[0]);

@@ -59,6 +59,9 @@ Mesh tilted_square() {
 }
 
 TEST(Hausdorff, MeshToMeshBySamplingAgreesWithCgalBoundedError) {
+#ifndef TACTILE_HAVE_CGAL
+  GTEST_SKIP() << "CGAL (libcgal-dev) not found at configure time: no independent reference";
+#else
   const Mesh a = tent();
   const Mesh b = tilted_square();
   const int subdivision = 200;
@@ -78,6 +81,7 @@ TEST(Hausdorff, MeshToMeshBySamplingAgreesWithCgalBoundedError) {
   EXPECT_LE(ours.ref_to_cmp, cgal_b_to_a + cgal_error);
   EXPECT_DOUBLE_EQ(ours.symmetric, std::max(ours.cmp_to_ref, ours.ref_to_cmp));
   EXPECT_GT(cgal_a_to_b, 0.5);  // the case is not trivial
+#endif
 }
 
 TEST(Hausdorff, FromPrecomputedDistancesEqualsTheFullComputation) {
