@@ -19,13 +19,16 @@ function(tactile_add_gtest name)
     set(label ${ARG_LABEL})
   endif()
   string(REGEX REPLACE "_tests$" "" prefix ${name})
+  # Sanitizer builds: the tests' environment (TactileSanitizers.cmake), "|"-separated.
+  string(JOIN "|" test_env ${TACTILE_SANITIZER_TEST_ENV})
   set(suites ${CMAKE_CURRENT_BINARY_DIR}/${name}_suites.cmake)
   # Listing the tests is not a test run: no leak report (sanitizer builds) may fail the build.
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
             ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${suites} -DPREFIX=${prefix}
             -DLABEL=${label} -DRUNNER=${TACTILE_GTEST_RUNNER}
-            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${TACTILE_GTEST_SUITES}
+            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -DTEST_ENV=${test_env}
+            -P ${TACTILE_GTEST_SUITES}
     BYPRODUCTS ${suites}
     VERBATIM)
   # A change to the lister relinks the binary, which reruns it.

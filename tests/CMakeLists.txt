@@ -71,10 +71,17 @@ if(TACTILE_BUILD_TESTS)
     add_test(NAME cli.${name}
              COMMAND bash ${script} $<TARGET_FILE:tactile> ${CMAKE_SOURCE_DIR}/testdata)
     # COST: after the learning suites, before the unit suites (seconds each, not tens).
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100)
+    # Exit code 77: the script skipped (tests/cli/lib/skip.bash), reported as "Skipped".
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100
+                                                SKIP_RETURN_CODE 77)
+    if(TACTILE_SANITIZER_TEST_ENV)
+      set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${TACTILE_SANITIZER_TEST_ENV}")
+    endif()
   endforeach()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
   set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
+  # `rl train --env pressure` with its defaults, then `rl eval`: a learning test (~35 s CPU).
+  set_tests_properties(cli.rl_defaults PROPERTIES LABELS "cli;learning" TIMEOUT 600 COST 1000)
 endif()
 
 if(TACTILE_FUZZ)

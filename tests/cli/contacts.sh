@@ -7,7 +7,8 @@ tactile=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
-[ -x "$py" ] || { echo "SKIP: Debian's /usr/bin/python3 is needed to synthesise the recording"; exit 0; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "synthesise the recording"
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib/expect_error.bash"
 

@@ -7,6 +7,8 @@ data=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "check the reports"
 
 expect_error() {  # expect_error PATTERN ARGS...: exit 2, one line naming the problem, no outputs
   local pattern=$1

@@ -13,7 +13,8 @@ testdata=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
-[ -x "$py" ] || { echo "SKIP: Debian's /usr/bin/python3 is needed to compare the tables"; exit 0; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "compare the tables"
 ci=(--seed 1 --eval-samples 3000 --resolution 2 --threads 2)
 
 "$tactile" experiment table-5.1 "${ci[@]}" --compare-method none -o "$tmp/t51" >/dev/null 2>&1

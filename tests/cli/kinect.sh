@@ -8,6 +8,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib/expect_error.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
 json_number() {  # json_number FILE KEY: the first top-level "KEY": N
   grep -o "\"$2\": [0-9.e+-]*" "$1" | head -n 1 | awk '{print $2}'
 }
@@ -88,9 +89,10 @@ if [ -f "$bag" ]; then
   grep -q '"frame_id": "/ground"' "$tmp/w.json"
   grep -q "element vertex 13966" "$tmp/watercan.ply"
 else
-  echo "SKIP: $bag absent (the watercan check needs ../shared)"
+  skip_part "$bag absent (the watercan check needs ../shared)"
 fi
 expect_error "sees none of the mesh" "$tmp/out.ply" \
   kinect simulate --mesh "$data/surfaces/surface1.stl" --pose 0,0,800,0,0,1600 -o "$tmp/out.ply"
 expect_error "kinect: no Kinect found" "$tmp/none/INDEX.txt" kinect capture -o "$tmp/none"
+skip_finish
 echo "kinect CLI: all checks passed"

@@ -9,6 +9,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib/expect_error.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "read the comparison report"
 
 ref="$data/surfaces/surface1.stl"
 "$tactile" kinect simulate --mesh "$ref" --distance 700 --seed 2 -o "$tmp/k.ply" >/dev/null
@@ -35,6 +37,7 @@ else
   printf 'not a bag' >"$tmp/none.bag"
   expect_error "none.bag" "$tmp/out.json" kinect compare --cloud "$tmp/none.bag" --topic /points \
     --reference "$ref" --json "$tmp/out.json"
-  echo "SKIP: $bag absent (the missing-topic check needs ../shared)"
+  skip_part "$bag absent (the missing-topic check needs ../shared)"
 fi
+skip_finish
 echo "kinect compare: ok"

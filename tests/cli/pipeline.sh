@@ -8,6 +8,8 @@ tactile=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "check the reports"
 
 cat >"$tmp/ci.yaml" <<'YAML'
 # smaller than --quick: one surface, coarse meshes, few samples, two PPO updates

@@ -6,9 +6,10 @@
 set -euo pipefail
 tactile=$1
 chromium=${CHROMIUM:-/usr/bin/chromium}
-[ -x "$chromium" ] || { echo "SKIP: $chromium is not installed (Debian package chromium)"; exit 0; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+[ -x "$chromium" ] || skip "$chromium is not installed (Debian package chromium)"
 py=/usr/bin/python3
-[ -x "$py" ] || { echo "SKIP: Debian's /usr/bin/python3 is needed to read the screenshot"; exit 0; }
+require_python "read the screenshot"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 artifact="$(dirname "$(dirname "$(readlink -f "$tactile")")")/report_screenshot.png"  # build/
@@ -25,8 +26,7 @@ YAML
 "$tactile" pipeline --quick --config "$tmp/tiny.yaml" -o "$tmp/run" 2>"$tmp/progress.txt" ||
   { cat "$tmp/progress.txt"; exit 1; }
 if grep -q 'id="no-3d"' "$tmp/run/report.html"; then
-  echo "SKIP: this build has no three.js (npm was unavailable at configure time)"
-  exit 0
+  skip "this build has no three.js (npm was unavailable at configure time)"
 fi
 
 # No network: a network namespace of its own where unshare is allowed, and in any case

@@ -5,6 +5,8 @@ set -euo pipefail
 tactile=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "check the data set and the report"
 
 "$tactile" texture collect --adjust off --runs 1 --val-runs 1 --trajectories 1 -o "$tmp/ds" >/dev/null
 [ "$(ls "$tmp/ds"/*.csv | wc -l)" -eq 8 ] || { echo "expected 8 recordings"; ls "$tmp/ds"; exit 1; }
