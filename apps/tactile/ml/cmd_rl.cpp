@@ -25,6 +25,7 @@
 #include "tactile/rl/reach_env.hpp"
 #include "tactile/rl/time_limit.hpp"
 #include "tactile/rl/training_log.hpp"
+#include "tactile/rl/training_recipe.hpp"
 #include "tactile/sense/numeric_table.hpp"
 
 namespace tactile::cli {
@@ -113,15 +114,25 @@ void write_training_curves(const std::string& dir, const std::vector<rl::UpdateL
                            {"Mean episode length (Figure 5.5)", "iteration", "steps", 900, 600});
 }
 
+// --iterations, --n-steps and --log-std-init default to the environment's training recipe
+// (training_recipe.hpp): `rl train --env pressure` alone trains the documented policy.
 struct TrainOptions {
   EnvChoice env;
-  int iterations = 20;
+  int iterations = 0;
   int envs = 1;
-  int n_steps = 2048;
+  int n_steps = 0;
   std::uint64_t seed = 0;
   double log_std_init = 0.0;
   std::string output;
 };
+
+// Fills the options not given on the command line from the environment's recipe.
+void default_train_from_recipe(TrainOptions& o, const CLI::App& t) {
+  const rl::TrainingRecipe recipe = rl::training_recipe(o.env.env);
+  if (t.count("--iterations") == 0) o.iterations = recipe.iterations;
+  if (t.count("--n-steps") == 0) o.n_steps = recipe.n_steps;
+  if (t.count("--log-std-init") == 0) o.log_std_init = recipe.log_std_init;
+}
 
 void print_progress(const rl::UpdateLog& log, int iterations, double elapsed_s) {
   const double eta = elapsed_s / log.iteration * (iterations - log.iteration);
@@ -141,6 +152,9 @@ int run_train(const TrainOptions& o) {
   options.seed = o.seed;
   options.log_std_init = o.log_std_init;
   rl::PpoTrainer trainer(envs, options);
+  std::printf("training: %d updates x %d steps x %d copies, initial log sigma %g, seed %llu\n",
+              o.iterations, o.n_steps, o.envs, o.log_std_init,
+              static_cast<unsigned long long>(o.seed));
   const auto start = std::chrono::steady_clock::now();
   std::vector<rl::UpdateLog> logs;
   for (int i = 0; i < o.iterations; ++i) {
@@ -349,13 +363,18 @@ Command add_rl_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand("rl", "Train (PPO) and evaluate control policies");
   app->require_subcommand(1);
   auto train = std::make_shared<TrainOptions>();
-  CLI::App* t = app->add_subcommand("train", "Train a PPO policy from scratch");
+  CLI::App* t = app->add_subcommand(
+      "train",
+      "Train a PPO policy from scratch. The defaults are the environment's recipe (doc/rl.md): "
+      "--env pressure trains 120 updates x 2048 steps from log sigma -1, 46.6-48.7 of 50 over "
+      "five seeds in about 35 s of CPU");
   add_env_options(t, train->env);
-  t->add_option("--iterations", train->iterations, "PPO updates")->capture_default_str();
+  t->add_option("--iterations", train->iterations,
+                "PPO updates [the environment's recipe: pressure 120, reach 20]");
   t->add_option("--envs", train->envs, "parallel copies of the environment")->capture_default_str();
-  t->add_option("--n-steps", train->n_steps, "steps per copy per update")->capture_default_str();
-  t->add_option("--log-std-init", train->log_std_init, "initial log sigma of the policy")
-      ->capture_default_str();
+  t->add_option("--n-steps", train->n_steps, "steps per copy per update [recipe: 2048]");
+  t->add_option("--log-std-init", train->log_std_init,
+                "initial log sigma of the policy [recipe: pressure -1, reach 0]");
   t->add_option("--seed", train->seed, "seed of everything random")->capture_default_str();
   t->add_option("-o,--output", train->output, "output folder (policy.pt, policy.json, log)");
   auto eval = std::make_shared<EvalOptions>();
@@ -385,7 +404,10 @@ Command add_rl_command(CLI::App& parent) {
       ->delimiter(',');
   a->add_option("-o,--output", act->output, "CSV of the actions (t, action_0, ...)");
   return {app, [train, eval, baselines, act, t, e, b, a] {
-            if (t->parsed()) return run_train(*train);
+            if (t->parsed()) {
+              default_train_from_recipe(*train, *t);
+              return run_train(*train);
+            }
             if (b->parsed()) return run_baselines(*baselines);
             if (a->parsed()) return run_act(*act);
             default_env_from_policy(*eval, *e);

@@ -1,8 +1,9 @@
-// Learning test (ctest label "learning"): PPO learns the thesis' pressure control from
-// scratch on the default environment (surface 3's simulated reconstruction) for 4 of 5
-// seeds, and beats the tuned fixed offset and the tuned proportional controller on
-// held-out waypoints (issue 6, "How it is checked"). The tuned integral controller is
-// printed next to them: the strongest hand-made yardstick (doc/results.md).
+// Learning test (ctest label "learning"): PPO, trained with the pressure task's recipe
+// (training_recipe.hpp: what `tactile rl train --env pressure` runs with no options), learns
+// the thesis' pressure control from scratch on the default environment (surface 3's
+// simulated reconstruction) for 4 of 5 seeds, and beats the tuned fixed offset and the tuned
+// proportional controller on held-out waypoints (issue 6, "How it is checked"). The tuned integral
+// controller is printed next to them: the strongest hand-made yardstick (doc/results.md).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -13,6 +14,7 @@
 #include "tactile/rl/pressure_baselines.hpp"
 #include "tactile/rl/pressure_control_env.hpp"
 #include "tactile/rl/training_log.hpp"
+#include "tactile/rl/training_recipe.hpp"
 
 namespace tactile::rl {
 namespace {
@@ -26,7 +28,6 @@ constexpr int kMinSeedsReaching = 4;
 // shared CI machine is often loaded (wall 166-216 s per seed at a load of 8 on 2 cores,
 // about 45 s on an idle one).
 constexpr double kCpuBudgetSeconds = 180.0;
-constexpr std::int64_t kTrainingSteps = 64 * 2048;
 
 std::shared_ptr<const PressureSurface> default_surface() {
   static const auto surface = PressureSurface::reference("3", PressureSurfaceOptions::defaults());
@@ -45,14 +46,17 @@ EvaluationResult train_and_evaluate(std::uint64_t seed) {
   const std::clock_t cpu_start = std::clock();
   SyncVectorEnv envs =
       SyncVectorEnv::make(1, [](int) { return make_pressure_env(default_surface()); });
-  PpoOptions options;           // Stable-Baselines3's defaults, but for the initial sigma:
-  options.log_std_init = -1.0;  // sigma 0.37 (1.8 mm) instead of 1 (5 mm: most early episodes
-                                // end at once on a 1 mm wide band)
+  // Stable-Baselines3's defaults but for the recipe's fields, exactly as `rl train` builds them.
+  const TrainingRecipe recipe = training_recipe("pressure");
+  PpoOptions options;
+  options.n_steps = recipe.n_steps;
+  options.log_std_init = recipe.log_std_init;
   options.seed = seed;
   PpoTrainer trainer(envs, options);
-  trainer.learn(kTrainingSteps, [](const UpdateLog& l) {
-    if (l.iteration % 20 == 0) std::printf("%s\n", format_update_log(l).c_str());
-  });
+  trainer.learn(static_cast<std::int64_t>(recipe.iterations) * recipe.n_steps,
+                [](const UpdateLog& l) {
+                  if (l.iteration % 20 == 0) std::printf("%s\n", format_update_log(l).c_str());
+                });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;

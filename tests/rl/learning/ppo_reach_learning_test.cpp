@@ -8,6 +8,7 @@
 #include "tactile/rl/evaluate.hpp"
 #include "tactile/rl/ppo.hpp"
 #include "tactile/rl/training_log.hpp"
+#include "tactile/rl/training_recipe.hpp"
 
 namespace tactile::rl {
 namespace {
@@ -16,15 +17,17 @@ namespace {
 // target and staying there: about -3.0 (reach_env.hpp).
 constexpr double kSolvedMeanReward = -6.0;
 constexpr double kWallBudgetSeconds = 30.0;
-constexpr std::int64_t kTrainingSteps = 40960;  // 20 updates of 2048 steps
 
 TEST(PpoLearning, SolvesReachFromScratchWithDefaultOptions) {
   const auto start = std::chrono::steady_clock::now();
   SyncVectorEnv envs = SyncVectorEnv::make(1, [](int) { return testing::make_reach(); });
-  PpoOptions options;  // Stable-Baselines3's defaults
+  const TrainingRecipe recipe = training_recipe("reach");  // `rl train --env reach`'s defaults
+  PpoOptions options;                                      // Stable-Baselines3's defaults
+  options.n_steps = recipe.n_steps;
+  options.log_std_init = recipe.log_std_init;
   options.seed = 1;
   PpoTrainer trainer(envs, options);
-  trainer.learn(kTrainingSteps,
+  trainer.learn(static_cast<std::int64_t>(recipe.iterations) * recipe.n_steps,
                 [](const UpdateLog& l) { std::printf("%s\n", format_update_log(l).c_str()); });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
