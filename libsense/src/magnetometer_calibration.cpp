@@ -164,11 +164,19 @@ void magnitude_spread(const std::vector<double>& norms, double reference, double
   spread = std::sqrt(var / count) / mean;
 }
 
+// A refinement's result. The Jacobian's condition is computed inside each refinement, while
+// the parameter blocks the Ceres problem points to (the refinement's locals) still exist.
+struct Refinement {
+  MagnetometerCalibration calibration;
+  ceres::Solver::Summary summary;
+  double jacobian_condition = 0.0;
+};
+
 // The hard-iron-only refinement (options.fit_soft_iron == false), in µT.
-MagnetometerCalibration refine_sphere(const MagnetometerCalibration& start,
-                                      const detail::ScaledMagSamples& s,
-                                      const MagnetometerFitOptions& options,
-                                      ceres::Problem& problem, ceres::Solver::Summary* summary) {
+Refinement refine_sphere(const MagnetometerCalibration& start, const detail::ScaledMagSamples& s,
+                         const MagnetometerFitOptions& options) {
+  ceres::Problem problem;
+  Refinement result;
   double centre[3], radius;
   const Eigen::Vector3d c0 = (start.hard_iron - s.mean) / s.scale;
   for (int i = 0; i < 3; ++i) centre[i] = c0(i);
@@ -180,20 +188,21 @@ MagnetometerCalibration refine_sphere(const MagnetometerCalibration& start,
         new ceres::AutoDiffCostFunction<SphereResidual, 1, 3, 1>(new SphereResidual{x}), loss,
         centre, &radius);
   }
-  *summary = solve(problem, options);
-  MagnetometerCalibration cal;
+  result.summary = solve(problem, options);
+  result.jacobian_condition = jacobian_condition(problem);
+  MagnetometerCalibration& cal = result.calibration;
   cal.hard_iron = s.mean + s.scale * Eigen::Vector3d(centre[0], centre[1], centre[2]);
   const bool given = options.field_magnitude == FieldMagnitude::given;
   cal.field = given ? options.field : s.scale * radius;
   cal.soft_iron = Eigen::Matrix3d::Identity() * (given ? options.field / (s.scale * radius) : 1.0);
-  return cal;
+  return result;
 }
 
 // The ellipsoid refinement (parametrisation in magnetometer_calibration.hpp).
-MagnetometerCalibration refine_ellipsoid(const MagnetometerCalibration& start,
-                                         const detail::ScaledMagSamples& s,
-                                         const MagnetometerFitOptions& options,
-                                         ceres::Problem& problem, ceres::Solver::Summary* summary) {
+Refinement refine_ellipsoid(const MagnetometerCalibration& start, const detail::ScaledMagSamples& s,
+                            const MagnetometerFitOptions& options) {
+  ceres::Problem problem;
+  Refinement result;
   ScaledParameters p(start, s);
   EstimatedShape estimated_shape(p);
   const bool given = options.field_magnitude == FieldMagnitude::given;
@@ -211,9 +220,11 @@ MagnetometerCalibration refine_ellipsoid(const MagnetometerCalibration& start,
                                loss, estimated_shape.v, &p.field, p.centre);
     }
   }
-  *summary = solve(problem, options);
+  result.summary = solve(problem, options);
+  result.jacobian_condition = jacobian_condition(problem);
   if (!given) estimated_shape.store(p);
-  return p.to_calibration(s);
+  result.calibration = p.to_calibration(s);
+  return result;
 }
 
 }  // namespace
@@ -227,14 +238,12 @@ MagnetometerFitReport fit_magnetometer_calibration(const std::vector<Eigen::Vect
   report.sample_spread = s.spread;
   report.initial = detail::algebraic_fit(s, options, &report.initial_is_sphere);
 
-  ceres::Problem problem;
-  ceres::Solver::Summary summary;
-  report.calibration = options.fit_soft_iron
-                           ? refine_ellipsoid(report.initial, s, options, problem, &summary)
-                           : refine_sphere(report.initial, s, options, problem, &summary);
-  report.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  report.converged = summary.termination_type == ceres::CONVERGENCE;
-  report.jacobian_condition = jacobian_condition(problem);
+  const Refinement refined = options.fit_soft_iron ? refine_ellipsoid(report.initial, s, options)
+                                                   : refine_sphere(report.initial, s, options);
+  report.calibration = refined.calibration;
+  report.iterations = static_cast<int>(refined.summary.iterations.size()) - 1;
+  report.converged = refined.summary.termination_type == ceres::CONVERGENCE;
+  report.jacobian_condition = refined.jacobian_condition;
   if (!(report.jacobian_condition <= options.max_condition)) {
     std::ostringstream reason;
     reason.precision(3);
