@@ -20,8 +20,10 @@ build: deps
 demo: build
 	@bash scripts/demo.sh build/bin/tactile out/demo
 
+# build/junit.xml, with every test's whole output: scripts/check-skips.sh reads the skips.
 test: build
-	cd build && ctest --output-on-failure -j $(JOBS) -LE fuzz
+	cd build && ctest --output-on-failure -j $(JOBS) -LE fuzz \
+	  --output-junit junit.xml --test-output-size-passed 1000000
 
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -35,6 +37,8 @@ asan: deps
 	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1 build-asan/bin/geom_tests
 
+# Every test gets ASAN/LSAN/UBSAN_OPTIONS (cmake/lsan.supp) from its ctest properties
+# (TACTILE_SANITIZER_TEST_ENV in cmake/TactileSanitizers.cmake).
 asan-all: deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
