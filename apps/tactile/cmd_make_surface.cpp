@@ -1,5 +1,6 @@
 // `tactile make-surface NAME -o FILE.stl`: the ground-truth solids of the thesis
 // (doc/surfaces.md), optionally with the exact contact grid of a height-field surface.
+#include <cctype>
 #include <cstdio>
 #include <memory>
 #include <ostream>
@@ -43,7 +44,19 @@ auto as_command_error(F&& f) -> decltype(f()) {
   }
 }
 
-int run_make_surface(const MakeSurfaceOptions& options) {
+// The fixtures' names name the same surfaces (testdata/surfaces/surface3.stl is surface
+// "3"): "surface3" -> "3", "surface3a" -> "3a"; any other name is kept as given.
+std::string canonical_surface_name(const std::string& name) {
+  const std::string prefix = "surface";
+  if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
+      std::isdigit(static_cast<unsigned char>(name[prefix.size()]))) {
+    return name.substr(prefix.size());
+  }
+  return name;
+}
+
+int run_make_surface(MakeSurfaceOptions options) {
+  options.name = canonical_surface_name(options.name);
   if (options.list) {
     print_catalogue();
     return 0;
@@ -87,7 +100,9 @@ Command add_make_surface_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "make-surface", "Write a reference surface of the thesis as a closed binary STL (mm)");
   auto options = std::make_shared<MakeSurfaceOptions>();
-  app->add_option("name", options->name, "surface name: 1-5, mug, shampoo, comb, aerosol, 3a-3d");
+  app->add_option("name", options->name,
+                  "surface name: 1-5, mug, shampoo, comb, aerosol, 3a-3d (also as the fixtures "
+                  "name them: surface1-surface5, surface3a-surface3d)");
   app->add_option("-o,--output", options->output, "output STL file (binary, mm)");
   app->add_option("--resolution", options->resolution,
                   "largest sampling step in mm (textures: at least 8 samples per period)")

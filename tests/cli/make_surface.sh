@@ -36,6 +36,15 @@ for n in 1 2 3 4 5; do
 done
 [[ "$(wc -l <"$work/s5.csv")" == 100 ]] || fail "surface 5 should have 99 contacts"
 
+# The fixtures' names are accepted too: surface3 is 3, byte for byte.
+expect_exit 0 "$tactile" make-surface surface3 -o "$work/f3.stl" --resolution 2 \
+  --contacts "$work/f3.csv" --spacing 20
+cmp "$work/f3.stl" "$testdata/surfaces/surface3.stl" || fail "surface3 differs from 3"
+cmp "$work/f3.csv" "$testdata/contacts/surface3.csv" || fail "surface3's contacts differ"
+expect_exit 0 "$tactile" make-surface surface3a -o "$work/f3a.stl" --resolution 3
+expect_exit 0 "$tactile" make-surface 3a -o "$work/g3a.stl" --resolution 3
+cmp "$work/f3a.stl" "$work/g3a.stl" || fail "surface3a differs from 3a"
+
 # Every surface, twice: same bytes; binary STL size is 84 + 50 * triangles.
 for name in mug shampoo comb aerosol 3a 3d; do
   expect_exit 0 "$tactile" make-surface "$name" -o "$work/a.stl" --resolution 3
