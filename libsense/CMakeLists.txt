@@ -12,6 +12,11 @@ target_include_directories(tactile_sense SYSTEM PRIVATE ${rosbag_storage_INCLUDE
                                                         ${roscpp_serialization_INCLUDE_DIRS})
 target_link_libraries(tactile_sense PRIVATE ${rosbag_storage_LIBRARIES}
                                             ${roscpp_serialization_LIBRARIES})
+# Salvaging a cut bag (src/bag_salvage.cpp) decompresses its chunks itself: bz2 and roslz4.
+find_package(BZip2 REQUIRED)
+find_package(roslz4 REQUIRED)
+target_include_directories(tactile_sense SYSTEM PRIVATE ${roslz4_INCLUDE_DIRS})
+target_link_libraries(tactile_sense PRIVATE BZip2::BZip2 ${roslz4_LIBRARIES})
 # Ceres: magnetometer ellipsoid fit (src/magnetometer_calibration.cpp only).
 target_link_libraries(tactile_sense PRIVATE Ceres::ceres)
 # Kinect: OpenCV (depth images, kinect_image_io.cpp), PCL (region of interest,

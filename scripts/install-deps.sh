@@ -30,6 +30,8 @@ packages=(
   # libsense: ROS 1 bags (rosbag storage, message headers; CMake runs ament_package)
   librosbag-storage-dev libroscpp-core-dev libsensor-msgs-dev libstd-msgs-dev
   python3-ament-package
+  # libsense: --salvage decompresses the chunks of a cut bag itself (bz2, lz4)
+  libbz2-dev libroslz4-dev
   # tactile pipeline: YAML configurations; three.js for the report (npm pack at configure
   # time); the report's browser test (headless Chromium)
   libyaml-cpp-dev chromium

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "eval_report.hpp"
+#include "recording_options.hpp"
 #include "report_util.hpp"
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/evaluation.hpp"
@@ -189,6 +190,7 @@ struct LoadOptions {
   std::string cloud;
   std::string units;
   std::string topic;
+  bool salvage = false;  // --salvage: the complete chunks of a bag cut short
   std::string fakenect;
   std::size_t frame = 0;
   std::string disparity = "ros";
@@ -240,13 +242,17 @@ geom::PointCloud load_source(const LoadOptions& o, nlohmann::json& summary) {
     if (!o.units.empty() && o.units != "m") {
       throw InputError("--units", "PointCloud2 in a .bag is always in metres");
     }
-    const sense::BagPointCloud message = sense::read_bag_point_cloud_message(o.cloud, o.topic);
+    const sense::BagPointCloud message =
+        read_salvaged(o.cloud, o.salvage, [&](const std::string& file) {
+          return sense::read_bag_point_cloud_message(file, o.topic);
+        });
     summary["source"] = o.cloud + " topic " + message.topic;
     summary["frame_id"] = message.frame_id;
     summary["units"] = "m";
     return message.cloud;
   }
   if (!o.topic.empty()) throw InputError("--topic", "only for .bag clouds");
+  if (o.salvage) throw InputError("--salvage", "only for .bag clouds");
   // PCL/ROS write PCD in metres; PLY and XYZ files of this toolkit are in mm.
   const std::string units = o.units.empty() ? (ext == ".pcd" ? "m" : "mm") : o.units;
   eval::CloudReadOptions read;
@@ -452,6 +458,7 @@ Command add_kinect_command(CLI::App& parent) {
   load_app->add_option("--units", load->units, "cloud units: m or mm (default m for .pcd, else mm)")
       ->check(CLI::IsMember({"m", "mm"}));
   load_app->add_option("--topic", load->topic, ".bag only: the PointCloud2 topic");
+  add_salvage_flag(*load_app, load->salvage);
   load_app->add_option("--fakenect", load->fakenect, "fakenect dump folder (INDEX.txt)");
   load_app->add_option("--frame", load->frame, "fakenect: which depth frame (0-based)");
   load_app
@@ -506,6 +513,7 @@ Command add_kinect_command(CLI::App& parent) {
       ->add_option("--units", compare->load.units, "cloud units: m or mm (default m for .pcd)")
       ->check(CLI::IsMember({"m", "mm"}));
   compare_app->add_option("--topic", compare->load.topic, ".bag only: the PointCloud2 topic");
+  add_salvage_flag(*compare_app, compare->load.salvage);
   compare_app->add_option("--reference", compare->reference, "reference mesh or cloud (mm)")
       ->required();
   add_roi_options(*compare_app, compare->load.roi);

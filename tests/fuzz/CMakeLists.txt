@@ -88,6 +88,52 @@ tactile_add_fuzzer(fuzz_recording_csv ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_recording
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/recording)
 target_link_libraries(fuzz_recording_csv PRIVATE tactile_recording_fuzz)
 
+# XYZ/ASC clouds (libeval's text reader, in the instrumented cloud I/O above).
+tactile_add_fuzzer(fuzz_xyz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_xyz.cpp
+                   ${CMAKE_SOURCE_DIR}/testdata/fuzz/xyz)
+target_link_libraries(fuzz_xyz PRIVATE tactile_cloud_io_fuzz)
+
+# OBJ and OFF meshes through assimp (libgeom's read_mesh; assimp itself is not instrumented).
+tactile_add_fuzzer(fuzz_mesh_assimp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_mesh_assimp.cpp
+                   ${CMAKE_SOURCE_DIR}/testdata/fuzz/mesh_assimp)
+
+# libsense's ROS 1 bag readers and --salvage, instrumented (the bag sources only).
+if(TARGET tactile_sense)
+  set(_bag_sources bag_file.cpp bag_recording.cpp bag_point_cloud.cpp bag_salvage.cpp
+                   stream_alignment.cpp)
+  list(TRANSFORM _bag_sources PREPEND ${CMAKE_SOURCE_DIR}/libsense/src/)
+  add_library(tactile_bag_fuzz STATIC EXCLUDE_FROM_ALL ${_bag_sources})
+  target_include_directories(tactile_bag_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/libsense/include)
+  target_include_directories(tactile_bag_fuzz SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
+                             ${roscpp_serialization_INCLUDE_DIRS} ${roslz4_INCLUDE_DIRS})
+  target_link_libraries(tactile_bag_fuzz PUBLIC tactile_geom_fuzz ${rosbag_storage_LIBRARIES}
+                        ${roscpp_serialization_LIBRARIES} BZip2::BZip2 ${roslz4_LIBRARIES})
+  target_compile_options(tactile_bag_fuzz PRIVATE
+    -fsanitize=fuzzer-no-link,${TACTILE_FUZZ_SANITIZERS} ${TACTILE_FUZZ_COMPILE_FLAGS})
+  tactile_warnings(tactile_bag_fuzz)
+  tactile_add_fuzzer(fuzz_bag ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_bag.cpp
+                     ${CMAKE_SOURCE_DIR}/testdata/fuzz/bag)
+  target_link_libraries(fuzz_bag PRIVATE tactile_bag_fuzz)
+  list(APPEND TACTILE_FUZZERS fuzz_bag)
+endif()
+
+# The pipeline's YAML/JSON configuration (apps/tactile/pipeline/pipeline_config.cpp).
+if(TARGET yaml-cpp)
+  add_library(tactile_pipeline_config_fuzz STATIC EXCLUDE_FROM_ALL
+              ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline/pipeline_config.cpp)
+  target_include_directories(tactile_pipeline_config_fuzz PUBLIC
+                             ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline)
+  target_link_libraries(tactile_pipeline_config_fuzz PUBLIC tactile_geom_fuzz yaml-cpp
+                        nlohmann_json::nlohmann_json)
+  target_compile_options(tactile_pipeline_config_fuzz PRIVATE
+    -fsanitize=fuzzer-no-link,${TACTILE_FUZZ_SANITIZERS} ${TACTILE_FUZZ_COMPILE_FLAGS})
+  tactile_warnings(tactile_pipeline_config_fuzz)
+  tactile_add_fuzzer(fuzz_pipeline_yaml ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_pipeline_yaml.cpp
+                     ${CMAKE_SOURCE_DIR}/testdata/fuzz/pipeline_yaml)
+  target_link_libraries(fuzz_pipeline_yaml PRIVATE tactile_pipeline_config_fuzz)
+  list(APPEND TACTILE_FUZZERS fuzz_pipeline_yaml)
+endif()
+
 # `cmake --build build-fuzz --target fuzzers` builds them all (make fuzz).
 add_custom_target(fuzzers DEPENDS fuzz_stl fuzz_ply fuzz_contacts_csv fuzz_cloud_ply
-                  fuzz_pcd fuzz_recording_csv)
+                  fuzz_pcd fuzz_recording_csv fuzz_xyz fuzz_mesh_assimp ${TACTILE_FUZZERS})
