@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "eval_manifest.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/eval/thesis_table.hpp"
 
@@ -22,11 +23,5 @@ void write_distance_heatmap(const std::string& path, const eval::EvaluationResul
 
 void write_text(const std::string& path, const std::string& text);
 void print_evaluation(const eval::EvaluationResult& r);
-
-// Reads and validates a manifest: {"pairs": [{"reference": ..., "compared": ...,
-// "name"?: ...}, ...], "layout"?: "full" | "cloud", "first_column"?: ...}.
-nlohmann::json read_manifest(const std::string& path);
-// A path of the manifest, relative to the manifest's folder unless absolute.
-std::string resolve(const std::string& manifest_path, const nlohmann::json& path);
 
 }  // namespace tactile::cli

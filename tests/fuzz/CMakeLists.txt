@@ -134,6 +134,26 @@ if(TARGET yaml-cpp)
   list(APPEND TACTILE_FUZZERS fuzz_pipeline_yaml)
 endif()
 
+# The JSON inputs: the eval manifest and a texture data set's manifest (fuzz_json_inputs.cpp).
+if(TARGET tactile_classify)
+  add_library(tactile_json_inputs_fuzz STATIC EXCLUDE_FROM_ALL
+              ${CMAKE_SOURCE_DIR}/apps/tactile/eval_manifest.cpp
+              ${CMAKE_SOURCE_DIR}/libclassify/src/dataset.cpp
+              ${CMAKE_SOURCE_DIR}/libclassify/src/series.cpp
+              ${CMAKE_SOURCE_DIR}/libsense/src/numeric_table.cpp)
+  target_include_directories(tactile_json_inputs_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/apps/tactile
+                             ${CMAKE_SOURCE_DIR}/libclassify/include)
+  target_link_libraries(tactile_json_inputs_fuzz PUBLIC tactile_recording_fuzz
+                        nlohmann_json::nlohmann_json)
+  target_compile_options(tactile_json_inputs_fuzz PRIVATE
+    -fsanitize=fuzzer-no-link,${TACTILE_FUZZ_SANITIZERS} ${TACTILE_FUZZ_COMPILE_FLAGS})
+  tactile_warnings(tactile_json_inputs_fuzz)
+  tactile_add_fuzzer(fuzz_json_inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_json_inputs.cpp
+                     ${CMAKE_SOURCE_DIR}/testdata/fuzz/json_inputs)
+  target_link_libraries(fuzz_json_inputs PRIVATE tactile_json_inputs_fuzz)
+  list(APPEND TACTILE_FUZZERS fuzz_json_inputs)
+endif()
+
 # `cmake --build build-fuzz --target fuzzers` builds them all (make fuzz).
 add_custom_target(fuzzers DEPENDS fuzz_stl fuzz_ply fuzz_contacts_csv fuzz_cloud_ply
                   fuzz_pcd fuzz_recording_csv fuzz_xyz fuzz_mesh_assimp ${TACTILE_FUZZERS})

@@ -321,8 +321,13 @@ int run_train(const TrainFlags& f) {
 
 Command add_train(CLI::App& texture) {
   auto f = std::make_shared<TrainFlags>();
-  CLI::App* app =
-      texture.add_subcommand("train", "Train the LSTM classifier (Section 4.3.5) on a data set");
+  CLI::App* app = texture.add_subcommand(
+      "train",
+      "Train the LSTM classifier (Section 4.3.5) on a data set. The defaults are the thesis' "
+      "protocol (200-frame windows, stride 50, the level kept), not the settings "
+      "doc/texture.md found necessary: on fabricslide's boards raw windows gave 0.947 and "
+      "--decimation 4 --window 40 --stride 2 --center 1.000; in simulation --center lifted "
+      "0.508 to 0.631 (doc/results.md). Pass --center where the level drifts");
   app->add_option("--data", f->data, "data-set folder (manifest.json)")
       ->required()
       ->check(CLI::ExistingDirectory);
