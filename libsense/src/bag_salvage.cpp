@@ -185,6 +185,26 @@ std::optional<std::string> decompress(const std::string& compression, const std:
   return out;
 }
 
+// What bz2 data cut short decompresses to, as far as it goes (streaming, errors end it).
+std::string bz2_prefix(const std::string& data, std::uint32_t size) {
+  std::string out(size, '\0');
+  std::string in = data;
+  bz_stream s;
+  std::memset(&s, 0, sizeof s);
+  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) return {};
+  s.next_in = in.data();
+  s.avail_in = static_cast<unsigned int>(in.size());
+  s.next_out = out.data();
+  s.avail_out = size;
+  while (s.avail_in > 0 && s.avail_out > 0) {
+    const unsigned int before = s.avail_in;
+    if (BZ2_bzDecompress(&s) != BZ_OK || s.avail_in == before) break;
+  }
+  out.resize(size - s.avail_out);
+  BZ2_bzDecompressEnd(&s);
+  return out;
+}
+
 struct Connection {
   std::string topic;
   std::string data;  // the connection header (topic, type, md5sum, message_definition, ...)
@@ -304,8 +324,11 @@ BagSalvageReport salvage_bag(const std::string& path, const std::string& out) {
         ++report.messages_dropped;
       } else if (r.status == RawRecord::cut && op_of(r.fields) == kOpChunk) {
         const auto compression = r.fields.find("compression");
+        const std::optional<std::uint32_t> chunk_size = u32_field(r.fields, "size");
         if (compression != r.fields.end() && compression->second == "none") {
           report.messages_dropped += count_messages(r.data);
+        } else if (compression != r.fields.end() && compression->second == "bz2" && chunk_size) {
+          report.messages_dropped += count_messages(bz2_prefix(r.data, *chunk_size));
         } else {
           report.uncounted_dropped = true;
         }

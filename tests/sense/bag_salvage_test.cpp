@@ -199,7 +199,7 @@ TEST_F(BagSalvageTest, BagCutAnywhereKeepsTheChunksBeforeTheCut) {
     EXPECT_GT(report.messages, 0u);
     EXPECT_LT(report.messages, static_cast<std::size_t>(kMessages));
     EXPECT_EQ(report.bytes_dropped, cut - last_chunk_end);
-    if (compression == rosbag::compression::Uncompressed) {
+    if (compression != rosbag::compression::LZ4) {
       EXPECT_FALSE(report.uncounted_dropped);
       EXPECT_GT(report.messages_dropped, 0u);
       EXPECT_LE(report.messages + report.messages_dropped, static_cast<std::size_t>(kMessages));

@@ -13,13 +13,15 @@
 namespace tactile::sense {
 
 struct BagSalvageReport {
-  bool intact = false;               // the bag opens as it is: nothing was salvaged or written
-  std::size_t chunks = 0;            // complete chunks copied into the salvaged bag
-  std::size_t messages = 0;          // messages in them
-  std::size_t connections = 0;       // connections (topic + type) they use
-  std::size_t messages_dropped = 0;  // message records after the last complete chunk
-  bool uncounted_dropped = false;    // a cut-off compressed chunk: its messages cannot be counted
-  std::size_t bytes_dropped = 0;     // bytes after the last complete chunk
+  bool intact = false;          // the bag opens as it is: nothing was salvaged or written
+  std::size_t chunks = 0;       // complete chunks copied into the salvaged bag
+  std::size_t messages = 0;     // messages in them
+  std::size_t connections = 0;  // connections (topic + type) they use
+  // Message records after the last complete chunk whose header is there (those of a
+  // cut-off bz2 chunk as far as its data decompresses).
+  std::size_t messages_dropped = 0;
+  bool uncounted_dropped = false;  // a cut-off lz4 chunk: its messages cannot be counted
+  std::size_t bytes_dropped = 0;   // bytes after the last complete chunk
 };
 
 // Writes to `out` an indexed ROS 1 bag with every complete chunk of the bag `path`, unless
