@@ -102,6 +102,8 @@ if(TARGET tactile_sense)
   set(_bag_sources bag_file.cpp bag_recording.cpp bag_point_cloud.cpp bag_salvage.cpp
                    stream_alignment.cpp)
   list(TRANSFORM _bag_sources PREPEND ${CMAKE_SOURCE_DIR}/libsense/src/)
+  find_package(BZip2 REQUIRED)  # as libsense/CMakeLists.txt (bag_salvage.cpp)
+  find_package(roslz4 REQUIRED)
   add_library(tactile_bag_fuzz STATIC EXCLUDE_FROM_ALL ${_bag_sources})
   target_include_directories(tactile_bag_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/libsense/include)
   target_include_directories(tactile_bag_fuzz SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS}
