@@ -120,6 +120,7 @@ if(TARGET tactile_sense)
 endif()
 
 # The pipeline's YAML/JSON configuration (apps/tactile/pipeline/pipeline_config.cpp).
+find_package(yaml-cpp QUIET)  # as apps/tactile/CMakeLists.txt
 if(TARGET yaml-cpp)
   add_library(tactile_pipeline_config_fuzz STATIC EXCLUDE_FROM_ALL
               ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline/pipeline_config.cpp)
