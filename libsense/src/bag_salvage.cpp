@@ -328,7 +328,11 @@ BagSalvageReport salvage_bag(const std::string& path, const std::string& out) {
         if (compression != r.fields.end() && compression->second == "none") {
           report.messages_dropped += count_messages(r.data);
         } else if (compression != r.fields.end() && compression->second == "bz2" && chunk_size) {
-          report.messages_dropped += count_messages(bz2_prefix(r.data, *chunk_size));
+          // bzip2 decodes whole blocks (900 kB): a chunk cut inside its only block gives
+          // nothing, and its messages stay uncounted.
+          const std::size_t counted = count_messages(bz2_prefix(r.data, *chunk_size));
+          report.messages_dropped += counted;
+          report.uncounted_dropped = counted == 0;
         } else {
           report.uncounted_dropped = true;
         }

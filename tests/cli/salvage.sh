@@ -20,7 +20,7 @@ head -c $((size * 3 / 4)) "$bag" >"$tmp/cut.bag"
 expect_error "truncated or corrupt ROS 1 bag" "$tmp/q.csv" orient --recording "$tmp/cut.bag" -o "$tmp/q.csv"
 
 "$tactile" orient --recording "$tmp/cut.bag" --salvage -o "$tmp/q.csv" >"$tmp/stdout" 2>"$tmp/stderr"
-grep -q "^tactile: warning: .*cut.bag: salvaged 1 complete chunk ([0-9]* messages); dropped [1-9][0-9]* messages" "$tmp/stderr" ||
+grep -q "^tactile: warning: .*cut.bag: salvaged 1 complete chunk ([0-9]* messages); dropped a cut-off compressed chunk" "$tmp/stderr" ||
   { echo "no salvage warning:"; cat "$tmp/stderr"; exit 1; }
 [ "$(wc -l <"$tmp/stderr")" -eq 1 ] || { cat "$tmp/stderr"; exit 1; }
 kept=$(($(wc -l <"$tmp/q.csv") - 1))

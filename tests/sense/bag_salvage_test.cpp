@@ -199,10 +199,12 @@ TEST_F(BagSalvageTest, BagCutAnywhereKeepsTheChunksBeforeTheCut) {
     EXPECT_GT(report.messages, 0u);
     EXPECT_LT(report.messages, static_cast<std::size_t>(kMessages));
     EXPECT_EQ(report.bytes_dropped, cut - last_chunk_end);
-    if (compression != rosbag::compression::LZ4) {
+    if (compression == rosbag::compression::Uncompressed) {
       EXPECT_FALSE(report.uncounted_dropped);
       EXPECT_GT(report.messages_dropped, 0u);
       EXPECT_LE(report.messages + report.messages_dropped, static_cast<std::size_t>(kMessages));
+    } else {  // a chunk of 4 kB is one bz2 block: cut, it decodes to nothing
+      EXPECT_TRUE(report.uncounted_dropped);
     }
     expect_first_messages(read_bag_recording(path("salvaged.bag"), imu_only()), report.messages);
   }

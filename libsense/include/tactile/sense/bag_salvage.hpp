@@ -18,10 +18,12 @@ struct BagSalvageReport {
   std::size_t messages = 0;     // messages in them
   std::size_t connections = 0;  // connections (topic + type) they use
   // Message records after the last complete chunk whose header is there (those of a
-  // cut-off bz2 chunk as far as its data decompresses).
+  // cut-off bz2 chunk as far as its data decompresses: whole 900 kB blocks only).
   std::size_t messages_dropped = 0;
-  bool uncounted_dropped = false;  // a cut-off lz4 chunk: its messages cannot be counted
-  std::size_t bytes_dropped = 0;   // bytes after the last complete chunk
+  // A cut-off compressed chunk whose messages cannot be counted (lz4, or bz2 cut inside
+  // its first block).
+  bool uncounted_dropped = false;
+  std::size_t bytes_dropped = 0;  // bytes after the last complete chunk
 };
 
 // Writes to `out` an indexed ROS 1 bag with every complete chunk of the bag `path`, unless
