@@ -32,11 +32,6 @@ std::uint32_t u32(const char* p) {
   std::memcpy(&v, p, 4);  // the format is little-endian, as is every machine this builds on
   return v;
 }
-std::uint64_t u64(const char* p) {
-  std::uint64_t v;
-  std::memcpy(&v, p, 8);
-  return v;
-}
 void put_u32(std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); }
 void put_u64(std::string& s, std::uint64_t v) { s.append(reinterpret_cast<const char*>(&v), 8); }
 
