@@ -42,10 +42,15 @@ if(OpenCV_FOUND)
 endif()
 
 if(TACTILE_WITH_ROS)
+  # Salvaging a cut bag (src/bag_salvage.cpp) decompresses its chunks itself: bz2 and roslz4.
+  find_package(BZip2 REQUIRED)
+  find_package(roslz4 REQUIRED)
   tactile_add_part(ros COMPONENT ros
     SOURCES ${TACTILE_SENSE_ROS_SOURCES}
     LIBS tactile_sense ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES}
-    INCLUDES ${rosbag_storage_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS})
+         BZip2::BZip2 ${roslz4_LIBRARIES}
+    INCLUDES ${rosbag_storage_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS}
+             ${roslz4_INCLUDE_DIRS})
 endif()
 if(TACTILE_WITH_PCL)
   tactile_add_part(pcl COMPONENT pcl

@@ -35,7 +35,8 @@ if(TACTILE_BUILD_TESTS)
 
   file(GLOB TACTILE_SENSE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sense/*.cpp)
   # The tests of a part are built with it.
-  foreach(part_test ROS:bag_point_cloud_test ROS:bag_recording_test PCL:cloud_roi_test
+  foreach(part_test ROS:bag_point_cloud_test ROS:bag_recording_test ROS:bag_salvage_test
+                    PCL:cloud_roi_test
                     FREENECT:fakenect_test CERES:magnetometer_calibration_test)
     string(REPLACE ":" ";" pair ${part_test})
     list(GET pair 0 part)
@@ -98,8 +99,9 @@ if(TACTILE_BUILD_TESTS)
   # End-to-end tests of the `tactile` command (shell scripts, one ctest each).
   # The scripts of a part run when it is built (a core build runs the core's).
   file(GLOB TACTILE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
-  set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_pressure section55 texture trajectory)
-  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare)
+  set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_defaults rl_pressure section55 texture
+                           trajectory)
+  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare salvage)
   set(TACTILE_CLI_NEEDS_PCL kinect)
   set(TACTILE_CLI_NEEDS_FREENECT kinect)
   set(TACTILE_CLI_NEEDS_CAD reconstruct)
@@ -117,11 +119,20 @@ if(TACTILE_BUILD_TESTS)
     add_test(NAME cli.${name}
              COMMAND bash ${script} $<TARGET_FILE:tactile> ${CMAKE_SOURCE_DIR}/testdata)
     # COST: after the learning suites, before the unit suites (seconds each, not tens).
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100)
+    # Exit code 77: the script skipped (tests/cli/lib/skip.bash), reported as "Skipped".
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100
+                                                SKIP_RETURN_CODE 77)
+    if(TACTILE_SANITIZER_TEST_ENV)
+      set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${TACTILE_SANITIZER_TEST_ENV}")
+    endif()
   endforeach()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
   if(TEST cli.pipeline)
     set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
+  endif()
+  # `rl train --env pressure` with its defaults, then `rl eval`: a learning test (~35 s CPU).
+  if(TEST cli.rl_defaults)
+    set_tests_properties(cli.rl_defaults PROPERTIES LABELS "cli;learning" TIMEOUT 600 COST 1000)
   endif()
 endif()
 

@@ -33,6 +33,14 @@ Recording read_bag_recording(const std::string& path, const BagTopics& topics) {
   return ros(path).read_bag_recording(path, topics);
 }
 
+BagSalvageReport salvage_bag(const std::string& path, const std::string& out) {
+  return ros(path).salvage_bag(path, out);
+}
+
+std::string describe_salvage(const BagSalvageReport& report) {
+  return ros("bag salvage").describe_salvage(report);
+}
+
 geom::PointCloud crop_box(const geom::PointCloud& cloud, const CropBox& box) {
   return pcl("crop box").crop_box(cloud, box);
 }

@@ -11,6 +11,7 @@
 #include "tactile/geom/point_cloud.hpp"
 #include "tactile/sense/bag_point_cloud.hpp"
 #include "tactile/sense/bag_recording.hpp"
+#include "tactile/sense/bag_salvage.hpp"
 #include "tactile/sense/cloud_roi.hpp"
 #include "tactile/sense/kinect_capture.hpp"
 
@@ -22,6 +23,8 @@ struct RosPartApi {
   geom::PointCloud (*read_bag_point_cloud)(const std::string& path, const std::string& topic,
                                            std::size_t message_index);
   Recording (*read_bag_recording)(const std::string& path, const BagTopics& topics);
+  BagSalvageReport (*salvage_bag)(const std::string& path, const std::string& out);
+  std::string (*describe_salvage)(const BagSalvageReport& report);
 };
 
 struct PclPartApi {
