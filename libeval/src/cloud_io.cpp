@@ -118,7 +118,10 @@ void finish_cloud(geom::PointCloud* cloud, const std::string& path, const CloudR
 }
 
 bool ply_has_faces(const std::string& bytes, const std::string& path) {
-  const detail::PlyElement* face = detail::parse_ply_header(bytes, path).find("face");
+  // Keep the header alive while `face` points into it (find returns a pointer into the
+  // header's elements: calling it on the temporary was a heap-use-after-free).
+  const detail::PlyHeader header = detail::parse_ply_header(bytes, path);
+  const detail::PlyElement* face = header.find("face");
   return face != nullptr && face->count > 0;
 }
 

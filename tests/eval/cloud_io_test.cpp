@@ -626,6 +626,31 @@ TEST_F(CloudIoTest, ReadGeometry_MeshFilesAndPlyWithFacesAreMeshes) {
   }
 }
 
+// read_geometry decides mesh or cloud from the PLY header's "face" element. The header
+// must outlive the element it looks at: with the element read from a destroyed header
+// (the bug of issue 17's review), ASan reports a heap-use-after-free here, and without
+// ASan the freed element's count can be anything. Many elements before "face" make the
+// freed block large; a fresh allocation of the same size in between overwrites it.
+TEST_F(CloudIoTest, ReadGeometry_FaceCountIsReadFromALiveHeader) {
+  std::string header = "ply\nformat ascii 1.0\n";
+  for (int e = 0; e < 40; ++e) header += "element extra" + std::to_string(e) + " 0\nproperty float v\n";
+  header += "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n";
+  const std::string no_faces = header + "element face 0\nproperty list uchar int vertex_indices\n" +
+                               "end_header\n" + body;
+  const std::string with_faces = header +
+                                 "element face 1\nproperty list uchar int vertex_indices\n" +
+                                 "end_header\n" + body + "3 0 1 2\n";
+  for (int round = 0; round < 3; ++round) {
+    const Geometry cloud = read_geometry(write("c.ply", no_faces));
+    EXPECT_FALSE(cloud.mesh.has_value());
+    EXPECT_EQ(cloud.cloud.size(), 3u);
+    const Geometry mesh = read_geometry(write("m.ply", with_faces));
+    ASSERT_TRUE(mesh.mesh.has_value());
+    EXPECT_EQ(mesh.mesh->triangle_count(), 1u);
+  }
+}
+
 // The fuzzers' seed corpora are meant to be valid files: each must parse to a cloud.
 TEST_F(CloudIoTest, FuzzSeeds_AreValidClouds) {
   std::size_t seeds = 0;
