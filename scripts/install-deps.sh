@@ -14,6 +14,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # libeval
   libpcl-dev libopencv-dev
+  # libeval: binary_compressed PCD (LZF)
+  liblzf-dev
   # libsense: magnetometer calibration
   libceres-dev
   # libsense: Kinect v1 (live capture; its fakenect library replays dumps in the tests)

@@ -13,6 +13,13 @@ if(TACTILE_BUILD_TESTS)
     # and PCL as independent references).
     target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)  # CGAL: cgal_hausdorff.cpp
     target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+    # The FPFH, RANSAC and PCD-decoder tests call libeval's private functions.
+    target_include_directories(eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/libeval/src)
+    target_link_libraries(eval_tests PRIVATE TBB::tbb)
+    # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_pcl_test.cpp).
+    if(PCL_FOUND)
+      target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_PCL=1 ${PCL_DEFINITIONS})
+    endif()
   endif()
 
   file(GLOB TACTILE_SENSE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sense/*.cpp)

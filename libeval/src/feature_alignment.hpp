@@ -1,7 +1,7 @@
 #pragma once
-// Private to libeval: global registration by FPFH features and RANSAC (PCL), the feature
-// strategy of coarse_align. The only translation unit of the alignment code that
-// includes PCL (coarse_alignment_features.cpp), so that the rest compiles fast.
+// Private to libeval: global registration by FPFH features and RANSAC with pre-rejection,
+// the feature strategy of coarse_align (our own code, feature_alignment.cpp; the steps in
+// voxel_downsample.hpp, point_normals.hpp, fpfh.hpp and ransac_prerejective.hpp).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -14,8 +14,8 @@ struct FeatureAlignmentParams {
   double feature_radius_mm = 5.0;      // FPFHEstimation radius
   double max_correspondence_mm = 1.5;  // RANSAC inlier distance
   int iterations = 20000;              // RANSAC iterations
-  int threads = 1;                     // OpenMP threads of the normal and feature steps
-  std::uint64_t seed = 1;              // RANSAC draws
+  int threads = 1;  // unused: the loops run in the caller's TBB arena (coarse_align sizes it)
+  std::uint64_t seed = 1;  // RANSAC draws
 };
 
 struct FeatureAlignment {
@@ -27,10 +27,10 @@ struct FeatureAlignment {
 
 // Downsamples both clouds (voxel centroids), estimates normals (oriented towards each
 // cloud's centroid, so that they move with the cloud), computes FPFH features and runs
-// SampleConsensusPrerejective (3-point samples, 5 nearest features, edge similarity 0.9,
-// inlier fraction 0.25). found = false when a cloud keeps fewer than 10 keypoints or
-// RANSAC does not converge. Deterministic for a seed (PCL draws with std::rand, which is
-// seeded here).
+// RANSAC with pre-rejection (Buch et al. 2013; 3-point samples, 5 nearest features, edge similarity
+// 0.9, inlier fraction 0.25). found = false when a cloud keeps fewer than 10 keypoints or RANSAC
+// does not converge. Deterministic for a seed (std::mt19937_64 seeded with it), whatever the thread
+// count.
 FeatureAlignment align_by_features(const std::vector<Eigen::Vector3d>& compared,
                                    const std::vector<Eigen::Vector3d>& reference,
                                    const FeatureAlignmentParams& params);

@@ -12,11 +12,11 @@
 namespace tactile::eval::detail {
 namespace {
 
-// PCL indexes points with a 32-bit int; larger clouds would overflow inside PCL.
+// PCL indexes points with a 32-bit int: files beyond that could not be read by PCL either.
 constexpr std::uint64_t kMaxPoints = std::numeric_limits<std::int32_t>::max();
 constexpr std::size_t kMaxFieldCount = 1u << 16;  // values of one field (FPFH has 33)
 // LZF encodes at most 264 bytes in a 3-byte back reference; a block that claims a much
-// higher ratio is corrupt (and would make PCL allocate from an untrusted size).
+// higher ratio is corrupt (and would make the decoder allocate from an untrusted size).
 constexpr std::uint64_t kMaxLzfRatio = 100;
 
 std::vector<std::string_view> split_words(std::string_view line) {

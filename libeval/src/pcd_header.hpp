@@ -1,9 +1,9 @@
 #pragma once
-// Strict validation of a PCD file (PCL's format) before PCL reads it. PCL's reader is
-// lax where it matters for metrology: it skips a malformed ASCII line but still counts it
-// as a point (leaving zeros), turns an unparsable number into 0, and allocates
-// POINTS x point size bytes before looking at the file's length. This check turns all of
-// that into one-line errors, so PCL only ever sees well-formed input.
+// Strict validation of a PCD file (PCL's format) before our decoder (pcd_io.cpp) reads
+// it. PCL's own reader is lax where it matters for metrology: it skips a malformed ASCII
+// line but still counts it as a point (leaving zeros), turns an unparsable number into 0,
+// and allocates POINTS x point size bytes before looking at the file's length. This check
+// turns all of that into one-line errors, so the decoder only ever sees well-formed input.
 #include <cstddef>
 #include <cstdint>
 #include <string>

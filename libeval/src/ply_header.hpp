@@ -1,49 +1,17 @@
 #pragma once
-// The header of a PLY file (Turk's format as written by CloudCompare, MeshLab, PCL,
-// Open3D and libgeom): encoding, elements in file order and their properties.
-#include <cstddef>
-#include <cstdint>
-#include <string>
-#include <vector>
+// libeval's names for libgeom's PLY header parser (tactile/geom/ply_header.hpp), the one
+// parser for meshes and clouds.
+#include "tactile/geom/ply_header.hpp"
 
 namespace tactile::eval::detail {
 
-enum class PlyFormat { kAscii, kBinaryLittleEndian, kBinaryBigEndian };
-
-enum class PlyType { kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kFloat32, kFloat64 };
-
-// Size in bytes of one binary value of `type`.
-std::size_t ply_type_size(PlyType type);
-
-struct PlyProperty {
-  std::string name;
-  PlyType type = PlyType::kFloat32;  // of the values (the items of a list)
-  bool is_list = false;
-  PlyType count_type = PlyType::kUInt8;  // lists only: type of the leading item count
-};
-
-struct PlyElement {
-  std::string name;
-  std::uint64_t count = 0;
-  std::vector<PlyProperty> properties;
-  bool has_lists() const;
-  std::size_t fixed_stride() const;  // bytes per instance when there are no lists
-};
-
-struct PlyHeader {
-  PlyFormat format = PlyFormat::kAscii;
-  std::vector<PlyElement> elements;
-  std::size_t body_offset = 0;  // first byte after the "end_header" line
-  const PlyElement* find(const std::string& element_name) const;
-};
-
-// Parses the header at the start of `bytes`. Throws InputError(name, "bad header: ...")
-// for a missing magic, format or end_header line, an unknown keyword or type, a property
-// outside an element, a duplicate name or a malformed count.
-PlyHeader parse_ply_header(const std::string& bytes, const std::string& name);
-
-// `text` cut to `max_chars` with non-printable bytes replaced by '?', for quoting file
-// content in a one-line error message.
-std::string printable_excerpt(const std::string& text, std::size_t max_chars = 40);
+using geom::parse_ply_header;
+using geom::ply_type_size;
+using geom::PlyElement;
+using geom::PlyFormat;
+using geom::PlyHeader;
+using geom::PlyProperty;
+using geom::PlyType;
+using geom::printable_excerpt;
 
 }  // namespace tactile::eval::detail

@@ -133,4 +133,34 @@ void PointKdTree::k_nearest(const Eigen::Vector3d& q, int k, std::uint32_t* idx,
   }
 }
 
+void PointKdTree::within_radius(const Eigen::Vector3d& q, double radius,
+                                std::vector<std::uint32_t>* idx, std::vector<double>* dist2) const {
+  idx->clear();
+  dist2->clear();
+  const double r2 = radius * radius;
+  Pending stack[kStackSize];
+  int top = 0;
+  if (!nodes_.empty() && radius >= 0.0) stack[top++] = {0, 0.0};
+  while (top > 0) {
+    const Pending p = stack[--top];
+    if (p.bound > r2) continue;
+    const Node& node = nodes_[p.node];
+    if (node.dim < 0) {
+      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+        const double d = (points_[i] - q).squaredNorm();
+        if (d <= r2) {
+          idx->push_back(ids_[i]);
+          dist2->push_back(d);
+        }
+      }
+      continue;
+    }
+    const double diff = q[node.dim] - node.split;
+    const std::uint32_t near_child = diff < 0.0 ? node.begin : node.end;
+    const std::uint32_t far_child = diff < 0.0 ? node.end : node.begin;
+    stack[top++] = {far_child, std::max(p.bound, diff * diff)};
+    stack[top++] = {near_child, p.bound};
+  }
+}
+
 }  // namespace tactile::eval::detail

@@ -35,6 +35,12 @@ class PointKdTree {
   // distances in dist2[0..k).
   void k_nearest(const Eigen::Vector3d& q, int k, std::uint32_t* idx, double* dist2) const;
 
+  // Every point p with |p - q| <= radius: indices appended to *idx and squared distances
+  // to *dist2 (both cleared first), in the tree's order (the same for the same tree and
+  // query, so sums over the result repeat exactly).
+  void within_radius(const Eigen::Vector3d& q, double radius, std::vector<std::uint32_t>* idx,
+                     std::vector<double>* dist2) const;
+
  private:
   struct Node {
     double split = 0.0;       // coordinate of the split plane (internal nodes)

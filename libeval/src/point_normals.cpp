@@ -42,4 +42,38 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
   return normals;
 }
 
+RadiusNormals estimate_normals_in_radius(const std::vector<Eigen::Vector3d>& points,
+                                         const PointKdTree& tree, double radius,
+                                         const Eigen::Vector3d& towards) {
+  RadiusNormals out;
+  out.normals.assign(points.size(), Eigen::Vector3d::Zero());
+  std::vector<char> valid(points.size(), 0);  // vector<bool> is not safe to write in parallel
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      std::vector<std::uint32_t> idx;
+                      std::vector<double> d2;
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        tree.within_radius(points[i], radius, &idx, &d2);
+                        if (idx.size() < 3) continue;
+                        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+                        for (std::uint32_t j : idx) mean += points[j];
+                        mean /= static_cast<double>(idx.size());
+                        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+                        for (std::uint32_t j : idx) {
+                          const Eigen::Vector3d d = points[j] - mean;
+                          cov += d * d.transpose();
+                        }
+                        if (!(cov.trace() > 0.0)) continue;
+                        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+                        Eigen::Vector3d n = eig.eigenvectors().col(0).normalized();  // smallest
+                        if (!n.allFinite()) continue;
+                        if (n.dot(towards - points[i]) < 0.0) n = -n;
+                        out.normals[i] = n;
+                        valid[i] = 1;
+                      }
+                    });
+  out.valid.assign(valid.begin(), valid.end());
+  return out;
+}
+
 }  // namespace tactile::eval::detail

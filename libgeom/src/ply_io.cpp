@@ -12,204 +12,22 @@
 #include <vector>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/ply_header.hpp"
 
 namespace tactile::geom::detail {
 namespace {
 
 // ---------------------------------------------------------------------------------------
-// Header
+// Header: the one PLY header parser of the toolkit (tactile/geom/ply_header.hpp), shared
+// with libeval's cloud reader.
 
-enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+using Scalar = PlyType;
+using Element = PlyElement;
+using Property = PlyProperty;
+using Header = PlyHeader;
 
-bool scalar_from_name(std::string_view name, Scalar& out) {
-  struct Entry {
-    const char* name;
-    Scalar type;
-  };
-  static const Entry kNames[] = {
-      {"char", Scalar::Int8},      {"int8", Scalar::Int8},       {"uchar", Scalar::UInt8},
-      {"uint8", Scalar::UInt8},    {"short", Scalar::Int16},     {"int16", Scalar::Int16},
-      {"ushort", Scalar::UInt16},  {"uint16", Scalar::UInt16},   {"int", Scalar::Int32},
-      {"int32", Scalar::Int32},    {"uint", Scalar::UInt32},     {"uint32", Scalar::UInt32},
-      {"float", Scalar::Float32},  {"float32", Scalar::Float32}, {"double", Scalar::Float64},
-      {"float64", Scalar::Float64}};
-  for (const Entry& e : kNames) {
-    if (name == e.name) {
-      out = e.type;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::size_t scalar_bytes(Scalar t) {
-  switch (t) {
-    case Scalar::Int8:
-    case Scalar::UInt8:
-      return 1;
-    case Scalar::Int16:
-    case Scalar::UInt16:
-      return 2;
-    case Scalar::Int32:
-    case Scalar::UInt32:
-    case Scalar::Float32:
-      return 4;
-    case Scalar::Float64:
-      return 8;
-  }
-  return 8;
-}
-
-bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar::Float64; }
-
-struct Property {
-  std::string name;
-  Scalar type = Scalar::Float32;  // item type for a list
-  bool is_list = false;
-  Scalar count_type = Scalar::UInt8;
-};
-
-struct Element {
-  std::string name;
-  std::uint64_t count = 0;
-  std::vector<Property> properties;
-
-  // Fewest bytes one item can take in a binary file (a list may be empty).
-  std::uint64_t min_binary_bytes() const {
-    std::uint64_t bytes = 0;
-    for (const Property& p : properties) bytes += scalar_bytes(p.is_list ? p.count_type : p.type);
-    return bytes;
-  }
-  const Property* find(std::string_view property_name) const {
-    for (const Property& p : properties) {
-      if (p.name == property_name) return &p;
-    }
-    return nullptr;
-  }
-};
-
-enum class Encoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
-
-struct Header {
-  Encoding encoding = Encoding::Ascii;
-  std::vector<Element> elements;
-  std::size_t data_offset = 0;  // first byte after "end_header\n"
-  std::size_t data_line = 0;    // line number of the first data line (ASCII)
-};
-
-std::vector<std::string_view> split_words(std::string_view line) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
-
-class HeaderParser {
- public:
-  HeaderParser(const std::string& bytes, const std::string& where) : bytes_(bytes), where_(where) {}
-
-  Header parse() {
-    if (next_line() != "ply") throw InputError(where_, "not a PLY file: first line is not 'ply'");
-    bool have_format = false;
-    for (;;) {
-      const std::vector<std::string_view> words = split_words(next_line());
-      if (words.empty()) continue;
-      const std::string_view keyword = words[0];
-      if (keyword == "comment" || keyword == "obj_info") continue;
-      if (keyword == "end_header") break;
-      if (keyword == "format") {
-        parse_format(words);
-        have_format = true;
-      } else if (keyword == "element") {
-        parse_element(words);
-      } else if (keyword == "property") {
-        parse_property(words);
-      } else {
-        fail("unknown header keyword '" + std::string(keyword.substr(0, 32)) + "'");
-      }
-    }
-    if (!have_format) throw InputError(where_, "PLY header has no 'format' line");
-    header_.data_offset = pos_;
-    header_.data_line = line_ + 1;
-    return header_;
-  }
-
- private:
-  // Next header line without its line break. A header that ends before end_header is an
-  // error here, not a reason to read on (assimp 5.2 loops forever on such files).
-  std::string_view next_line() {
-    const std::size_t end = bytes_.find('\n', pos_);
-    if (end == std::string::npos) {
-      throw InputError(where_, "truncated PLY header (no end_header line)");
-    }
-    std::string_view line(bytes_.data() + pos_, end - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = end + 1;
-    ++line_;
-    return line;
-  }
-
-  void parse_format(const std::vector<std::string_view>& words) {
-    if (words.size() != 3) fail("expected 'format <encoding> 1.0'");
-    if (words[1] == "ascii") {
-      header_.encoding = Encoding::Ascii;
-    } else if (words[1] == "binary_little_endian") {
-      header_.encoding = Encoding::BinaryLittleEndian;
-    } else if (words[1] == "binary_big_endian") {
-      header_.encoding = Encoding::BinaryBigEndian;
-    } else {
-      fail("unknown PLY format '" + std::string(words[1].substr(0, 32)) + "'");
-    }
-  }
-
-  void parse_element(const std::vector<std::string_view>& words) {
-    Element element;
-    if (words.size() != 3) fail("expected 'element <name> <count>'");
-    element.name = std::string(words[1]);
-    const auto result =
-        std::from_chars(words[2].data(), words[2].data() + words[2].size(), element.count);
-    if (result.ec != std::errc() || result.ptr != words[2].data() + words[2].size()) {
-      fail("element count '" + std::string(words[2].substr(0, 32)) + "' is not a number");
-    }
-    header_.elements.push_back(std::move(element));
-  }
-
-  void parse_property(const std::vector<std::string_view>& words) {
-    if (header_.elements.empty()) fail("property before any element");
-    Property p;
-    if (words.size() == 5 && words[1] == "list") {
-      p.is_list = true;
-      if (!scalar_from_name(words[2], p.count_type) || !scalar_from_name(words[3], p.type)) {
-        fail("unknown type in list property");
-      }
-      if (!is_integer(p.count_type)) fail("list count type must be an integer type");
-      p.name = std::string(words[4]);
-    } else if (words.size() == 3) {
-      if (!scalar_from_name(words[1], p.type)) {
-        fail("unknown property type '" + std::string(words[1].substr(0, 32)) + "'");
-      }
-      p.name = std::string(words[2]);
-    } else {
-      fail("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
-    }
-    header_.elements.back().properties.push_back(std::move(p));
-  }
-
-  [[noreturn]] void fail(const std::string& reason) const {
-    throw InputError(where_, "PLY header line " + std::to_string(line_) + ": " + reason);
-  }
-
-  const std::string& bytes_;
-  const std::string& where_;
-  std::size_t pos_ = 0;
-  std::size_t line_ = 0;
-  Header header_;
-};
+std::size_t scalar_bytes(Scalar t) { return ply_type_size(t); }
+bool is_integer(Scalar t) { return ply_is_integer(t); }
 
 // ---------------------------------------------------------------------------------------
 // Data sources: one for text, one for binary. Both read one scalar at a time; `item`
@@ -227,7 +45,7 @@ struct ItemLabel {
 class AsciiSource {
  public:
   AsciiSource(const std::string& bytes, const Header& h, const std::string& where)
-      : bytes_(bytes), pos_(h.data_offset), line_(h.data_line), where_(where) {}
+      : bytes_(bytes), pos_(h.body_offset), line_(h.body_line), where_(where) {}
 
   std::size_t bytes_left() const { return bytes_.size() - pos_; }
 
@@ -239,7 +57,7 @@ class AsciiSource {
     double value = 0;
     const auto result = std::from_chars(word.data(), end, value);
     if (result.ec != std::errc() || result.ptr != end) fail("expected a number", word, item);
-    if (type == Scalar::Float32) {
+    if (type == PlyType::kFloat32) {
       if (std::isfinite(value) && std::fabs(value) > FLT_MAX) {
         fail("number outside the float range", word, item);
       }
@@ -292,8 +110,8 @@ class BinarySource {
  public:
   BinarySource(const std::string& bytes, const Header& h, const std::string& where)
       : bytes_(bytes),
-        pos_(h.data_offset),
-        big_endian_(h.encoding == Encoding::BinaryBigEndian),
+        pos_(h.body_offset),
+        big_endian_(h.format == PlyFormat::kBinaryBigEndian),
         where_(where) {}
 
   std::size_t bytes_left() const { return bytes_.size() - pos_; }
@@ -301,13 +119,13 @@ class BinarySource {
   double number(Scalar type, const ItemLabel& item) {
     const std::uint64_t raw = load(scalar_bytes(type), item);
     switch (type) {
-      case Scalar::Float32: {
+      case PlyType::kFloat32: {
         const auto bits = static_cast<std::uint32_t>(raw);
         float f;
         std::memcpy(&f, &bits, sizeof f);
         return f;
       }
-      case Scalar::Float64: {
+      case PlyType::kFloat64: {
         double d;
         std::memcpy(&d, &raw, sizeof d);
         return d;
@@ -338,11 +156,11 @@ class BinarySource {
 
   static std::int64_t as_integer(Scalar type, std::uint64_t raw) {
     switch (type) {
-      case Scalar::Int8:
+      case PlyType::kInt8:
         return static_cast<std::int8_t>(raw);
-      case Scalar::Int16:
+      case PlyType::kInt16:
         return static_cast<std::int16_t>(raw);
-      case Scalar::Int32:
+      case PlyType::kInt32:
         return static_cast<std::int32_t>(raw);
       default:
         return static_cast<std::int64_t>(raw);  // unsigned types (floats never get here)
@@ -552,13 +370,13 @@ void append_double(std::string& out, double d) {
 
 Mesh parse_ply(const std::string& bytes, const std::string& where) {
   if (bytes.empty()) throw InputError(where, "empty file");
-  const Header header = HeaderParser(bytes, where).parse();
+  const Header header = parse_ply_header(bytes, where);
   Mesh mesh;
   std::vector<RawTriangle> triangles;
   bool has_vertex_element = false;
   for (const Element& e : header.elements) has_vertex_element |= e.name == "vertex";
   if (!has_vertex_element) throw InputError(where, "PLY has no 'vertex' element");
-  if (header.encoding == Encoding::Ascii) {
+  if (header.format == PlyFormat::kAscii) {
     AsciiSource source(bytes, header, where);
     read_body(source, header, where, mesh, triangles);
   } else {

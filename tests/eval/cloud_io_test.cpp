@@ -633,11 +633,12 @@ TEST_F(CloudIoTest, ReadGeometry_MeshFilesAndPlyWithFacesAreMeshes) {
 // freed block large; a fresh allocation of the same size in between overwrites it.
 TEST_F(CloudIoTest, ReadGeometry_FaceCountIsReadFromALiveHeader) {
   std::string header = "ply\nformat ascii 1.0\n";
-  for (int e = 0; e < 40; ++e) header += "element extra" + std::to_string(e) + " 0\nproperty float v\n";
+  for (int e = 0; e < 40; ++e)
+    header += "element extra" + std::to_string(e) + " 0\nproperty float v\n";
   header += "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
   const std::string body = "0 0 0\n1 0 0\n0 1 0\n";
-  const std::string no_faces = header + "element face 0\nproperty list uchar int vertex_indices\n" +
-                               "end_header\n" + body;
+  const std::string no_faces =
+      header + "element face 0\nproperty list uchar int vertex_indices\n" + "end_header\n" + body;
   const std::string with_faces = header +
                                  "element face 1\nproperty list uchar int vertex_indices\n" +
                                  "end_header\n" + body + "3 0 1 2\n";

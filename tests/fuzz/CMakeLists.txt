@@ -54,17 +54,16 @@ tactile_add_fuzzer(fuzz_contacts_csv ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contacts_c
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/contacts)
 
 # libeval's cloud readers, instrumented like libgeom above. Only the cloud I/O sources: the
-# rest of libeval (PCL registration, OpenCV) is not needed by these parsers and would
+# rest of libeval (registration, OpenCV) is not needed by these parsers and would
 # cost minutes to compile a second time.
-set(_cloud_io_sources cloud_io.cpp ply_header.cpp ply_reader.cpp ply_cloud_writer.cpp
+set(_cloud_io_sources cloud_io.cpp ply_reader.cpp ply_cloud_writer.cpp
                       pcd_header.cpp pcd_io.cpp xyz_io.cpp)
 list(TRANSFORM _cloud_io_sources PREPEND ${CMAKE_SOURCE_DIR}/libeval/src/)
 add_library(tactile_cloud_io_fuzz STATIC EXCLUDE_FROM_ALL ${_cloud_io_sources})
 target_include_directories(tactile_cloud_io_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/libeval/include
                                                         ${CMAKE_SOURCE_DIR}/libeval/src)
-target_include_directories(tactile_cloud_io_fuzz SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(tactile_cloud_io_fuzz PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(tactile_cloud_io_fuzz PUBLIC tactile_geom_fuzz ${PCL_LIBRARIES})
+find_package(liblzf REQUIRED CONFIG)
+target_link_libraries(tactile_cloud_io_fuzz PUBLIC tactile_geom_fuzz liblzf::liblzf)
 target_compile_options(tactile_cloud_io_fuzz PRIVATE
   -fsanitize=fuzzer-no-link,${TACTILE_FUZZ_SANITIZERS} ${TACTILE_FUZZ_COMPILE_FLAGS})
 tactile_warnings(tactile_cloud_io_fuzz)

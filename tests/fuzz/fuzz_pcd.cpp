@@ -1,8 +1,7 @@
 // libFuzzer target for libeval's PCD reader (parse_pcd_cloud: own validation of header and
-// body, then PCL's decoder, from memory, so no temporary file). A tactile::Error is the
-// expected answer to bad bytes; any other exception escaping PCL, a sanitizer report (in
-// our code or in what PCL does with the bytes we let through) or a broken invariant is a
-// bug.
+// body, then our own decoder with liblzf for binary_compressed, from memory, so no
+// temporary file). A tactile::Error is the expected answer to bad bytes; any other
+// exception, a sanitizer report or a broken invariant is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -22,7 +21,6 @@ void require(bool condition) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   try {
-    // parse_pcd_cloud silences PCL's console output itself.
     const tactile::geom::PointCloud cloud = tactile::eval::parse_pcd_cloud(bytes, "fuzz");
     require(cloud.normals.empty() || cloud.normals.size() == cloud.size());
     for (const auto& [name, values] : cloud.scalars) require(values.size() == cloud.size());

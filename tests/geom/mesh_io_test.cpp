@@ -159,7 +159,7 @@ TEST_F(MeshIo, PlyPointCloudHasNoFaces) {
 TEST_F(MeshIo, PlyTruncatedHeaderIsAnErrorNotAHang) {
   const std::string path =
       put("h.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
-  expect_input_error([&] { read_mesh(path); }, path, "truncated PLY header (no end_header line)");
+  expect_input_error([&] { read_mesh(path); }, path, "bad header: no 'end_header' line");
 }
 
 TEST_F(MeshIo, PlyTruncatedBinaryDataNamesTheItem) {
@@ -188,9 +188,9 @@ TEST_F(MeshIo, PlyErrorsNameTheProblem) {
   } cases[] = {
       {"magic.ply", "plx\n", "not a PLY file"},
       {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n",
-       "PLY header line 2: unknown PLY format 'binary_middle_endian'"},
+       "bad header: unknown format 'binary_middle_endian'"},
       {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty real x\nend_header\n",
-       "PLY header line 4: unknown property type 'real'"},
+       "bad header: unknown property type 'real'"},
       {"index.ply", quad + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 4\n",
        "face index 0 refers to vertex index 4, but the file has 4 vertices"},
       {"nan.ply", quad + "0 0 0\n1 nan 0\n1 1 0\n0 1 0\n3 0 1 2\n",

@@ -3,8 +3,9 @@
 // step: two strategies are tried and the better one kept, then ICP refines it.
 //   (a) centroids and principal axes, with the 24 proper rotations that map one set of
 //       axes onto the other (sign and order of the axes are not determined by PCA);
-//   (b) FPFH features on voxel-downsampled clouds matched by RANSAC
-//       (PCL's FPFHEstimation + SampleConsensusPrerejective).
+//   (b) FPFH features on voxel-downsampled clouds matched by RANSAC with pre-rejection
+//       (Rusu et al. 2009, Buch et al. 2013; our own code, libeval/src/fpfh.hpp and
+//       ransac_prerejective.hpp).
 // Every candidate pose gets a quick screening ICP (point-to-plane, trimmed to `overlap`);
 // the best three continue with a short ICP, and the lowest trimmed RMS wins.
 // Details, the derived voxel size and the limits (symmetric shapes): doc/alignment.md.
@@ -25,7 +26,7 @@ struct CoarseOptions {
   double voxel_mm = 0.0;
   // FPFH radius (mm); 0 = 5 voxels. Normals for FPFH use a radius of 2 voxels.
   double feature_radius_mm = 0.0;
-  int ransac_iterations = 2000;  // SampleConsensusPrerejective's iterations (all are run)
+  int ransac_iterations = 2000;  // RANSAC iterations (all are run)
   // Fraction of compared points that have a counterpart in the reference: the short
   // ICPs keep this closest fraction (trimmed ICP) when scoring. 1 when the compared data
   // lie wholly on the reference (a reconstruction against its STL); lower it for two

@@ -1,4 +1,4 @@
-#include "ply_header.hpp"
+#include "tactile/geom/ply_header.hpp"
 
 #include <charconv>
 #include <set>
@@ -6,7 +6,7 @@
 
 #include "tactile/geom/error.hpp"
 
-namespace tactile::eval::detail {
+namespace tactile::geom {
 namespace {
 
 // Both the PLY 1.0 names and the sized aliases (int8 ... float64) that newer writers use.
@@ -25,10 +25,6 @@ bool parse_ply_type(const std::string& word, PlyType* type) {
     }
   }
   return false;
-}
-
-bool is_integer_type(PlyType type) {
-  return type != PlyType::kFloat32 && type != PlyType::kFloat64;
 }
 
 std::vector<std::string> split_words(const std::string& line) {
@@ -66,6 +62,7 @@ class HeaderParser {
     }
     if (!have_format) fail("no 'format' line");
     header_.body_offset = pos_;
+    header_.body_line = line_ + 1;
     return header_;
   }
 
@@ -78,6 +75,7 @@ class HeaderParser {
     *line = bytes_.substr(pos_, end - pos_);
     if (!line->empty() && line->back() == '\r') line->pop_back();
     pos_ = end + 1;
+    ++line_;
     return true;
   }
 
@@ -118,8 +116,7 @@ class HeaderParser {
     PlyProperty property;
     if (words.size() == 5 && words[1] == "list") {
       property.is_list = true;
-      if (!parse_ply_type(words[2], &property.count_type) ||
-          !is_integer_type(property.count_type)) {
+      if (!parse_ply_type(words[2], &property.count_type) || !ply_is_integer(property.count_type)) {
         fail("bad list count type '" + printable_excerpt(words[2]) + "'");
       }
       if (!parse_ply_type(words[3], &property.type)) {
@@ -151,6 +148,7 @@ class HeaderParser {
   const std::string& bytes_;
   const std::string& name_;
   std::size_t pos_ = 0;
+  std::size_t line_ = 0;  // lines read so far
   PlyHeader header_;
 };
 
@@ -174,6 +172,8 @@ std::size_t ply_type_size(PlyType type) {
   return 0;
 }
 
+bool ply_is_integer(PlyType type) { return type != PlyType::kFloat32 && type != PlyType::kFloat64; }
+
 bool PlyElement::has_lists() const {
   for (const PlyProperty& p : properties) {
     if (p.is_list) return true;
@@ -185,6 +185,19 @@ std::size_t PlyElement::fixed_stride() const {
   std::size_t stride = 0;
   for (const PlyProperty& p : properties) stride += ply_type_size(p.type);
   return stride;
+}
+
+std::uint64_t PlyElement::min_binary_bytes() const {
+  std::uint64_t bytes = 0;
+  for (const PlyProperty& p : properties) bytes += ply_type_size(p.is_list ? p.count_type : p.type);
+  return bytes;
+}
+
+const PlyProperty* PlyElement::find(const std::string& property_name) const {
+  for (const PlyProperty& p : properties) {
+    if (p.name == property_name) return &p;
+  }
+  return nullptr;
 }
 
 const PlyElement* PlyHeader::find(const std::string& element_name) const {
@@ -210,4 +223,4 @@ std::string printable_excerpt(const std::string& text, std::size_t max_chars) {
   return out;
 }
 
-}  // namespace tactile::eval::detail
+}  // namespace tactile::geom
