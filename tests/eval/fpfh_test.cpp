@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -227,6 +228,10 @@ TEST(Fpfh, AgreesWithPclFpfhEstimation) {
     worst = std::max(worst, max_diff);
     close += max_diff < 1e-3;
   }
+  std::printf(
+      "[pcl fpfh] %zu of %zu histograms within 1e-3 of PCL's in every bin; worst bin "
+      "difference %.3g\n",
+      close, ours.size(), worst);
   EXPECT_GE(close, ours.size() * 95 / 100) << "worst bin difference " << worst;
   EXPECT_LT(worst, 5.0);
 }
