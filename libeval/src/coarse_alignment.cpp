@@ -9,7 +9,6 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include "feature_alignment.hpp"
 #include "icp_engine.hpp"
@@ -141,8 +140,6 @@ std::vector<Candidate> candidates(const geom::PointCloud& compared,
         o.feature_radius_mm > 0.0 ? o.feature_radius_mm : kFeatureRadiusVoxels * p.voxel_mm;
     p.max_correspondence_mm = kRansacInlierVoxels * p.voxel_mm;
     p.iterations = o.ransac_iterations;
-    p.threads = o.threads > 0 ? o.threads
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     p.seed = o.seed;
     const detail::FeatureAlignment f =
         detail::align_by_features(compared.points, reference.points, p);

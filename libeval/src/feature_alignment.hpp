@@ -9,13 +9,12 @@
 namespace tactile::eval::detail {
 
 struct FeatureAlignmentParams {
-  double voxel_mm = 1.0;               // VoxelGrid leaf edge
-  double normal_radius_mm = 2.0;       // NormalEstimation radius
-  double feature_radius_mm = 5.0;      // FPFHEstimation radius
+  double voxel_mm = 1.0;               // voxel edge (voxel_downsample)
+  double normal_radius_mm = 2.0;       // PCA normals radius
+  double feature_radius_mm = 5.0;      // FPFH radius (SPFH and weighting)
   double max_correspondence_mm = 1.5;  // RANSAC inlier distance
   int iterations = 20000;              // RANSAC iterations
-  int threads = 1;  // unused: the loops run in the caller's TBB arena (coarse_align sizes it)
-  std::uint64_t seed = 1;  // RANSAC draws
+  std::uint64_t seed = 1;              // RANSAC draws
 };
 
 struct FeatureAlignment {
