@@ -13,10 +13,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(GNUInstallDirs)
 
 # Parts of the build (DESIGN.md, doc/build.md). The core (all of these OFF) is libgeom,
-# libeval, libsense and `tactile` on Eigen, Embree, TBB, assimp, CLI11, nlohmann-json and
-# libpng alone. Each heavy part is either a module loaded on demand
-# (libtactile_part_NAME.so, tactile/geom/optional_part.hpp) or an executable of its own
-# (tactile-ml), so that programs map only the libraries their commands use.
+# libeval, libsense and `tactile` on Eigen, Embree, TBB, assimp, CLI11, nlohmann-json,
+# libpng and liblzf (one small library: PCD files without PCL) alone. Each heavy part is
+# either a module loaded on demand (libtactile_part_NAME.so, tactile/geom/optional_part.hpp)
+# or an executable of its own (tactile-ml), so that programs map only the libraries their
+# commands use.
 option(TACTILE_WITH_ML "LibTorch: librl, libclassify and tactile-ml (rl, texture, pipeline)" ON)
 option(TACTILE_WITH_ROS "ROS 1 bags: recordings and point clouds (rosbag_storage)" ON)
 option(TACTILE_WITH_PCL "PCL: the Kinect cloud filters (plane, clusters, outliers)" ON)
@@ -51,6 +52,7 @@ find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
+find_package(liblzf REQUIRED CONFIG)  # binary_compressed PCD, decoded by libeval itself
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
@@ -61,7 +63,7 @@ if(TACTILE_WITH_CAD)
 endif()
 if(TACTILE_WITH_PCL)
   find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus
-                                            segmentation features registration octree)
+                                            segmentation features registration)
 endif()
 # Transitional: OpenCV (heat maps, figures, depth PNGs) until the libpng port lands.
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)

@@ -16,7 +16,7 @@ done
 
 core_packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libembree-dev libassimp-dev libtbb-dev libpng-dev
+  libeigen3-dev libembree-dev libassimp-dev libtbb-dev libpng-dev liblzf-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
 )
 packages=(
@@ -30,6 +30,8 @@ packages=(
   libspdlog-dev libfmt-dev
   # PCL part (Kinect cloud filters) and transitional image I/O
   libpcl-dev libopencv-dev
+  # libeval: binary_compressed PCD (LZF)
+  liblzf-dev
   # libsense: magnetometer calibration
   libceres-dev
   # FREENECT part: Kinect v1 (live capture; its fakenect library replays dumps in the tests)

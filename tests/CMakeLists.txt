@@ -21,15 +21,19 @@ if(TACTILE_BUILD_TESTS)
       target_link_libraries(eval_tests PRIVATE CGAL::CGAL)
       target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_CGAL=1)
     endif()
-    # Test helpers may use libraries libeval hides, as independent references.
+    # The FPFH, RANSAC and PCD-decoder tests call libeval's private functions.
+    target_include_directories(eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/libeval/src)
+    target_link_libraries(eval_tests PRIVATE TBB::tbb)
+    # Test helpers may use libraries libeval does not, as independent references.
     if(OpenCV_FOUND)  # transitional: reading heat maps back
       target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS})
       target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     endif()
+    # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_pcl_test.cpp).
     if(TACTILE_WITH_PCL)
       target_link_libraries(eval_tests PRIVATE ${PCL_LIBRARIES})
       target_include_directories(eval_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-      target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_PCL=1)
+      target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_PCL=1 ${PCL_DEFINITIONS})
     endif()
   endif()
 
