@@ -39,7 +39,6 @@ find_package(Threads REQUIRED)
 # libeval
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features registration octree segmentation filters sample_consensus)
 find_package(CGAL REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # libsense: ROS 1 bags. Its config pulls in pluginlib and ament_cmake_core, which run a
 # python3 that must have `ament_package`: Debian's, not the first one on PATH.
 if(EXISTS /usr/bin/python3)

@@ -3,7 +3,7 @@
 #   make test   build and run the whole test suite (ctest)
 #   make fuzz   build the libFuzzer targets with clang and run each for a bounded time
 #   make asan   build and run the libgeom suite under AddressSanitizer + UBSan
-#   make asan-all  the same for every suite (PCL/OpenCV translation units included)
+#   make asan-all  the same for every suite (PCL translation units included)
 #   make bench  build and run the benchmarks (apps/bench)
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=

@@ -1,5 +1,5 @@
 # libclassify: tactile time series, texture data sets and their classifiers. Depends on
-# libsense (recordings). LibTorch and OpenCV stay inside src/*.cpp (public headers: Eigen,
+# libsense (recordings). LibTorch stays inside src/*.cpp (public headers: Eigen,
 # the standard library and libsense types); only src/classifier.cpp includes torch.
 file(GLOB TACTILE_CLASSIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(tactile_classify ${TACTILE_CLASSIFY_SOURCES})
@@ -8,5 +8,5 @@ target_include_directories(tactile_classify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 tactile_warnings(tactile_classify)
 target_link_libraries(tactile_classify
   PUBLIC tactile::sense
-  PRIVATE ${TORCH_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
-target_include_directories(tactile_classify SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+  PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+target_include_directories(tactile_classify SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

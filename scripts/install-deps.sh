@@ -12,8 +12,12 @@ packages=(
   libocct-data-exchange-dev
   # apps
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  # libgeom: PNG files (libpng) and figure drawing (Anti-Grain Geometry, static)
+  libpng-dev libagg-dev
   # libeval
-  libpcl-dev libopencv-dev
+  libpcl-dev
+  # libsense: depth images (TIFF; PNG through libgeom)
+  libtiff-dev
   # libsense: magnetometer calibration
   libceres-dev
   # libsense: Kinect v1 (live capture; its fakenect library replays dumps in the tests)

@@ -8,11 +8,15 @@ if(TACTILE_BUILD_TESTS)
   file(GLOB TACTILE_EVAL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
   if(TACTILE_EVAL_TESTS)
     tactile_add_gtest(eval_tests SOURCES ${TACTILE_EVAL_TESTS} LIBS tactile::eval)
-    # Test helpers may use the libraries libeval hides (OpenCV to read images back, CGAL
-    # (tests/eval/cgal_hausdorff.cpp cross-checks the Hausdorff distances)
-    # and PCL as independent references).
-    target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} CGAL::CGAL)  # CGAL: cgal_hausdorff.cpp
-    target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+    # Test helpers may use the libraries libeval hides (CGAL: tests/eval/cgal_hausdorff.cpp
+    # cross-checks the Hausdorff distances; PCL as an independent reference).
+    target_link_libraries(eval_tests PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)
+    target_include_directories(eval_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    # The CloudCompare parity test reads a real Kinect depth TIFF with libsense's reader.
+    if(TARGET tactile_sense)
+      target_link_libraries(eval_tests PRIVATE tactile::sense)
+      target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_SENSE=1)
+    endif()
   endif()
 
   file(GLOB TACTILE_SENSE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sense/*.cpp)

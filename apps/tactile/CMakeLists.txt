@@ -18,9 +18,7 @@ tactile_warnings(tactile_cli_core)
 target_compile_definitions(tactile_cli_core PUBLIC TACTILE_VERSION="${PROJECT_VERSION}")
 target_include_directories(tactile_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tactile_cli_core PUBLIC tactile::geom tactile::eval tactile::sense
-                                              CLI11::CLI11 nlohmann_json::nlohmann_json
-                                              ${OpenCV_LIBS})  # line_plot.cpp: figures
-target_include_directories(tactile_cli_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+                                              CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(tactile main.cpp commands.cpp)
 tactile_warnings(tactile)

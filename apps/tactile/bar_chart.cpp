@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "plot_ticks.hpp"
-#include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/png_io.hpp"
+#include "tactile/geom/raster_draw.hpp"
 
 namespace tactile::cli {
 namespace {
@@ -41,23 +40,23 @@ void write_bar_chart_png(const std::string& path, const std::vector<std::string>
   y1 = std::ceil(y1 / step) * step;
 
   const int left = 80, right = 20, top = 80, bottom = 60;
-  cv::Mat image(o.height_px, o.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  geom::RgbImage image(o.width_px, o.height_px, geom::Rgb8{255, 255, 255});
   const int w = o.width_px - left - right;
   const int h = o.height_px - top - bottom;
   auto ypx = [&](double y) {
     return top + h - static_cast<int>(std::lround((y - y0) / (y1 - y0) * h));
   };
-  const cv::Scalar black(0, 0, 0), grey(220, 220, 220);
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const geom::Rgb8 black{0, 0, 0}, grey{220, 220, 220};
+  // Label heights (px of a capital), the sizes of the figures' earlier Hershey labels.
+  const double tick_px = 9.5, label_px = 10.5, title_px = 12.5;
   for (double y = y0; y <= y1 + 1e-9; y += step) {
-    cv::line(image, cv::Point(left, ypx(y)), cv::Point(left + w, ypx(y)), grey, 1);
-    cv::putText(image, format_tick(y), cv::Point(left - 55, ypx(y) + 5), font, 0.45, black, 1,
-                cv::LINE_AA);
+    geom::fill_rect(image, left, ypx(y), left + w, ypx(y), grey);
+    geom::draw_text(image, format_tick(y), {left - 55, ypx(y) + 5}, tick_px, black);
   }
-  cv::line(image, cv::Point(left, ypx(0.0)), cv::Point(left + w, ypx(0.0)), black, 1);
+  geom::fill_rect(image, left, ypx(0.0), left + w, ypx(0.0), black);
 
-  const cv::Scalar palette[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},
-                                {40, 39, 214},  {189, 103, 148}, {75, 86, 140}};
+  const geom::Rgb8 palette[] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},
+                                {214, 39, 40},  {148, 103, 189}, {140, 86, 75}};
   const double group_w = static_cast<double>(w) / groups.size();
   const double bar_w = 0.8 * group_w / series.size();
   for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -67,43 +66,30 @@ void write_bar_chart_png(const std::string& path, const std::vector<std::string>
       if (!std::isfinite(s.value[g])) continue;
       const int x0 = static_cast<int>(std::lround(gx + k * bar_w));
       const int x1 = static_cast<int>(std::lround(gx + (k + 1) * bar_w)) - 2;
-      cv::rectangle(image, cv::Point(x0, ypx(0.0)), cv::Point(x1, ypx(s.value[g])), palette[k % 6],
-                    cv::FILLED);
+      geom::fill_rect(image, x0, ypx(0.0), x1, ypx(s.value[g]), palette[k % 6]);
       const double e = error_of(s, g);
       if (e > 0.0) {
         const int xm = (x0 + x1) / 2;
-        cv::line(image, cv::Point(xm, ypx(s.value[g] - e)), cv::Point(xm, ypx(s.value[g] + e)),
-                 black, 1, cv::LINE_AA);
+        geom::draw_line(image, {xm, ypx(s.value[g] - e)}, {xm, ypx(s.value[g] + e)}, black);
         for (double end : {s.value[g] - e, s.value[g] + e}) {
-          cv::line(image, cv::Point(xm - 4, ypx(end)), cv::Point(xm + 4, ypx(end)), black, 1);
+          geom::fill_rect(image, xm - 4, ypx(end), xm + 4, ypx(end), black);
         }
       }
     }
-    int baseline = 0;
-    const cv::Size size = cv::getTextSize(groups[g], font, 0.5, 1, &baseline);
-    cv::putText(
-        image, groups[g],
-        cv::Point(static_cast<int>(left + (g + 0.5) * group_w) - size.width / 2, top + h + 25),
-        font, 0.5, black, 1, cv::LINE_AA);
+    geom::draw_text(image, groups[g], {left + (g + 0.5) * group_w, top + h + 25}, label_px, black,
+                    geom::TextAlign::centre);
   }
-  cv::rectangle(image, cv::Point(left, top), cv::Point(left + w, top + h), black, 1);
-  cv::putText(image, o.title, cv::Point(left + 140, 24), font, 0.6, black, 1, cv::LINE_AA);
-  cv::putText(image, o.y_label, cv::Point(10, top - 8), font, 0.5, black, 1, cv::LINE_AA);
+  geom::draw_rect(image, left, top, left + w, top + h, black);
+  geom::draw_text(image, o.title, {left + 140, 24}, title_px, black);
+  geom::draw_text(image, o.y_label, {10, top - 8}, label_px, black);
   for (std::size_t k = 0; k < series.size(); ++k) {
     // One row between the title and the plot, so that no bar is hidden.
     const int column = (w - 60) / static_cast<int>(series.size());
-    const cv::Point at(left + 60 + column * static_cast<int>(k), top - 22);
-    cv::rectangle(image, at + cv::Point(0, -10), at + cv::Point(18, 2), palette[k % 6], cv::FILLED);
-    cv::putText(image, series[k].label, at + cv::Point(25, 0), font, 0.45, black, 1, cv::LINE_AA);
+    const int x = left + 60 + column * static_cast<int>(k), y = top - 22;
+    geom::fill_rect(image, x, y - 10, x + 18, y + 2, palette[k % 6]);
+    geom::draw_text(image, series[k].label, {x + 25, y}, tick_px, black);
   }
-  geom::write_file_atomically_via_path(path, [&](const std::string& tmp) {
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".png", image, bytes)) throw Error(path, "PNG encoding failed");
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw Error(path, "cannot create the file");
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-    if (std::fclose(f) != 0 || !ok) throw Error(path, "cannot write the file");
-  });
+  geom::write_png(path, image);
 }
 
 }  // namespace tactile::cli

@@ -1,5 +1,6 @@
 #pragma once
-// A grouped bar chart with error bars as PNG (OpenCV), for Figure 5.1-like comparisons.
+// A grouped bar chart with error bars as PNG (libgeom's raster layer), for Figure 5.1-like
+// comparisons.
 #include <string>
 #include <vector>
 

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "plot_ticks.hpp"
-#include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/png_io.hpp"
+#include "tactile/geom/raster_draw.hpp"
 
 namespace tactile::cli {
 
@@ -32,58 +31,47 @@ void write_line_plot_png(const std::string& path, const std::vector<PlotSeries>&
   y1 = std::ceil(y1 / ystep) * ystep;
 
   const int left = 90, right = 30, top = 50, bottom = 70;
-  cv::Mat image(o.height_px, o.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  geom::RgbImage image(o.width_px, o.height_px, geom::Rgb8{255, 255, 255});
   const int w = o.width_px - left - right;
   const int h = o.height_px - top - bottom;
   auto px = [&](double x, double y) {
-    return cv::Point(left + static_cast<int>(std::lround((x - x0) / (x1 - x0) * w)),
-                     top + h - static_cast<int>(std::lround(y / y1 * h)));
+    return Eigen::Vector2d(left + std::lround((x - x0) / (x1 - x0) * w),
+                           top + h - std::lround(y / y1 * h));
   };
-  const cv::Scalar black(0, 0, 0), grey(220, 220, 220);
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const geom::Rgb8 black{0, 0, 0}, grey{220, 220, 220};
+  // Label heights (px of a capital), the sizes of the figures' earlier Hershey labels.
+  const double tick_px = 9.5, label_px = 10.5, title_px = 12.5;
   for (double y = 0.0; y <= y1 + 1e-9; y += ystep) {
-    cv::line(image, px(x0, y), px(x1, y), grey, 1);
-    cv::putText(image, format_tick(y), px(x0, y) + cv::Point(-60, 5), font, 0.45, black, 1,
-                cv::LINE_AA);
+    geom::draw_line(image, px(x0, y), px(x1, y), grey);
+    geom::draw_text(image, format_tick(y), px(x0, y) + Eigen::Vector2d(-60, 5), tick_px, black);
   }
   const double xstep = tick_step(x1 - x0, 6);
   for (double x = std::ceil(x0 / xstep) * xstep; x <= x1 + 1e-9; x += xstep) {
-    cv::line(image, px(x, 0.0), px(x, 0.0) + cv::Point(0, 5), black, 1);
-    cv::putText(image, format_tick(x), px(x, 0.0) + cv::Point(-12, 22), font, 0.45, black, 1,
-                cv::LINE_AA);
+    geom::draw_line(image, px(x, 0.0), px(x, 0.0) + Eigen::Vector2d(0, 5), black);
+    geom::draw_text(image, format_tick(x), px(x, 0.0) + Eigen::Vector2d(-12, 22), tick_px, black);
   }
-  cv::rectangle(image, cv::Point(left, top), cv::Point(left + w, top + h), black, 1);
-  cv::putText(image, o.title, cv::Point(left + 140, 24), font, 0.6, black, 1, cv::LINE_AA);
-  cv::putText(image, o.x_label, cv::Point(left + w / 2 - 80, o.height_px - 20), font, 0.5, black, 1,
-              cv::LINE_AA);
-  cv::putText(image, o.y_label, cv::Point(10, top - 8), font, 0.5, black, 1, cv::LINE_AA);
+  geom::draw_rect(image, left, top, left + w, top + h, black);
+  geom::draw_text(image, o.title, {left + 140, 24}, title_px, black);
+  geom::draw_text(image, o.x_label, {left + w / 2 - 80, o.height_px - 20}, label_px, black);
+  geom::draw_text(image, o.y_label, {10, top - 8}, label_px, black);
 
-  const cv::Scalar palette[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},
-                                {40, 39, 214},  {189, 103, 148}, {75, 86, 140}};
+  const geom::Rgb8 palette[] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},
+                                {214, 39, 40},  {148, 103, 189}, {140, 86, 75}};
   for (std::size_t k = 0; k < series.size(); ++k) {
-    const cv::Scalar colour = palette[k % 6];
+    const geom::Rgb8 colour = palette[k % 6];
     const PlotSeries& s = series[k];
-    std::vector<cv::Point> points;
+    std::vector<Eigen::Vector2d> points;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) points.push_back(px(s.x[i], s.y[i]));
     }
-    for (std::size_t i = 1; i < points.size(); ++i) {
-      cv::line(image, points[i - 1], points[i], colour, 2, cv::LINE_AA);
-    }
-    for (const cv::Point& p : points) cv::circle(image, p, 4, colour, cv::FILLED, cv::LINE_AA);
-    const cv::Point legend(left + 15, top + 22 + 22 * static_cast<int>(k));
-    cv::line(image, legend, legend + cv::Point(25, 0), colour, 2, cv::LINE_AA);
-    cv::putText(image, s.label, legend + cv::Point(32, 5), font, 0.5, black, 1, cv::LINE_AA);
+    geom::draw_polyline(image, points, colour, 2.0);
+    for (const Eigen::Vector2d& p : points) geom::fill_circle(image, p, 4.5, colour);
+    const Eigen::Vector2d legend(left + 15, top + 22 + 22 * static_cast<int>(k));
+    geom::draw_line(image, legend, legend + Eigen::Vector2d(25, 0), colour, 2.0,
+                    geom::LineCap::round);
+    geom::draw_text(image, s.label, legend + Eigen::Vector2d(32, 5), label_px, black);
   }
-  geom::write_file_atomically_via_path(path, [&](const std::string& tmp) {
-    // The temporary name keeps the .png extension (StagedOutputs), imwrite dispatches on it.
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".png", image, bytes)) throw Error(path, "PNG encoding failed");
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw Error(path, "cannot create the file");
-    const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-    if (std::fclose(f) != 0 || !ok) throw Error(path, "cannot write the file");
-  });
+  geom::write_png(path, image);
 }
 
 }  // namespace tactile::cli

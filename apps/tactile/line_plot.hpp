@@ -1,5 +1,5 @@
 #pragma once
-// A small line chart as PNG (OpenCV), for the experiments' curves.
+// A small line chart as PNG (libgeom's raster layer), for the experiments' curves.
 #include <string>
 #include <vector>
 

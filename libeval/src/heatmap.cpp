@@ -3,36 +3,65 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
-#include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/png_io.hpp"
+#include "tactile/geom/raster_draw.hpp"
 
 namespace tactile::eval {
 namespace {
+
+using geom::Rgb8;
+using geom::RgbImage;
 
 constexpr int kMargin = 50;
 constexpr int kBarWidth = 24;
 constexpr int kBarSpace = 110;
 
-// Colour of t in [0, 1] as BGR: a diverging blue-white-red map, or a sequential one.
-cv::Vec3b colour(double t, bool diverging) {
+const Rgb8 kBlack{0, 0, 0};
+
+// Colour of t in [0, 1]: a diverging blue-white-red map, or a sequential one.
+Rgb8 colour(double t, bool diverging) {
   t = std::clamp(t, 0.0, 1.0);
   if (diverging) {
     const double s = 2.0 * t - 1.0;  // -1 blue .. 0 white .. +1 red
-    const auto fade = [](double x) { return static_cast<uchar>(std::lround(255.0 * (1.0 - x))); };
-    if (s < 0) return {255, fade(-s * 0.8), fade(-s)};
-    return {fade(s), fade(s * 0.8), 255};
+    const auto fade = [](double x) {
+      return static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - x)));
+    };
+    if (s < 0) return {fade(-s), fade(-s * 0.8), 255};
+    return {255, fade(s * 0.8), fade(s)};
   }
-  // Sequential: dark blue -> green -> yellow (viridis-like, three linear segments).
-  const cv::Vec3d stops[] = {{84, 1, 68}, {140, 145, 33}, {37, 231, 253}};
+  // Sequential: dark blue -> green -> yellow (viridis-like, three linear segments), RGB.
+  const Eigen::Vector3d stops[] = {{68, 1, 84}, {33, 145, 140}, {253, 231, 37}};
   const double x = t * 2.0;
   const int i = std::min(static_cast<int>(x), 1);
   const double f = x - i;
-  const cv::Vec3d c = stops[i] * (1.0 - f) + stops[i + 1] * f;
-  return {static_cast<uchar>(c[0]), static_cast<uchar>(c[1]), static_cast<uchar>(c[2])};
+  const Eigen::Vector3d c = stops[i] * (1.0 - f) + stops[i + 1] * f;
+  return {static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
+          static_cast<std::uint8_t>(c[2])};
+}
+
+// Sums of `values` (h x w, row-major) over the (2r + 1)^2 box about each pixel, the image
+// padded with zeros (the box filter without normalisation), through a summed-area table.
+std::vector<double> box_sums(const std::vector<double>& values, int w, int h, int r) {
+  const auto at = [w](int x, int y) { return static_cast<std::size_t>(y) * (w + 1) + x; };
+  std::vector<double> table(static_cast<std::size_t>(w + 1) * (h + 1), 0.0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      table[at(x + 1, y + 1)] = values[static_cast<std::size_t>(y) * w + x] + table[at(x, y + 1)] +
+                                table[at(x + 1, y)] - table[at(x, y)];
+    }
+  }
+  std::vector<double> sums(values.size());
+  for (int y = 0; y < h; ++y) {
+    const int y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
+    for (int x = 0; x < w; ++x) {
+      const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
+      sums[static_cast<std::size_t>(y) * w + x] =
+          table[at(x1, y1)] - table[at(x0, y1)] - table[at(x1, y0)] + table[at(x0, y0)];
+    }
+  }
+  return sums;
 }
 
 struct Range {
@@ -61,21 +90,20 @@ Range colour_range(const std::vector<double>& values, const std::vector<std::uin
   return {*lo, *hi > *lo ? *hi : *lo + 1e-3};
 }
 
-void draw_colour_bar(cv::Mat& image, const Range& range, bool diverging, int top, int height) {
-  const int x0 = image.cols - kBarSpace + 10;
+void draw_colour_bar(RgbImage& image, const Range& range, bool diverging, int top, int height) {
+  const int x0 = image.width() - kBarSpace + 10;
   for (int y = 0; y < height; ++y) {
-    const cv::Vec3b c = colour(1.0 - static_cast<double>(y) / (height - 1), diverging);
-    cv::line(image, {x0, top + y}, {x0 + kBarWidth, top + y}, cv::Scalar(c[0], c[1], c[2]));
+    const Rgb8 c = colour(1.0 - static_cast<double>(y) / (height - 1), diverging);
+    geom::fill_rect(image, x0, top + y, x0 + kBarWidth, top + y, c);
   }
-  cv::rectangle(image, {x0, top}, {x0 + kBarWidth, top + height}, cv::Scalar(0, 0, 0));
+  geom::draw_rect(image, x0, top, x0 + kBarWidth, top + height, kBlack);
   for (int k = 0; k <= 4; ++k) {
     const double value = range.high - (range.high - range.low) * k / 4.0;
     const int y = top + (height - 1) * k / 4;
     char label[32];
     std::snprintf(label, sizeof label, "%+.3f", value);
-    cv::line(image, {x0 + kBarWidth, y}, {x0 + kBarWidth + 4, y}, cv::Scalar(0, 0, 0));
-    cv::putText(image, label, {x0 + kBarWidth + 6, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    geom::fill_rect(image, x0 + kBarWidth, y, x0 + kBarWidth + 4, y, kBlack);
+    geom::draw_text(image, label, {x0 + kBarWidth + 6, y + 4}, 8.5, kBlack);
   }
 }
 
@@ -98,59 +126,47 @@ void write_heatmap_png(const std::string& path, const std::vector<Eigen::Vector3
   const int plot_w = options.width_px;
   const int plot_h =
       std::clamp(static_cast<int>(plot_w * extent.y() / extent.x()), 100, 4 * plot_w);
-  cv::Mat sum(plot_h, plot_w, CV_64F, cv::Scalar(0)), count(plot_h, plot_w, CV_32S, cv::Scalar(0));
+  const std::size_t pixels = static_cast<std::size_t>(plot_w) * plot_h;
+  std::vector<double> sum(pixels, 0.0), count(pixels, 0.0);
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!valid.empty() && !valid[i]) continue;
     const int px =
         std::min(plot_w - 1, static_cast<int>((points[i].x() - lo.x()) / extent.x() * plot_w));
     const int py =
         std::min(plot_h - 1, static_cast<int>((hi.y() - points[i].y()) / extent.y() * plot_h));
-    sum.at<double>(py, px) += values[i];
-    count.at<int>(py, px) += 1;
+    const std::size_t k = static_cast<std::size_t>(py) * plot_w + px;
+    sum[k] += values[i];
+    count[k] += 1.0;
   }
   // Sparse clouds leave empty pixels between points: an empty pixel takes the mean of the
-  // points within `radius` pixels (box filters of sum and count), so the map reads as a
+  // points within `radius` pixels (box sums of sum and count), so the map reads as a
   // surface while pixels far from any point stay white.
-  const double points_per_pixel =
-      static_cast<double>(points.size()) / (static_cast<double>(plot_w) * plot_h);
+  const double points_per_pixel = static_cast<double>(points.size()) / static_cast<double>(pixels);
   const int radius =
       std::clamp(static_cast<int>(std::ceil(1.5 / std::sqrt(points_per_pixel + 1e-12))), 1, 25);
-  cv::Mat count_f;
-  count.convertTo(count_f, CV_64F);
-  cv::Mat sum_near, count_near;
-  const cv::Size box(2 * radius + 1, 2 * radius + 1);
-  cv::boxFilter(sum, sum_near, CV_64F, box, {-1, -1}, false);
-  cv::boxFilter(count_f, count_near, CV_64F, box, {-1, -1}, false);
+  const std::vector<double> sum_near = box_sums(sum, plot_w, plot_h, radius);
+  const std::vector<double> count_near = box_sums(count, plot_w, plot_h, radius);
 
-  cv::Mat image(plot_h + 2 * kMargin, plot_w + 2 * kMargin + kBarSpace, CV_8UC3,
-                cv::Scalar(255, 255, 255));
-  cv::Mat plot = image(cv::Rect(kMargin, kMargin, plot_w, plot_h));
+  RgbImage image(plot_w + 2 * kMargin + kBarSpace, plot_h + 2 * kMargin, Rgb8{255, 255, 255});
   for (int y = 0; y < plot_h; ++y) {
     for (int x = 0; x < plot_w; ++x) {
-      const int n = count.at<int>(y, x);
-      const double near = count_near.at<double>(y, x);
+      const std::size_t k = static_cast<std::size_t>(y) * plot_w + x;
+      const double n = count[k];
+      const double near = count_near[k];
       if (n == 0 && near < 0.5) continue;
-      const double v = n > 0 ? sum.at<double>(y, x) / n : sum_near.at<double>(y, x) / near;
-      plot.at<cv::Vec3b>(y, x) =
+      const double v = n > 0 ? sum[k] / n : sum_near[k] / near;
+      image.at(kMargin + x, kMargin + y) =
           colour((v - range.low) / (range.high - range.low), options.diverging);
     }
   }
-  cv::rectangle(image, {kMargin - 1, kMargin - 1}, {kMargin + plot_w, kMargin + plot_h},
-                cv::Scalar(0, 0, 0));
-  cv::putText(image, options.title, {kMargin, kMargin - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  geom::draw_rect(image, kMargin - 1, kMargin - 1, kMargin + plot_w, kMargin + plot_h, kBlack);
+  geom::draw_text(image, options.title, {kMargin, kMargin - 18}, 12.5, kBlack);
   char extent_label[96];
   std::snprintf(extent_label, sizeof extent_label, "x %.1f..%.1f mm, y %.1f..%.1f mm (top view)",
                 lo.x(), hi.x(), lo.y(), hi.y());
-  cv::putText(image, extent_label, {kMargin, kMargin + plot_h + 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  geom::draw_text(image, extent_label, {kMargin, kMargin + plot_h + 30}, 9.5, Rgb8{60, 60, 60});
   draw_colour_bar(image, range, options.diverging, kMargin, plot_h);
-
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) throw Error(path, "PNG encoding failed");
-  geom::write_file_atomically(path, [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-  });
+  geom::write_png(path, image);
 }
 
 }  // namespace tactile::eval

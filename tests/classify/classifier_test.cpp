@@ -8,6 +8,7 @@
 #include "tactile/classify/metrics.hpp"
 #include "tactile/classify/plots.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/png_io.hpp"
 #include "test_data.hpp"
 
 namespace tactile::classify {
@@ -252,6 +253,20 @@ TEST(ClassifyPlots, ConfusionAndCurvesArePngFiles) {
     in.read(magic, 4);
     EXPECT_EQ(std::string(magic + 1, 3), "PNG") << name;
   }
+  // Read back: the layout's sizes, and the first cell filled by its row share (white to
+  // blue), sampled in its corner away from the border and the centred labels.
+  const geom::RgbImage curves = geom::read_png_rgb((dir / "curves.png").string());
+  EXPECT_EQ(curves.width(), 900);
+  EXPECT_EQ(curves.height(), 420);
+  const geom::RgbImage matrix = geom::read_png_rgb((dir / "cm.png").string());
+  const int n = static_cast<int>(cm.classes.size());
+  EXPECT_EQ(matrix.height(), 80 + 90 * n + 60);
+  EXPECT_GE(matrix.width(), 130 + 90 * n + 30);
+  const double share = static_cast<double>(cm.counts(0, 0)) / cm.counts.row(0).sum();
+  const geom::Rgb8 fill = matrix.at(130 + 3, 80 + 3);
+  EXPECT_NEAR(fill.r, 255 - 230 * share, 1.0);
+  EXPECT_NEAR(fill.g, 255 - 200 * share, 1.0);
+  EXPECT_EQ(fill.b, 255);
   EXPECT_THROW(write_training_curves_png((dir / "none.png").string(), {}, "x"), InputError);
 }
 

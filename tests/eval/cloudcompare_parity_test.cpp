@@ -26,7 +26,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -40,6 +39,9 @@
 #include "tactile/eval/distance_stats.hpp"
 #include "tactile/eval/mesh_sampling.hpp"
 #include "tactile/geom/closest_point_on_triangle.hpp"
+#ifdef TACTILE_HAVE_SENSE
+#include "tactile/sense/depth_image_io.hpp"
+#endif
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
 
@@ -521,15 +523,20 @@ TEST_F(CloudCompareParity, RealKinectScanAgainstItsDepthMesh) {
   const std::string depth_path =
       kSharedData + "/kinect/pcl/frame_20121214T142255.814212_depth.tiff";
   if (!fs::exists(depth_path)) GTEST_SKIP() << depth_path << " absent (shared data)";
-  const cv::Mat depth = cv::imread(depth_path, cv::IMREAD_ANYDEPTH);
-  ASSERT_EQ(depth.type(), CV_16UC1);
+#ifndef TACTILE_HAVE_SENSE
+  GTEST_SKIP() << "libsense (the depth image reader) is not part of this build";
+#else
+  // 16-bit TIFF in mm: one stored unit per mm, so the floats are the stored integers.
+  const sense::DepthImage depth = sense::read_depth_image(depth_path);
+  ASSERT_EQ(depth.width, 640);
+  ASSERT_EQ(depth.height, 480);
   // Back-projection with the capture's intrinsics (fx = fy = 525, cx = 320, cy = 240).
   const auto point = [&](int u, int v) {
-    const double z = depth.at<std::uint16_t>(v, u);
+    const double z = depth.at(u, v);
     return to_float(Vector3d((u - 320.0) * z / 525.0, (v - 240.0) * z / 525.0, z));
   };
-  const auto valid = [&](int u, int v) { return depth.at<std::uint16_t>(v, u) != 0; };
-  const int step = 4, cols = (depth.cols - 1) / step + 1, rows = (depth.rows - 1) / step + 1;
+  const auto valid = [&](int u, int v) { return depth.at(u, v) != 0.0f; };
+  const int step = 4, cols = (depth.width - 1) / step + 1, rows = (depth.height - 1) / step + 1;
   Mesh mesh;
   std::vector<int> index(cols * rows, -1);
   for (int r = 0; r < rows; ++r) {
@@ -553,8 +560,8 @@ TEST_F(CloudCompareParity, RealKinectScanAgainstItsDepthMesh) {
     }
   }
   std::vector<Vector3d> compared;
-  for (int v = 3; v < depth.rows; v += step) {
-    for (int u = 1; u < depth.cols; u += step) {
+  for (int v = 3; v < depth.height; v += step) {
+    for (int u = 1; u < depth.width; u += step) {
       if (valid(u, v)) compared.push_back(point(u, v));
     }
   }
@@ -562,6 +569,7 @@ TEST_F(CloudCompareParity, RealKinectScanAgainstItsDepthMesh) {
             << mesh.triangle_count() << " triangles; " << compared.size() << " compared points\n";
   ASSERT_GT(mesh.triangle_count(), 10000u);
   expect_parity(run_pair("kinect frame", mesh, mesh.vertices, compared));
+#endif
 }
 
 // Two real Stanford-bunny views (PCL's subsets, metres -> mm), C2C only: bun4 against bun0.

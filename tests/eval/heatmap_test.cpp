@@ -4,9 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/png_io.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -29,15 +29,18 @@ TEST(Heatmap, PositiveRegionIsRedNegativeBlueAndNothingElseIsWritten) {
   HeatmapOptions options;
   options.width_px = 400;
   write_heatmap_png(path, points, values, {}, options);
-  const cv::Mat image = cv::imread(path);
-  ASSERT_FALSE(image.empty());
+  const geom::RgbImage image = geom::read_png_rgb(path);
+  // 400 px plot, 50 px margins, 110 px colour bar; 100 x 50 mm -> 400 x 200 px.
+  EXPECT_EQ(image.width(), 400 + 2 * 50 + 110);
+  EXPECT_EQ(image.height(), 200 + 2 * 50);
   // Plot area starts at the 50 px margin; sample a quarter and three quarters across.
-  const cv::Vec3b left = image.at<cv::Vec3b>(50 + 100, 50 + 100);
-  const cv::Vec3b right = image.at<cv::Vec3b>(50 + 100, 50 + 300);
-  EXPECT_GT(left[0], 200);  // blue channel high
-  EXPECT_LT(left[2], 60);
-  EXPECT_GT(right[2], 200);  // red channel high
-  EXPECT_LT(right[0], 60);
+  const geom::Rgb8 left = image.at(50 + 100, 50 + 100);
+  const geom::Rgb8 right = image.at(50 + 300, 50 + 100);
+  EXPECT_GT(left.b, 200);  // blue channel high
+  EXPECT_LT(left.r, 60);
+  EXPECT_GT(right.r, 200);  // red channel high
+  EXPECT_LT(right.b, 60);
+  EXPECT_EQ(image.at(5, 5), (geom::Rgb8{255, 255, 255}));  // the margin stays white
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1u);

@@ -54,7 +54,7 @@ tactile_add_fuzzer(fuzz_contacts_csv ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_contacts_c
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/contacts)
 
 # libeval's cloud readers, instrumented like libgeom above. Only the cloud I/O sources: the
-# rest of libeval (PCL registration, OpenCV) is not needed by these parsers and would
+# rest of libeval (PCL registration, heat maps) is not needed by these parsers and would
 # cost minutes to compile a second time.
 set(_cloud_io_sources cloud_io.cpp ply_header.cpp ply_reader.cpp ply_cloud_writer.cpp
                       pcd_header.cpp pcd_io.cpp xyz_io.cpp)

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/png_io.hpp"
 #include "tactile/sense/depth_image_io.hpp"
 #include "tactile/sense/depth_to_cloud.hpp"
 #include "tactile/sense/kinect_disparity.hpp"
@@ -164,6 +166,89 @@ TEST(DepthImageIo, PngRoundTripsMillimetres) {
   fs::remove_all(dir);
 }
 
+TEST(DepthImageIo, PngRoundTripsEverySixteenBitValueExactly) {
+  const fs::path dir = temp_dir("png16");
+  DepthImage image{256, 256, std::vector<float>(65536)};
+  for (int i = 0; i < 65536; ++i) image.depth_mm[static_cast<std::size_t>(i)] = i;
+  write_depth_png((dir / "all.png").string(), image);
+  const geom::Grey16Image stored = geom::read_png_grey16((dir / "all.png").string());
+  ASSERT_EQ(stored.pixels().size(), 65536u);
+  for (int i = 0; i < 65536; ++i) ASSERT_EQ(stored.pixels()[static_cast<std::size_t>(i)], i);
+  EXPECT_EQ(read_depth_image((dir / "all.png").string()).depth_mm, image.depth_mm);
+  fs::remove_all(dir);
+}
+
+// A little-endian, uncompressed, one-strip TIFF of `bits`-bit samples (format 1 unsigned,
+// 3 float), written field by field as TIFF 6.0 lays it out.
+std::string tiff_file(int width, int height, int bits, int format, const std::string& samples) {
+  std::string out = "II";
+  const auto u16 = [&](unsigned v) {
+    out.push_back(static_cast<char>(v & 255));
+    out.push_back(static_cast<char>(v >> 8));
+  };
+  const auto u32 = [&](unsigned v) {
+    u16(v & 0xffff);
+    u16(v >> 16);
+  };
+  u16(42);
+  u32(8);  // the directory follows the header
+  const unsigned entries = 10, data = 8 + 2 + entries * 12 + 4;
+  u16(entries);
+  const auto entry = [&](unsigned tag, unsigned type, unsigned value) {
+    u16(tag);
+    u16(type);
+    u32(1);
+    if (type == 3) {  // a SHORT value is left-justified in the 4-byte field
+      u16(value);
+      u16(0);
+    } else {
+      u32(value);
+    }
+  };
+  entry(256, 4, width);                                  // ImageWidth
+  entry(257, 4, height);                                 // ImageLength
+  entry(258, 3, bits);                                   // BitsPerSample
+  entry(259, 3, 1);                                      // Compression: none
+  entry(262, 3, 1);                                      // PhotometricInterpretation: black is zero
+  entry(273, 4, data);                                   // StripOffsets
+  entry(277, 3, 1);                                      // SamplesPerPixel
+  entry(278, 4, height);                                 // RowsPerStrip
+  entry(279, 4, static_cast<unsigned>(samples.size()));  // StripByteCounts
+  entry(339, 3, format);                                 // SampleFormat
+  u32(0);                                                // no further directory
+  return out + samples;
+}
+
+TEST(DepthImageIo, ReadsFloatTiffAndSixteenBitPgm) {
+  const fs::path dir = temp_dir("formats");
+  const std::vector<float> metres{0.0f, 1.5f, NAN, -2.0f, 0.25f, INFINITY};
+  std::string samples(metres.size() * 4, '\0');
+  std::memcpy(samples.data(), metres.data(), samples.size());  // x86: little-endian floats
+  std::ofstream(dir / "m.tiff", std::ios::binary) << tiff_file(3, 2, 32, 3, samples);
+  DepthImageReadOptions metre;
+  metre.mm_per_unit = 1000;
+  const DepthImage tiff = read_depth_image((dir / "m.tiff").string(), metre);
+  EXPECT_EQ(tiff.width, 3);
+  EXPECT_EQ(tiff.height, 2);
+  EXPECT_EQ(tiff.depth_mm, (std::vector<float>{0, 1500, 0, 0, 250, 0}));
+  std::ofstream(dir / "eight.tiff", std::ios::binary) << tiff_file(2, 1, 8, 1, "\x01\x02");
+  try {
+    read_depth_image((dir / "eight.tiff").string());
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.reason(), "8-bit image: expected 16-bit or 32-bit float depth");
+  }
+  // Netpbm 16-bit samples are big-endian; a comment may sit in the header.
+  std::ofstream(dir / "d.pgm", std::ios::binary) << "P5\n# depth\n2 1\n65535\n"
+                                                 << std::string("\x01\x02\xff\xfe", 4);
+  EXPECT_EQ(read_depth_image((dir / "d.pgm").string()).depth_mm, (std::vector<float>{258, 65534}));
+  std::ofstream(dir / "t.pgm") << "P2 3 1 1000\n0 7 1000\n";
+  EXPECT_EQ(read_depth_image((dir / "t.pgm").string()).depth_mm, (std::vector<float>{0, 7, 1000}));
+  std::ofstream(dir / "short.pgm", std::ios::binary) << "P5 2 2 65535\n" << std::string(5, '\x01');
+  EXPECT_THROW(read_depth_image((dir / "short.pgm").string()), InputError);
+  fs::remove_all(dir);
+}
+
 TEST(DepthImageIo, RejectsEightBitAndColourImagesAndMissingFiles) {
   const fs::path dir = temp_dir("bad");
   {
@@ -183,6 +268,10 @@ TEST(DepthImageIo, RejectsEightBitAndColourImagesAndMissingFiles) {
   EXPECT_EQ(message((dir / "eight.pgm").string()),
             "8-bit image: expected 16-bit or 32-bit float depth");
   EXPECT_EQ(message((dir / "colour.ppm").string()), "3 channels: expected one");
+  geom::write_png((dir / "colour.png").string(), geom::RgbImage(2, 2));
+  EXPECT_EQ(message((dir / "colour.png").string()), "3 channels: expected one");
+  std::ofstream(dir / "text.png") << "neither PNG nor TIFF nor PGM\n";
+  EXPECT_EQ(message((dir / "text.png").string()), "cannot decode the image");
   EXPECT_EQ(message((dir / "none.png").string()), "file not found");
   DepthImageReadOptions bad;
   bad.mm_per_unit = 0;

@@ -72,8 +72,9 @@ std::string now_text() {
 json library_versions() {
   const char* command =
       "dpkg-query -W -f='${Package} ${Version}\\n' libeigen3-dev libembree-dev libtbb-dev "
-      "libpcl-dev libopencv-dev libceres-dev libtorch-dev libyaml-cpp-dev nlohmann-json3-dev "
-      "libcli11-dev libocct-foundation-dev librosbag-storage-dev libfreenect-dev 2>/dev/null";
+      "libpcl-dev libpng-dev libagg-dev libtiff-dev libceres-dev libtorch-dev libyaml-cpp-dev "
+      "nlohmann-json3-dev libcli11-dev libocct-foundation-dev librosbag-storage-dev "
+      "libfreenect-dev 2>/dev/null";
   json out = json::object();
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command, "r"), pclose);
   if (!pipe) return out;

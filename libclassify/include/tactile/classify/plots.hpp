@@ -1,5 +1,5 @@
 #pragma once
-// PNG figures of the texture experiments (OpenCV, kept in the .cpp): confusion matrices
+// PNG figures of the texture experiments (libgeom's raster layer): confusion matrices
 // (Figures 5.10, 5.11) and training curves.
 #include <string>
 

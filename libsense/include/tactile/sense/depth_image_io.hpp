@@ -1,5 +1,5 @@
 #pragma once
-// Depth images as files (OpenCV imgcodecs): 16-bit single-channel PNG, TIFF or PGM, or a
+// Depth images as files (libpng, libtiff): 16-bit single-channel PNG, TIFF or PGM, or a
 // 32-bit float single-channel TIFF, with a scale in mm per stored unit. Common scales:
 // OpenNI/PCL TIFF and Kinect "mm" modes 1.0; TUM RGB-D PNG 0.2 (5000 units per metre);
 // float TIFF in metres 1000. See doc/formats.md, "Depth images".
