@@ -14,7 +14,7 @@ include(GNUInstallDirs)
 
 # Parts of the build (DESIGN.md, doc/build.md). The core (all of these OFF) is libgeom,
 # libeval, libsense and `tactile` on Eigen, Embree, TBB, assimp, CLI11, nlohmann-json,
-# libpng and liblzf (one small library: PCD files without PCL) alone. Each heavy part is
+# libpng, AGG (static: figures) and liblzf (PCD files without PCL) alone. Each heavy part is
 # either a module loaded on demand (libtactile_part_NAME.so, tactile/geom/optional_part.hpp)
 # or an executable of its own (tactile-ml), so that programs map only the libraries their
 # commands use.
@@ -52,6 +52,11 @@ find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
+# Figures: Anti-Grain Geometry (static, header-heavy) draws them, libpng writes them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(AGG REQUIRED IMPORTED_TARGET libagg)
+# Depth images in TIFF (libsense), when libtiff is there; the core needs none.
+find_package(TIFF QUIET)
 find_package(liblzf REQUIRED CONFIG)  # binary_compressed PCD, decoded by libeval itself
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -65,8 +70,6 @@ if(TACTILE_WITH_PCL)
   find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus
                                             segmentation features registration)
 endif()
-# Transitional: OpenCV (heat maps, figures, depth PNGs) until the libpng port lands.
-find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
 if(TACTILE_WITH_ROS)
   # rosbag_storage's config pulls in pluginlib and ament_cmake_core, which run a python3
   # that must have `ament_package`: Debian's, not the first one on PATH.
@@ -78,7 +81,6 @@ if(TACTILE_WITH_ROS)
   find_package(roscpp_serialization REQUIRED)  # ros::Header, ros::Time of the messages
 endif()
 if(TACTILE_WITH_FREENECT)
-  find_package(PkgConfig REQUIRED)
   pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
 endif()
 if(TACTILE_WITH_CERES)

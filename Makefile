@@ -5,7 +5,7 @@
 #               in build-core/, with only scripts/install-deps.sh --core's packages needed
 #   make fuzz   build the libFuzzer targets with clang and run each for a bounded time
 #   make asan   build and run the libgeom suite under AddressSanitizer + UBSan
-#   make asan-all  the same for every suite (PCL/OpenCV translation units included)
+#   make asan-all  the same for every suite (PCL translation units included)
 #   make bench  build and run the benchmarks (apps/bench)
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=

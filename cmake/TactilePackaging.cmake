@@ -22,7 +22,7 @@ set(tactile_core_dep "tactile-core (= ${PROJECT_VERSION})")
 set(CPACK_DEBIAN_CORE_PACKAGE_NAME tactile-core)
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME tactile-dev)
 set(dev_depends "${tactile_core_dep}, libeigen3-dev, libembree-dev, libassimp-dev, libtbb-dev,"
-                " libpng-dev, liblzf-dev, nlohmann-json3-dev")
+                " libpng-dev, libagg-dev, liblzf-dev, nlohmann-json3-dev")
 string(CONCAT dev_depends ${dev_depends})
 if(TACTILE_WITH_CERES)
   string(APPEND dev_depends ", libceres-dev")

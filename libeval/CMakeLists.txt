@@ -1,7 +1,7 @@
 # libeval: metrology on meshes and clouds. Depends on libgeom only.
 # No PCL: FPFH + RANSAC (fpfh.cpp, ransac_prerejective.cpp) and the PCD decoder
-# (pcd_io.cpp) are our own. OpenCV stays inside heatmap.cpp (public headers: Eigen +
-# libgeom). CGAL and PCL serve only as independent references in tests (tests/eval/).
+# (pcd_io.cpp) are our own; heat-map PNGs are drawn with libgeom's raster layer (public
+# headers: Eigen + libgeom). CGAL and PCL serve only as independent references in tests.
 file(GLOB TACTILE_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(tactile_eval ${TACTILE_EVAL_SOURCES})
 add_library(tactile::eval ALIAS tactile_eval)
@@ -11,5 +11,4 @@ target_include_directories(tactile_eval PUBLIC
 tactile_warnings(tactile_eval)
 target_link_libraries(tactile_eval
   PUBLIC tactile::geom
-  PRIVATE TBB::tbb liblzf::liblzf ${OpenCV_LIBS})
-target_include_directories(tactile_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  PRIVATE TBB::tbb liblzf::liblzf)

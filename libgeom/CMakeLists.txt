@@ -11,10 +11,12 @@ set_target_properties(tactile_geom PROPERTIES EXPORT_NAME geom POSITION_INDEPEND
 target_include_directories(tactile_geom PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 tactile_warnings(tactile_geom)
-# Public headers expose Eigen only; Embree, assimp and libpng stay in src/.
+# Public headers expose Eigen only; Embree, assimp, libpng and AGG stay in src/.
+# Raster figures: PNG files through libpng (src/png_io.cpp), drawing through Anti-Grain
+# Geometry, a static library (src/raster_draw.cpp); both private.
 target_link_libraries(tactile_geom
   PUBLIC Eigen3::Eigen
-  PRIVATE embree assimp::assimp TBB::tbb PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE embree assimp::assimp TBB::tbb PNG::PNG PkgConfig::AGG ${CMAKE_DL_LIBS})
 target_compile_definitions(tactile_geom PRIVATE
   TACTILE_PARTS_BUILT="${TACTILE_PARTS_BUILT}"
   TACTILE_PART_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tactile"

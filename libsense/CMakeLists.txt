@@ -1,5 +1,6 @@
 # libsense: sensors, kinematics, Kinect and the simulators. Depends on libgeom only.
-# The core (every src/*.cpp but those below) needs Eigen, TBB, nlohmann-json and libpng.
+# The core (every src/*.cpp but those below) needs Eigen, TBB, nlohmann-json (and libtiff
+# for TIFF depth images, when found).
 # The heavy parts are modules loaded on demand (sense_parts.cpp forwards to them):
 #   ros      bag_*.cpp            rosbag_storage, the message headers
 #   pcl      cloud_roi.cpp        PCL (Kinect region of interest)
@@ -35,10 +36,11 @@ target_link_libraries(tactile_sense PUBLIC tactile::geom
 if(TACTILE_WITH_CERES)
   target_link_libraries(tactile_sense PRIVATE Ceres::ceres)
 endif()
-# Until the PNG port lands: OpenCV for depth_image_io.cpp.
-if(OpenCV_FOUND)
-  target_link_libraries(tactile_sense PRIVATE ${OpenCV_LIBS})
-  target_include_directories(tactile_sense SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Depth images: PNG through libgeom, TIFF through libtiff when it was found (without it,
+# depth_image_io.cpp refuses TIFF files with a one-line error).
+if(TIFF_FOUND)
+  target_link_libraries(tactile_sense PRIVATE TIFF::TIFF)
+  target_compile_definitions(tactile_sense PRIVATE TACTILE_HAVE_TIFF=1)
 endif()
 
 if(TACTILE_WITH_ROS)

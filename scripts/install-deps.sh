@@ -16,22 +16,22 @@ done
 
 core_packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libembree-dev libassimp-dev libtbb-dev libpng-dev liblzf-dev
+  libeigen3-dev libembree-dev libassimp-dev libtbb-dev libpng-dev libagg-dev liblzf-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
 )
 packages=(
   "${core_packages[@]}"
-  # toolchain extras: fuzzers (clang), formatting, ccache for worktrees
+  # toolchain extras: fuzzers (clang), formatting
   clang clang-format
   # CAD part: IGES/STEP
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev
   # apps
   libspdlog-dev libfmt-dev
-  # PCL part (Kinect cloud filters) and transitional image I/O
-  libpcl-dev libopencv-dev
-  # libeval: binary_compressed PCD (LZF)
-  liblzf-dev
+  # PCL part (Kinect cloud filters; PCL also serves as a reference in the tests)
+  libpcl-dev
+  # libsense: TIFF depth images (PNG through libgeom)
+  libtiff-dev
   # libsense: magnetometer calibration
   libceres-dev
   # FREENECT part: Kinect v1 (live capture; its fakenect library replays dumps in the tests)

@@ -24,11 +24,9 @@ if(TACTILE_BUILD_TESTS)
     # The FPFH, RANSAC and PCD-decoder tests call libeval's private functions.
     target_include_directories(eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/libeval/src)
     target_link_libraries(eval_tests PRIVATE TBB::tbb)
-    # Test helpers may use libraries libeval does not, as independent references.
-    if(OpenCV_FOUND)  # transitional: reading heat maps back
-      target_link_libraries(eval_tests PRIVATE ${OpenCV_LIBS})
-      target_include_directories(eval_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-    endif()
+    # The CloudCompare parity test reads a real Kinect depth TIFF with libsense's reader.
+    target_link_libraries(eval_tests PRIVATE tactile::sense)
+    target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_SENSE=1)
     # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_pcl_test.cpp).
     if(TACTILE_WITH_PCL)
       target_link_libraries(eval_tests PRIVATE ${PCL_LIBRARIES})
@@ -56,10 +54,6 @@ if(TACTILE_BUILD_TESTS)
                                                             ${roscpp_serialization_INCLUDE_DIRS})
       target_link_libraries(sense_tests PRIVATE ${rosbag_storage_LIBRARIES}
                                                 ${roscpp_serialization_LIBRARIES})
-    endif()
-    if(OpenCV_FOUND)  # transitional: depth PNGs
-      target_link_libraries(sense_tests PRIVATE ${OpenCV_LIBS})
-      target_include_directories(sense_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     endif()
     # fakenect_test.cpp replays a fakenect dump through libfreenect's fakenect library.
     find_path(TACTILE_FAKENECT_DIR libfreenect.so.0.5

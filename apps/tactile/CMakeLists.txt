@@ -16,10 +16,6 @@ target_compile_definitions(tactile_cli_core PUBLIC TACTILE_VERSION="${PROJECT_VE
 target_include_directories(tactile_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tactile_cli_core PUBLIC tactile::geom tactile::eval tactile::sense
                                               CLI11::CLI11 nlohmann_json::nlohmann_json)
-if(OpenCV_FOUND)  # transitional: line_plot.cpp, bar_chart.cpp until the libpng port
-  target_link_libraries(tactile_cli_core PUBLIC ${OpenCV_LIBS})
-  target_include_directories(tactile_cli_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-endif()
 
 add_executable(tactile main.cpp commands.cpp)
 tactile_warnings(tactile)
