@@ -69,3 +69,12 @@ if(TACTILE_BUILD_TESTS OR TACTILE_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Python bindings (python/): on by default when Debian's pybind11-dev is found. The
+# Python3 module of the ROS packages above has the interpreter only; pybind11 needs headers.
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(TACTILE_WITH_PYTHON "Build the tactile Python module (pybind11)" ${pybind11_FOUND})
+if(TACTILE_WITH_PYTHON)
+  add_subdirectory(python)
+endif()

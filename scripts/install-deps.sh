@@ -33,6 +33,9 @@ packages=(
   # tactile pipeline: YAML configurations; three.js for the report (npm pack at configure
   # time); the report's browser test (headless Chromium)
   libyaml-cpp-dev chromium
+  # python/: the tactile module (pybind11 against Debian's python3 and NumPy), its pytest
+  # suites, and Open3D as the baseline of apps/bench/python_vs_open3d.py
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-open3d
 )
 # npm only when no npm is on PATH: images that ship Node.js from elsewhere (NodeSource)
 # conflict with Debian's npm package.
