@@ -53,9 +53,23 @@ def surface_points(count, seed, noise, size=200.0):
 
 
 def timed(f):
-    start = time.perf_counter()
+    """(wall s, CPU s of this process over all its threads, value)."""
+    wall, cpu = time.perf_counter(), time.process_time()
     value = f()
-    return time.perf_counter() - start, value
+    return time.perf_counter() - wall, time.process_time() - cpu, value
+
+
+def report(name, runs):
+    """runs: [(wall, cpu)]; prints medians and returns (median wall, median CPU)."""
+    wall = statistics.median(r[0] for r in runs)
+    cpu = statistics.median(r[1] for r in runs)
+    print(f"  {name:<44} {wall * 1e3:7.0f} ms wall {cpu * 1e3:7.0f} ms CPU   (wall runs: "
+          f"{', '.join(f'{r[0] * 1e3:.0f}' for r in runs)})")
+    return wall, cpu
+
+
+def ratio(name, theirs, ours):
+    print(f"  {name}: {theirs[0] / ours[0]:.2f}x (wall), {theirs[1] / ours[1]:.2f}x (CPU)")
 
 
 def write_binary_ply(path, points):
@@ -113,27 +127,37 @@ def main():
         scene.add_triangles(v32, t32)
         return scene.compute_distance(p32).numpy()
 
-    times = {"tactile": [], "open3d": []}
+    scene = o3d.t.geometry.RaycastingScene()
+    scene.add_triangles(v32, t32)
+    prepared = tactile.geom.Mesh(vertices, triangles)
+    tactile.eval.c2m(points[:10], prepared)  # builds and keeps its index
+    runs = {k: [] for k in ("tactile", "open3d", "tactile_warm", "open3d_warm")}
     for _ in range(args.repeat):
-        t, signed = timed(run_tactile)
-        times["tactile"].append(t)
-        t, o3d_distance = timed(run_open3d)
-        times["open3d"].append(t)
-    med = {k: statistics.median(v) for k, v in times.items()}
+        wall, cpu, signed = timed(run_tactile)
+        runs["tactile"].append((wall, cpu))
+        wall, cpu, o3d_distance = timed(run_open3d)
+        runs["open3d"].append((wall, cpu))
+        wall, cpu, _ = timed(lambda: tactile.eval.c2m(points, prepared))
+        runs["tactile_warm"].append((wall, cpu))
+        wall, cpu, _ = timed(lambda: scene.compute_distance(p32))
+        runs["open3d_warm"].append((wall, cpu))
     deviation = np.abs(np.abs(signed) - o3d_distance)
-    print(f"  tactile.eval.c2m                        {med['tactile'] * 1e3:8.0f} ms "
-          f"(runs: {', '.join(f'{t * 1e3:.0f}' for t in times['tactile'])})")
-    print(f"  Open3D RaycastingScene.compute_distance {med['open3d'] * 1e3:8.0f} ms "
-          f"(runs: {', '.join(f'{t * 1e3:.0f}' for t in times['open3d'])})")
-    print(f"  speed-up {med['open3d'] / med['tactile']:.2f}x; |tactile| - Open3D: max "
-          f"{deviation.max():.2e} mm, mean {deviation.mean():.2e} mm "
+    print(" index built in each run:")
+    ours = report("tactile.eval.c2m (signed, robust)", runs["tactile"])
+    theirs = report("Open3D RaycastingScene + compute_distance", runs["open3d"])
+    ratio("speed-up", theirs, ours)
+    print(" index built once (a Mesh keeps its index; a scene is reused):")
+    ours = report("tactile.eval.c2m (signed, robust)", runs["tactile_warm"])
+    theirs = report("Open3D compute_distance", runs["open3d_warm"])
+    ratio("speed-up", theirs, ours)
+    print(f"  |tactile| - Open3D: max {deviation.max():.2e} mm, mean {deviation.mean():.2e} mm "
           f"({'within' if deviation.max() <= 1e-3 else 'NOT within'} 1e-3 mm)")
     if trimesh is None:
         print("  trimesh.proximity.signed_distance: not run (python3-trimesh is not in Debian 12)")
     else:
         tm = trimesh.Trimesh(vertices, triangles, process=False)
-        t, _ = timed(lambda: trimesh.proximity.signed_distance(tm, points))
-        print(f"  trimesh.proximity.signed_distance       {t * 1e3:8.0f} ms")
+        wall, cpu, _ = timed(lambda: trimesh.proximity.signed_distance(tm, points))
+        report("trimesh.proximity.signed_distance", [(wall, cpu)])
 
     if args.cli:
         with tempfile.TemporaryDirectory() as tmp:
@@ -143,7 +167,8 @@ def main():
             out = os.path.join(tmp, "e.ply")
             start = time.perf_counter()
             subprocess.run([args.cli, "eval", "--reference", mesh_path, "--compared", cloud_path,
-                            "--metrics", "c2m", "--ply", out, "-q"], check=True)
+                            "--metrics", "c2m", "--ply", out, "-q"], check=True,
+                           stdout=subprocess.DEVNULL)
             wall = time.perf_counter() - start
             _, fields = tactile.read_cloud(out)
             same = np.array_equal(fields["c2m_signed"], signed)
@@ -172,30 +197,29 @@ def main():
             o3d.pipelines.registration.ICPConvergenceCriteria(
                 relative_fitness=1e-6, relative_rmse=1e-6, max_iteration=50))
 
-    icp_times = {"tactile": [], "open3d": []}
+    runs = {"tactile": [], "open3d": []}
     for _ in range(args.repeat):
-        t, ours = timed(run_tactile_icp)
-        icp_times["tactile"].append(t)
-        t, theirs = timed(run_open3d_icp)
-        icp_times["open3d"].append(t)
+        wall, cpu, ours = timed(run_tactile_icp)
+        runs["tactile"].append((wall, cpu))
+        wall, cpu, theirs = timed(run_open3d_icp)
+        runs["open3d"].append((wall, cpu))
 
     def rms_after(matrix):  # the same measure for both: C2C RMS of the moved source
         moved = source @ matrix[:3, :3].T + matrix[:3, 3]
         d, _ = tactile.eval.c2c(moved, target)
         return float(np.sqrt(np.mean(d**2)))
 
-    med = {k: statistics.median(v) for k, v in icp_times.items()}
-    for name, matrix, reported, iterations in (
-        ("tactile.eval.icp", ours.matrix, ours.rms, ours.iterations),
-        ("Open3D registration_icp", theirs.transformation, theirs.inlier_rmse, "?"),
+    ours_t = report("tactile.eval.icp (kind='plane')", runs["tactile"])
+    theirs_t = report("Open3D estimate_normals + registration_icp", runs["open3d"])
+    ratio("speed-up", theirs_t, ours_t)
+    for name, matrix, reported in (
+        ("tactile", ours.matrix, ours.rms),
+        ("Open3D", theirs.transformation, theirs.inlier_rmse),
     ):
         error = np.linalg.norm(matrix[:3, 3] - t_true)
-        key = "tactile" if name.startswith("tactile") else "open3d"
-        print(f"  {name:<24} {med[key] * 1e3:8.0f} ms (runs: "
-              f"{', '.join(f'{t * 1e3:.0f}' for t in icp_times[key])}); final RMS "
-              f"{rms_after(matrix):.5f} mm (reported {reported:.5f}), translation error "
-              f"{error:.4f} mm, iterations {iterations}")
-    print(f"  speed-up {med['open3d'] / med['tactile']:.2f}x")
+        print(f"  {name:<8} final RMS {rms_after(matrix):.6f} mm (own report {reported:.6f}), "
+              f"translation error {error:.4f} mm")
+    print(f"  tactile: {ours.iterations} iterations, converged {ours.converged}")
 
 
 if __name__ == "__main__":

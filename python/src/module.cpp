@@ -110,8 +110,8 @@ using namespace tactile::python;
 
 PYBIND11_MODULE(_tactile, m) {
   // Each docstring starts with its own signature line, in Python terms.
-  py::options options;
-  options.disable_function_signatures();
+  py::options docstring_options;
+  docstring_options.disable_function_signatures();
   m.doc() =
       "tactile: surface reconstruction from tactile contacts and its metrology.\n\n"
       "Units: mm for lengths, s for time, rad for angles. Point arrays are float64 (N, 3);\n"

@@ -10,14 +10,14 @@
 namespace tactile::geom {
 namespace {
 
-// 4 x 5 contacts (3 x 4 cells) on a sphere of radius 60.
+// 4 x 5 contacts (3 x 4 cells) on a sphere of radius 100.
 PatchGrid sphere_patches() {
-  const SphereSurface sphere({0, 0, 0}, 60.0);
+  const SphereSurface sphere({0, 0, 0}, 100.0);
   return PatchGrid(sample_contact_grid(sphere, -30.0, -40.0, 20.0, 4, 5));
 }
 
 TEST(GridPoint, CornersAndCellBoundariesAreTheContacts) {
-  const SphereSurface sphere({0, 0, 0}, 60.0);
+  const SphereSurface sphere({0, 0, 0}, 100.0);
   const ContactGrid contacts = sample_contact_grid(sphere, -30.0, -40.0, 20.0, 4, 5);
   const PatchGrid grid(contacts);
   for (int r = 0; r < 4; ++r) {
