@@ -28,6 +28,7 @@ py::array_t<double, py::array::c_style> points_array(py::handle obj, const char*
   if (array.shape(0) == 0 && !allow_empty) throw InputError(name, "no points (an empty array)");
   const double* data = array.data();
   const py::ssize_t n = array.shape(0);
+  py::gil_scoped_release release;  // `array` keeps the buffer alive
   for (py::ssize_t i = 0; i < n; ++i) {
     if (!std::isfinite(data[3 * i]) || !std::isfinite(data[3 * i + 1]) ||
         !std::isfinite(data[3 * i + 2])) {
@@ -41,6 +42,7 @@ Points to_points(py::handle obj, const char* name, bool allow_empty) {
   const auto array = points_array(obj, name, allow_empty);
   Points points(static_cast<std::size_t>(array.shape(0)));
   static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "Vector3d is three doubles");
+  py::gil_scoped_release release;
   if (!points.empty()) std::memcpy(points.data()->data(), array.data(), points.size() * 24);
   return points;
 }

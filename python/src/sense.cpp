@@ -37,19 +37,19 @@ void bind_sense(py::module_& m) {
           if (!q0->allFinite()) throw InputError("q0", "has a non-finite entry");
           options.q0 = Eigen::Quaterniond((*q0)[0], (*q0)[1], (*q0)[2], (*q0)[3]);
         }
-        sense::Recording recording;
-        recording.channels.mag = !h.empty();
-        recording.frames.resize(g.size());
-        for (std::size_t i = 0; i < g.size(); ++i) {
-          sense::SensorFrame& f = recording.frames[i];
-          f.t = static_cast<double>(i) / rate_hz;
-          f.gyro = g[i];
-          f.acc = a[i];
-          if (!h.empty()) f.mag = h[i];
-        }
         std::vector<Eigen::Quaterniond> q;
         {
           py::gil_scoped_release release;
+          sense::Recording recording;
+          recording.channels.mag = !h.empty();
+          recording.frames.resize(g.size());
+          for (std::size_t i = 0; i < g.size(); ++i) {
+            sense::SensorFrame& f = recording.frames[i];
+            f.t = static_cast<double>(i) / rate_hz;
+            f.gyro = g[i];
+            f.acc = a[i];
+            if (!h.empty()) f.mag = h[i];
+          }
           q = sense::estimate_orientation(recording, options, "madgwick");
         }
         py::array_t<double> out({static_cast<py::ssize_t>(q.size()), py::ssize_t{4}});
