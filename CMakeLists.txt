@@ -101,6 +101,20 @@ if(TACTILE_WITH_ML)
 endif()
 add_subdirectory(apps)
 
+# Python bindings (python/): on by default when Debian's pybind11-dev is found, built for
+# Debian's own interpreter. Python3 is looked up with its headers before pybind11 (the ROS
+# packages' lookup above finds the interpreter only).
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 of the bindings")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(TACTILE_WITH_PYTHON "Build the tactile Python module (pybind11)" ${pybind11_FOUND})
+if(TACTILE_WITH_PYTHON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
+
 if(TACTILE_BUILD_TESTS OR TACTILE_FUZZ)
   enable_testing()
   add_subdirectory(tests)
@@ -115,7 +129,7 @@ include(TactileInstall)
 include(TactilePackaging)
 
 message(STATUS "tactile ${PROJECT_VERSION} parts: core (libgeom, libeval, libsense, tactile)")
-foreach(part ML ROS PCL FREENECT CAD CERES)
+foreach(part ML ROS PCL FREENECT CAD CERES PYTHON)
   if(TACTILE_WITH_${part})
     message(STATUS "  TACTILE_WITH_${part}: ON")
   else()
