@@ -22,6 +22,8 @@ packages=(
   libcgal-dev
   # oracles: CloudCompare (headless) and the helpers of ../shared/oracles
   cloudcompare python3-numpy
+  # batch evaluation on Slurm: the single-node test cluster of tests/slurm/eval_array.sh
+  slurm-wlm munge
   # librl, libclassify: LibTorch on OpenBLAS; PyTorch's Python front end for the LSTM
   # benchmark's reference (apps/bench/bench_lstm_pytorch.py)
   libtorch-dev libopenblas0-pthread python3-torch

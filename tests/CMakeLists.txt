@@ -75,6 +75,16 @@ if(TACTILE_BUILD_TESTS)
   endforeach()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
   set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
+
+  # scripts/slurm/eval-array.sbatch on a single-node Slurm it starts on localhost (root,
+  # Debian slurm-wlm + munge); exit 77 = skipped with the reason.
+  if(TARGET tactile)
+    add_test(NAME slurm.eval_array
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/eval_array.sh $<TARGET_FILE:tactile>
+                     ${CMAKE_SOURCE_DIR}/testdata)
+    set_tests_properties(slurm.eval_array PROPERTIES LABELS slurm SKIP_RETURN_CODE 77
+                                                     TIMEOUT 600 RUN_SERIAL TRUE COST 100)
+  endif()
 endif()
 
 if(TACTILE_FUZZ)

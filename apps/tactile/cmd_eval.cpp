@@ -12,6 +12,7 @@
 #include "eval_report.hpp"
 #include "report_util.hpp"
 #include "tactile/eval/cloud_io.hpp"
+#include "tactile/eval/eval_shard.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/eval/heatmap.hpp"
 #include "tactile/eval/thesis_table.hpp"
@@ -45,6 +46,16 @@ struct EvalOptions {
   std::string metrics = "c2c,c2m,hausdorff,octree";
   std::string sign = "robust";
   double max_distance = std::numeric_limits<double>::infinity();
+  std::string max_distance_mode = "apart";
+  bool unsigned_only = false;
+  std::string split = "xyz";
+  bool compared_vertices = false;
+  std::string c2c_model = "none";
+  std::size_t c2c_neighbours = 6;
+  double c2c_radius = 0.0;
+  bool fit = false;
+  std::string histogram;
+  std::string shard;
   int threads = 0;
   std::string json;
   std::string ply;
@@ -134,6 +145,15 @@ eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
   }
   e.sign = o.sign == "cloudcompare" ? eval::SignRule::CloudCompare : eval::SignRule::Robust;
   e.max_distance = o.max_distance;
+  e.max_distance_mode =
+      o.max_distance_mode == "clamp" ? eval::MaxDistanceMode::Clamp : eval::MaxDistanceMode::Apart;
+  e.c2m_unsigned_only = o.unsigned_only;
+  e.c2c_split = o.split == "xy_z" ? eval::C2CSplit::XY_Z : eval::C2CSplit::XYZ;
+  e.compared_vertices = o.compared_vertices;
+  e.c2c_model.model = eval::parse_local_model(o.c2c_model);
+  e.c2c_model.neighbours = o.c2c_neighbours;
+  e.c2c_model.radius = o.c2c_radius;
+  e.fit_distributions = o.fit;
   e.threads = o.threads;
   return e;
 }
@@ -193,9 +213,13 @@ int run_single(const EvalOptions& o) {
     outputs.stage(o.png, [&](const std::string& tmp) { write_distance_heatmap(tmp, pair.result); });
   }
   if (!o.table.empty()) {
-    const std::string table =
-        eval::thesis_table_markdown({thesis_row(name, pair.result)}, table_layout(o.layout));
+    const std::string table = batch_table({thesis_row(name, pair.result)},
+                                          fit_rows(name, pair.result), o.layout, "Surfaces");
     outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
+  }
+  if (!o.histogram.empty()) {
+    outputs.stage(o.histogram,
+                  [&](const std::string& tmp) { write_fit_histogram(tmp, pair.result); });
   }
   outputs.commit();
   print_evaluation(pair.result);
@@ -203,34 +227,67 @@ int run_single(const EvalOptions& o) {
 }
 
 int run_manifest(const EvalOptions& o) {
+  if (!o.histogram.empty()) throw InputError("--histogram", "for one pair only, not --manifest");
   const nlohmann::json manifest = read_manifest(o.manifest);
-  std::vector<eval::ThesisTableRow> rows;
-  nlohmann::json all = nlohmann::json::array();
   const auto& pairs = manifest["pairs"];
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
+  const eval::Shard shard = o.shard.empty() ? eval::Shard{} : eval::parse_shard(o.shard);
+  const std::vector<std::size_t> selected = eval::shard_pairs(pairs.size(), shard);
+  std::vector<eval::ThesisTableRow> rows;
+  std::vector<eval::FitTableRow> fits;
+  nlohmann::json all = nlohmann::json::array();
+  for (std::size_t n = 0; n < selected.size(); ++n) {
+    const std::size_t i = selected[n];
     const auto& p = pairs[i];
-    if (!o.quiet) std::fprintf(stderr, "[%zu/%zu] ", i + 1, pairs.size());
+    if (!o.quiet) std::fprintf(stderr, "[%zu/%zu] ", n + 1, selected.size());
     const std::string name = p.value("name", p["compared"].get<std::string>());
     const PairResult pair = evaluate_pair(name, resolve(o.manifest, p["reference"]),
                                           resolve(o.manifest, p["compared"]), o);
     rows.push_back(thesis_row(name, pair.result));
+    for (eval::FitTableRow& f : fit_rows(name, pair.result)) fits.push_back(std::move(f));
     nlohmann::json j = evaluation_json(pair.result, pair.reference, pair.compared);
     j["name"] = name;
+    j["index"] = i;
     all.push_back(j);
   }
   const std::string layout = manifest.value("layout", o.layout);
   const std::string first_column = manifest.value("first_column", std::string("Surfaces"));
-  const std::string table = eval::thesis_table_markdown(rows, table_layout(layout), first_column);
+  const std::string table = batch_table(rows, fits, layout, first_column);
+  nlohmann::json document{{"pairs", all}};
+  if (!o.shard.empty()) {
+    // What `tactile eval merge` needs to rebuild the serial outputs.
+    document["shard"] = {{"index", shard.index}, {"count", shard.count}};
+    document["manifest_pairs"] = pairs.size();
+    document["layout"] = layout;
+    document["first_column"] = first_column;
+    document["fit"] = o.fit;
+  }
   geom::StagedOutputs outputs;
   if (!o.table.empty())
     outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, table); });
   if (!o.json.empty()) {
-    outputs.stage(o.json, [&](const std::string& tmp) {
-      write_json(tmp, nlohmann::json{{"pairs", all}});
-    });
+    outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, document); });
   }
   outputs.commit();
   std::fputs(table.c_str(), stdout);
+  return 0;
+}
+
+struct MergeOptions {
+  std::vector<std::string> parts;
+  std::string json;
+  std::string table;
+};
+
+int run_merge(const MergeOptions& o) {
+  const MergedShards merged = merge_shard_outputs(o.parts);
+  geom::StagedOutputs outputs;
+  if (!o.table.empty())
+    outputs.stage(o.table, [&](const std::string& tmp) { write_text(tmp, merged.table); });
+  if (!o.json.empty()) {
+    outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, merged.json); });
+  }
+  outputs.commit();
+  std::fputs(merged.table.c_str(), stdout);
   return 0;
 }
 
@@ -278,8 +335,37 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--sign", o->sign, "C2M sign rule: robust (pseudo-normals) | cloudcompare")
       ->check(CLI::IsMember({"robust", "cloudcompare"}));
   app->add_option("--max-distance", o->max_distance,
-                  "points farther than this (mm) are reported apart, not clamped")
+                  "points farther than this (mm): reported apart, or clamped (see next)")
       ->check(CLI::PositiveNumber);
+  app->add_option("--max-distance-mode", o->max_distance_mode,
+                  "apart (ours: left out of the statistics, counted) | clamp (CloudCompare's "
+                  "-MAX_DIST: distance set to --max-distance, kept in the statistics)")
+      ->check(CLI::IsMember({"apart", "clamp"}));
+  app->add_flag("--unsigned", o->unsigned_only,
+                "C2M unsigned only (CloudCompare 2.13 -UNSIGNED): no signed field");
+  app->add_option("--split", o->split,
+                  "C2C components: xyz (c2c_x, c2c_y, c2c_z) | xy_z (c2c_xy horizontal, c2c_z)")
+      ->check(CLI::IsMember({"xyz", "xy_z"}));
+  app->add_flag("--compared-vertices", o->compared_vertices,
+                "a compared mesh is measured by its vertices, not sampled");
+  app->add_option("--c2c-model", o->c2c_model,
+                  "C2C local model of the reference: none | ls (plane) | tri (Delaunay) | hf "
+                  "(quadric height function)")
+      ->check(CLI::IsMember({"none", "ls", "tri", "hf"}));
+  auto* neighbours = app->add_option("--c2c-neighbours", o->c2c_neighbours,
+                                     "local model from the k nearest reference points (default 6)")
+                         ->check(CLI::PositiveNumber);
+  app->add_option("--c2c-radius", o->c2c_radius,
+                  "or: from the reference points within this radius (mm)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(neighbours);
+  app->add_flag("--fit", o->fit,
+                "fit Gaussian and Weibull distributions (parameters, chi-squared) to each metric");
+  app->add_option("--histogram", o->histogram,
+                  "write a histogram of the main metric with the fitted curves (PNG; implies --fit)");
+  app->add_option("--shard", o->shard,
+                  "with --manifest: evaluate pairs K-1, K-1+N, ... only (K/N, 1-based); join the "
+                  "--json outputs with `tactile eval merge`");
   app->add_option("--threads", o->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--json", o->json, "write everything as JSON");
@@ -290,7 +376,20 @@ Command add_eval_command(CLI::App& parent) {
                   "table layout: full (Tables 5.1/5.2/5.4) | cloud (Table 5.3)")
       ->check(CLI::IsMember({"full", "cloud"}));
   app->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
-  return {app, [o] { return o->manifest.empty() ? run_single(*o) : run_manifest(*o); }};
+
+  auto m = std::make_shared<MergeOptions>();
+  CLI::App* merge = app->add_subcommand(
+      "merge", "Join the --json outputs of `eval --manifest M --shard K/N` (all N shards)");
+  merge->add_option("parts", m->parts, "the shard JSON files, any order")->required();
+  merge->add_option("--json", m->json, "write the merged JSON (as the serial run's --json)");
+  merge->add_option("--table", m->table, "write the merged table (as the serial run's --table)");
+  return {app, [o, m, merge] {
+            if (merge->parsed()) return run_merge(*m);
+            if (!o->histogram.empty()) o->fit = true;
+            if (!o->shard.empty() && o->manifest.empty())
+              throw InputError("--shard", "needs --manifest");
+            return o->manifest.empty() ? run_single(*o) : run_manifest(*o);
+          }};
 }
 
 }  // namespace tactile::cli

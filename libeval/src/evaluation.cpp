@@ -35,7 +35,13 @@ class StepTimer {
 };
 
 // The cloud a geometry stands for: its own points, or samples of its mesh.
-geom::PointCloud as_cloud(const Geometry& g, const SamplingOptions& sampling) {
+geom::PointCloud as_cloud(const Geometry& g, const SamplingOptions& sampling,
+                          bool mesh_vertices = false) {
+  if (g.mesh && mesh_vertices) {
+    geom::PointCloud vertices;
+    vertices.points = g.mesh->vertices;
+    return vertices;
+  }
   if (g.mesh) return sample_mesh(*g.mesh, sampling);
   if (g.cloud.empty()) throw InputError("evaluation", "a cloud without points");
   return g.cloud;
@@ -71,13 +77,55 @@ void add_stats(EvaluationResult& result, const std::string& name, const std::vec
   result.stats.emplace_back(name, compute_stats(v, valid));
 }
 
-void c2c_component_stats(EvaluationResult& result) {
+// The horizontal length sqrt(dx^2 + dy^2) of each C2C delta (CloudCompare's -SPLIT_XY_Z).
+std::vector<double> c2c_horizontal(const DistanceField& f) {
+  std::vector<double> xy(f.c2c_delta.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = f.c2c_delta[i].head<2>().norm();
+  return xy;
+}
+
+void c2c_component_stats(EvaluationResult& result, C2CSplit split) {
   const DistanceField& f = result.field;
+  if (split == C2CSplit::XY_Z) {
+    add_stats(result, "c2c_xy", c2c_horizontal(f), f.c2c_valid);
+    add_stats(result, "c2c_z", c2c_component(f, 2), f.c2c_valid);
+    return;
+  }
   const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
   for (int k = 0; k < 3; ++k) add_stats(result, names[k], c2c_component(f, k), f.c2c_valid);
 }
 
+// CloudCompare's -MAX_DIST: points beyond max_distance (flagged invalid by the kernels)
+// take the value max_distance and count in the statistics.
+void clamp_beyond(std::vector<double>& values, std::vector<std::uint8_t>& valid, double d) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!valid[i]) {
+      values[i] = d;
+      valid[i] = 1;
+    }
+  }
+}
+
+// The values a metric name stands for (for the distribution fits).
+std::vector<double> metric_values(const EvaluationResult& r, const std::string& name) {
+  const DistanceField& f = r.field;
+  if (name == "c2m") return f.c2m;
+  if (name == "c2m_signed") return f.c2m_signed;
+  if (name == "c2c") return f.c2c;
+  if (name == "c2c_xy") return c2c_horizontal(f);
+  if (name == "c2c_x") return c2c_component(f, 0);
+  if (name == "c2c_y") return c2c_component(f, 1);
+  return c2c_component(f, 2);
+}
+
 }  // namespace
+
+const DistributionFits* EvaluationResult::find_fits(const std::string& name) const {
+  for (const auto& [n, f] : fits) {
+    if (n == name) return &f;
+  }
+  return nullptr;
+}
 
 const DistanceStats* EvaluationResult::find_stats(const std::string& name) const {
   for (const auto& [n, s] : stats) {
@@ -92,7 +140,8 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
   StepTimer timer(result, progress);
   result.reference_is_mesh = reference.mesh.has_value();
 
-  geom::PointCloud compared_cloud = as_cloud(compared, options.compared_sampling);
+  geom::PointCloud compared_cloud =
+      as_cloud(compared, options.compared_sampling, options.compared_vertices);
   // A reference mesh is sampled only for what needs reference points: C2C, Hausdorff
   // (mesh -> compared), the octree metrics and alignment. C2M alone uses the mesh itself.
   const bool needs_reference_points = !reference.mesh || options.c2c || options.hausdorff ||
@@ -116,16 +165,27 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
   // One index of the reference mesh serves C2M, Hausdorff and the octree metrics.
   std::optional<C2MReference> mesh_index;
   if (reference.mesh && (options.c2m || options.hausdorff || options.thesis_octree)) {
-    mesh_index.emplace(*reference.mesh);
+    // Unsigned only: no pseudo-normals unless a later step asks for them.
+    mesh_index.emplace(*reference.mesh, !options.c2m_unsigned_only);
   }
   if (options.c2m && mesh_index) {
     C2MOptions c2m;
-    c2m.sign = options.sign;
+    c2m.sign = options.c2m_unsigned_only ? SignRule::CloudCompare : options.sign;
     c2m.max_distance = options.max_distance;
     c2m.threads = options.threads;
     c2m_distances(points, *mesh_index, c2m, result.field);
+    if (options.max_distance_mode == MaxDistanceMode::Clamp) {
+      std::vector<std::uint8_t> valid = result.field.c2m_valid;
+      clamp_beyond(result.field.c2m_signed, valid, options.max_distance);
+      clamp_beyond(result.field.c2m, result.field.c2m_valid, options.max_distance);
+    }
     add_stats(result, "c2m", result.field.c2m, result.field.c2m_valid);
-    add_stats(result, "c2m_signed", result.field.c2m_signed, result.field.c2m_valid);
+    if (options.c2m_unsigned_only) {
+      result.field.c2m_signed.clear();
+      result.field.c2m_signed.shrink_to_fit();
+    } else {
+      add_stats(result, "c2m_signed", result.field.c2m_signed, result.field.c2m_valid);
+    }
     timer.done("c2m");
   } else if (options.c2m) {
     result.warnings.push_back("C2M skipped: the reference is a cloud, not a mesh");
@@ -134,9 +194,17 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
     C2COptions c2c;
     c2c.max_distance = options.max_distance;
     c2c.threads = options.threads;
-    c2c_distances(points, reference_cloud.points, c2c, result.field);
+    if (options.c2c_model.model == LocalModel::None) {
+      c2c_distances(points, reference_cloud.points, c2c, result.field);
+    } else {
+      const NearestNeighbors tree(reference_cloud.points);
+      c2c_local_model_distances(points, tree, options.c2c_model, c2c, result.field);
+    }
+    if (options.max_distance_mode == MaxDistanceMode::Clamp) {
+      clamp_beyond(result.field.c2c, result.field.c2c_valid, options.max_distance);
+    }
     add_stats(result, "c2c", result.field.c2c, result.field.c2c_valid);
-    c2c_component_stats(result);
+    c2c_component_stats(result, options.c2c_split);
     timer.done("c2c");
   }
   if (options.hausdorff) {
@@ -160,6 +228,15 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
                                                 reference_cloud.normals, octree);
     timer.done("thesis_octree");
   }
+  if (options.fit_distributions) {
+    for (const auto& [name, stats] : result.stats) {
+      if (stats.count < 2) continue;
+      const std::vector<std::uint8_t>& valid =
+          name.rfind("c2m", 0) == 0 ? result.field.c2m_valid : result.field.c2c_valid;
+      result.fits.emplace_back(name, fit_distributions(metric_values(result, name), valid));
+    }
+    timer.done("fits");
+  }
   return result;
 }
 
@@ -176,13 +253,20 @@ geom::PointCloud distances_as_cloud(const EvaluationResult& result) {
     return out;
   };
   if (!f.c2m.empty()) {
-    cloud.scalars["c2m_signed"] = masked(f.c2m_signed, f.c2m_valid);
+    if (!f.c2m_signed.empty()) cloud.scalars["c2m_signed"] = masked(f.c2m_signed, f.c2m_valid);
     cloud.scalars["c2m"] = masked(f.c2m, f.c2m_valid);
   }
   if (!f.c2c.empty()) {
     cloud.scalars["c2c"] = masked(f.c2c, f.c2c_valid);
-    const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
-    for (int k = 0; k < 3; ++k) cloud.scalars[names[k]] = masked(c2c_component(f, k), f.c2c_valid);
+    if (result.find_stats("c2c_xy")) {
+      cloud.scalars["c2c_xy"] = masked(c2c_horizontal(f), f.c2c_valid);
+      cloud.scalars["c2c_z"] = masked(c2c_component(f, 2), f.c2c_valid);
+    } else {
+      const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
+      for (int k = 0; k < 3; ++k) {
+        cloud.scalars[names[k]] = masked(c2c_component(f, k), f.c2c_valid);
+      }
+    }
   }
   return cloud;
 }

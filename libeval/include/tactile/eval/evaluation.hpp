@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "tactile/eval/c2c_local_model.hpp"
 #include "tactile/eval/c2m.hpp"
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/coarse_alignment.hpp"
 #include "tactile/eval/distance_field.hpp"
 #include "tactile/eval/distance_stats.hpp"
+#include "tactile/eval/distribution_fit.hpp"
 #include "tactile/eval/hausdorff.hpp"
 #include "tactile/eval/icp.hpp"
 #include "tactile/eval/mesh_sampling.hpp"
@@ -24,6 +26,16 @@
 namespace tactile::eval {
 
 enum class AlignMethod { None, Pairs, Icp, Auto };
+
+// How C2C deltas are split: CloudCompare's -SPLIT_XYZ (c2c_x, c2c_y, c2c_z) or 2.13's
+// -SPLIT_XY_Z (c2c_xy = horizontal length sqrt(dx^2 + dy^2), c2c_z = vertical component).
+enum class C2CSplit { XYZ, XY_Z };
+
+// What max_distance does to farther points. Apart (ours): they get valid = 0 and are
+// counted apart, outside every statistic. Clamp (CloudCompare's -MAX_DIST): their distance
+// becomes max_distance (+max_distance for signed C2M, zero C2C components) and they stay
+// in the statistics. See doc/metrics.md.
+enum class MaxDistanceMode { Apart, Clamp };
 
 struct EvaluationOptions {
   // Meshes become clouds by area-uniform sampling (seeded): the compared side when it is
@@ -43,6 +55,14 @@ struct EvaluationOptions {
   bool thesis_octree = true;
   SignRule sign = SignRule::Robust;
   double max_distance = std::numeric_limits<double>::infinity();
+  MaxDistanceMode max_distance_mode = MaxDistanceMode::Apart;
+  bool c2m_unsigned_only = false;  // CloudCompare 2.13 -UNSIGNED: no c2m_signed at all
+  C2CSplit c2c_split = C2CSplit::XYZ;
+  LocalModelOptions c2c_model;  // C2C local surface model (none by default)
+  // A compared MESH is measured by its own vertices instead of area-uniform samples
+  // (CloudCompare's mesh-vs-mesh C2M/C2C); a compared cloud is unaffected.
+  bool compared_vertices = false;
+  bool fit_distributions = false;  // Gaussian and Weibull fits of every metric
   int threads = 0;
 };
 
@@ -55,14 +75,18 @@ struct EvaluationResult {
   std::size_t reference_points = 0;              // points of the reference cloud used
   bool reference_is_mesh = false;
   DistanceField field;
-  // Statistics by metric name: c2m, c2m_signed, c2c, c2c_x, c2c_y, c2c_z (those computed).
+  // Statistics by metric name: c2m, c2m_signed, c2c, c2c_x, c2c_y (or c2c_xy), c2c_z
+  // (those computed).
   std::vector<std::pair<std::string, DistanceStats>> stats;
+  // Fitted distributions by metric name (options.fit_distributions), same order as stats.
+  std::vector<std::pair<std::string, DistributionFits>> fits;
   std::optional<HausdorffResult> hausdorff;
   std::optional<ThesisOctreeMetrics> octree;
   std::vector<std::string> warnings;  // e.g. a likely unit mismatch, skipped metrics
   std::vector<std::pair<std::string, double>> timings;  // step -> seconds
 
   const DistanceStats* find_stats(const std::string& name) const;
+  const DistributionFits* find_fits(const std::string& name) const;
 };
 
 // Throws InputError for unusable input (empty clouds, meshes without triangles, fewer than
