@@ -14,88 +14,11 @@ here=$(cd "$(dirname "$0")" && pwd)
 script=$here/../../scripts/slurm/eval-array.sbatch
 skip() { echo "SKIP: $*"; exit 77; }
 
-[ "$(id -u)" -eq 0 ] || skip "needs root (slurmd runs jobs as their user; the test runs all as root)"
-for tool in munged slurmctld slurmd sbatch squeue sinfo scontrol; do
-  command -v "$tool" >/dev/null || skip "$tool not installed (Debian packages munge, slurm-wlm)"
-done
-
+source "$here/lib/local_cluster.bash"
 tmp=$(mktemp -d /tmp/tactile_slurm.XXXXXX)
 chmod 755 "$tmp"
-pids=()
-cleanup() {
-  for ((i = ${#pids[@]} - 1; i >= 0; --i)); do kill "${pids[i]}" 2>/dev/null; done
-  for pid in "${pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -9 "$pid" 2>/dev/null
-  done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-
-# munge: a fresh key and socket of our own, beside any system munged.
-dd if=/dev/urandom of="$tmp/munge.key" bs=1024 count=1 status=none
-chmod 400 "$tmp/munge.key"
-mkdir -p "$tmp/munge" && chmod 700 "$tmp/munge"
-munged --foreground --force --key-file="$tmp/munge.key" --socket="$tmp/munge/munge.sock" \
-  --pid-file="$tmp/munge/munged.pid" --log-file="$tmp/munge/munged.log" \
-  --seed-file="$tmp/munge/munged.seed" >/dev/null 2>&1 &
-pids+=($!)
-for _ in $(seq 50); do [ -S "$tmp/munge/munge.sock" ] && break; sleep 0.1; done
-[ -S "$tmp/munge/munge.sock" ] || skip "munged did not start: $(tail -1 "$tmp/munge/munged.log" 2>/dev/null)"
-
-# Ports above the usual 6817/6818, picked from the PID so parallel runs do not collide.
-ctl_port=$((20000 + $$ % 20000))
-d_port=$((ctl_port + 1))
-node=$(hostname -s)
-cpus=$(nproc)
-mkdir -p "$tmp/state" "$tmp/spool" "$tmp/log"
-cat >"$tmp/slurm.conf" <<CONF
-ClusterName=tactiletest
-SlurmctldHost=$node(127.0.0.1)
-SlurmctldPort=$ctl_port
-SlurmdPort=$d_port
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-AuthInfo=socket=$tmp/munge/munge.sock
-CredType=cred/munge
-StateSaveLocation=$tmp/state
-SlurmdSpoolDir=$tmp/spool
-SlurmctldPidFile=$tmp/slurmctld.pid
-SlurmdPidFile=$tmp/slurmd.pid
-SlurmctldLogFile=$tmp/log/slurmctld.log
-SlurmdLogFile=$tmp/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-MpiDefault=none
-SwitchType=switch/none
-SchedulerType=sched/backfill
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-ReturnToService=2
-SlurmdTimeout=60
-InactiveLimit=0
-KillWait=5
-NodeName=$node NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
-PartitionName=test Nodes=$node Default=YES MaxTime=INFINITE State=UP OverSubscribe=FORCE:4
-CONF
-export SLURM_CONF=$tmp/slurm.conf
-slurmctld -D -i -f "$SLURM_CONF" >"$tmp/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -f "$SLURM_CONF" -N "$node" >"$tmp/log/slurmd.out" 2>&1 &
-pids+=($!)
-up=0
-for _ in $(seq 60); do
-  state=$(sinfo -h -n "$node" -o %T 2>/dev/null)
-  case $state in idle*|mixed*|allocated*) up=1; break ;; esac
-  sleep 1
-done
-if [ $up -ne 1 ]; then
-  reason=$(grep -hiE 'error|fatal' "$tmp/log/"*.log "$tmp/log/"*.out 2>/dev/null | head -3 | tr '\n' ' ')
-  skip "Slurm did not come up in 60 s (node state '${state:-none}'): ${reason:-no log}"
-fi
+trap 'stop_local_slurm; rm -rf "$tmp"' EXIT
+start_local_slurm "$tmp" || skip "$slurm_reason"
 
 # 20 pairs of the thesis surfaces (mesh vs mesh, sampled with fixed seeds).
 m=$tmp/manifest.json
@@ -116,13 +39,7 @@ opts=(--sample 1000 --reference-sample 2000 --metrics c2m,c2c --threads 1)
 ids=$(cd "$tmp" && TACTILE=$tactile bash "$script" "$m" "$tmp/out" 4 "${opts[@]}") ||
   { echo "FAIL: submission"; exit 1; }
 echo "submitted: array and merge jobs $ids"
-done=0
-for _ in $(seq 300); do
-  # shellcheck disable=SC2086
-  if [ -z "$(squeue -h -j "${ids// /,}" 2>/dev/null)" ]; then done=1; break; fi
-  sleep 1
-done
-[ $done -eq 1 ] || { echo "FAIL: jobs still queued after 300 s"; squeue; exit 1; }
+wait_for_jobs "$ids" 300 || { echo "FAIL: jobs still queued after 300 s"; squeue; exit 1; }
 [ -f "$tmp/out/all.md" ] || {
   echo "FAIL: no merged table"; cat "$tmp/out/"*.log 2>/dev/null | tail -20; exit 1
 }
