@@ -361,8 +361,9 @@ Command add_eval_command(CLI::App& parent) {
       ->excludes(neighbours);
   app->add_flag("--fit", o->fit,
                 "fit Gaussian and Weibull distributions (parameters, chi-squared) to each metric");
-  app->add_option("--histogram", o->histogram,
-                  "write a histogram of the main metric with the fitted curves (PNG; implies --fit)");
+  app->add_option(
+      "--histogram", o->histogram,
+      "write a histogram of the main metric with the fitted curves (PNG; implies --fit)");
   app->add_option("--shard", o->shard,
                   "with --manifest: evaluate pairs K-1, K-1+N, ... only (K/N, 1-based); join the "
                   "--json outputs with `tactile eval merge`");

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "line_plot.hpp"
@@ -31,14 +31,15 @@ eval::ChiSquared chi2_from_json(const nlohmann::json& j) {
 }
 
 nlohmann::json fits_json(const eval::DistributionFits& f) {
-  return {{"count", f.count},
-          {"gaussian",
-           {{"mean", f.gaussian.mean}, {"std", f.gaussian.std}, {"chi2", chi2_json(f.gaussian.chi2)}}},
-          {"weibull",
-           {{"shape", f.weibull.shape},
-            {"scale", f.weibull.scale},
-            {"shift", f.weibull.shift},
-            {"chi2", chi2_json(f.weibull.chi2)}}}};
+  return {
+      {"count", f.count},
+      {"gaussian",
+       {{"mean", f.gaussian.mean}, {"std", f.gaussian.std}, {"chi2", chi2_json(f.gaussian.chi2)}}},
+      {"weibull",
+       {{"shape", f.weibull.shape},
+        {"scale", f.weibull.scale},
+        {"shift", f.weibull.shift},
+        {"chi2", chi2_json(f.weibull.chi2)}}}};
 }
 
 eval::DistributionFits fits_from_json(const nlohmann::json& j) {
@@ -293,11 +294,12 @@ void print_evaluation(const eval::EvaluationResult& r) {
     if (s.invalid > 0) std::printf("%-11s %zu points beyond --max-distance\n", "", s.invalid);
   }
   for (const auto& [name, f] : r.fits) {
-    std::printf("fit %-7s Gaussian mu %.4f sigma %.4f chi2 %.2f (%d dof); Weibull k %.4f "
-                "lambda %.4f shift %.4f chi2 %.2f (%d dof)\n",
-                name.c_str(), f.gaussian.mean, f.gaussian.std, f.gaussian.chi2.value,
-                f.gaussian.chi2.degrees_of_freedom, f.weibull.shape, f.weibull.scale,
-                f.weibull.shift, f.weibull.chi2.value, f.weibull.chi2.degrees_of_freedom);
+    std::printf(
+        "fit %-7s Gaussian mu %.4f sigma %.4f chi2 %.2f (%d dof); Weibull k %.4f "
+        "lambda %.4f shift %.4f chi2 %.2f (%d dof)\n",
+        name.c_str(), f.gaussian.mean, f.gaussian.std, f.gaussian.chi2.value,
+        f.gaussian.chi2.degrees_of_freedom, f.weibull.shape, f.weibull.scale, f.weibull.shift,
+        f.weibull.chi2.value, f.weibull.chi2.degrees_of_freedom);
   }
   if (r.hausdorff) {
     std::printf("hausdorff: ref->cmp %.4f, cmp->ref %.4f, symmetric %.4f mm\n",

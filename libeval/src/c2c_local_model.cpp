@@ -101,7 +101,8 @@ std::vector<std::array<int, 3>> delaunay_2d(std::vector<Eigen::Vector2d> pts) {
       }
       for (int e = 0; e < 3; ++e) {
         const std::array<int, 2> edge{t[e], t[(e + 1) % 3]};
-        const auto twin = std::find(edges.begin(), edges.end(), std::array<int, 2>{edge[1], edge[0]});
+        const auto twin =
+            std::find(edges.begin(), edges.end(), std::array<int, 2>{edge[1], edge[0]});
         if (twin != edges.end()) {
           edges.erase(twin);
         } else {

@@ -94,8 +94,8 @@ double WeibullFit::pdf(double v) const {
   const double x = v - shift;
   if (x < 0 || !(scale > 0) || !std::isfinite(shape)) return 0.0;
   const double t = x / scale;
-  if (x == 0) return shape < 1 ? std::numeric_limits<double>::infinity()
-                               : (shape == 1 ? 1.0 / scale : 0.0);
+  if (x == 0)
+    return shape < 1 ? std::numeric_limits<double>::infinity() : (shape == 1 ? 1.0 / scale : 0.0);
   return shape / scale * std::pow(t, shape - 1) * std::exp(-std::pow(t, shape));
 }
 
@@ -161,8 +161,8 @@ DistributionFits fit_distributions(const std::vector<double>& values,
     w.scale = mean_x;
   }
 
-  const int k = classes > 0 ? classes
-                            : std::min(kMaxClasses, static_cast<int>(std::ceil(std::sqrt(n))));
+  const int k =
+      classes > 0 ? classes : std::min(kMaxClasses, static_cast<int>(std::ceil(std::sqrt(n))));
   const GaussianFit& g = fits.gaussian;
   fits.gaussian.chi2 = chi_squared(v, lo, hi, k, [&g](double x) { return g.cdf(x); });
   fits.weibull.chi2 = chi_squared(v, lo, hi, k, [&w](double x) { return w.cdf(x); });

@@ -48,14 +48,14 @@ void check_shard_set(const std::vector<Shard>& parts, const std::vector<std::siz
                                   std::to_string(s.count) + ")");
     }
     if (++seen[s.index - 1] > 1) {
-      throw InputError(where, "shard " + std::to_string(s.index) + "/" + std::to_string(n) +
-                                  " given twice");
+      throw InputError(
+          where, "shard " + std::to_string(s.index) + "/" + std::to_string(n) + " given twice");
     }
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (!seen[k]) {
-      throw InputError(where, "shard " + std::to_string(k + 1) + "/" + std::to_string(n) +
-                                  " is missing");
+      throw InputError(where,
+                       "shard " + std::to_string(k + 1) + "/" + std::to_string(n) + " is missing");
     }
   }
   std::vector<int> pairs(total, 0);

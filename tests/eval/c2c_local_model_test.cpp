@@ -38,8 +38,8 @@ TEST(C2CLocalModel, PlaneModelsRemoveTheNearestSampleFloor) {
   const std::vector<Vector3d> compared = compared_above(500, 3.0, 17.0, 0.25, 7);
   DistanceField plain;
   c2c_distances(compared, tree, C2COptions{}, plain);
-  for (LocalModel model : {LocalModel::LeastSquares, LocalModel::Triangulation,
-                           LocalModel::HeightFunction}) {
+  for (LocalModel model :
+       {LocalModel::LeastSquares, LocalModel::Triangulation, LocalModel::HeightFunction}) {
     LocalModelOptions lm;
     lm.model = model;
     lm.neighbours = 9;

@@ -30,7 +30,7 @@ TEST(EvalShard, ShardsPartitionThePairs) {
 
 TEST(EvalShard, ChecksTheSetOfParts) {
   EXPECT_NO_THROW(check_shard_set({{2, 2}, {1, 2}}, {1, 0, 2}, 3, "w"));
-  EXPECT_THROW(check_shard_set({{1, 2}}, {0, 2}, 3, "w"), InputError);          // shard 2 missing
+  EXPECT_THROW(check_shard_set({{1, 2}}, {0, 2}, 3, "w"), InputError);  // shard 2 missing
   EXPECT_THROW(check_shard_set({{1, 2}, {1, 2}}, {0, 1, 2}, 3, "w"), InputError);  // twice
   EXPECT_THROW(check_shard_set({{1, 2}, {2, 3}}, {0, 1, 2}, 3, "w"), InputError);  // other N
   EXPECT_THROW(check_shard_set({{1, 2}, {2, 2}}, {0, 2}, 3, "w"), InputError);     // pair 1

@@ -67,8 +67,8 @@ TEST(EvaluationOptions, MaxDistanceApartLeavesPointsOutClampKeepsThemAtTheLimit)
   EvaluationOptions c = o;
   c.c2m = false;
   c.c2c = true;
-  const EvaluationResult cc = evaluate(cloud_geometry({{0, 0, 0}}),
-                                       cloud_geometry({{1, 0, 0}, {0, 4, 0}}), c);
+  const EvaluationResult cc =
+      evaluate(cloud_geometry({{0, 0, 0}}), cloud_geometry({{1, 0, 0}, {0, 4, 0}}), c);
   EXPECT_NEAR(cc.find_stats("c2c")->mean, (1 + 2.5) / 2, 1e-12);
 }
 
