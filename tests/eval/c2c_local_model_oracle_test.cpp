@@ -59,9 +59,11 @@ std::vector<double> read_column(const std::string& path, const std::string& name
   std::istringstream header(line.substr(2));
   std::vector<std::string> names;
   for (std::string n; header >> n;) names.push_back(n);
+  // By prefix: with a model CloudCompare names the column e.g.
+  // C2C_absolute_distances[Least_Square_Plane][k=6].
   std::size_t column = names.size();
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) column = i;
+  for (std::size_t i = names.size(); i-- > 0;) {
+    if (names[i].rfind(name, 0) == 0) column = i;
   }
   std::vector<double> values;
   if (column == names.size()) return values;
