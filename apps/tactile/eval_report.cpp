@@ -249,8 +249,12 @@ MergedShards merge_shard_outputs(const std::vector<std::string>& parts) {
     try {
       rows.push_back(thesis_row_from_json(p));
       if (p.contains("fits")) {
-        for (const auto& [metric, f] : p["fits"].items()) {
-          fit_table.push_back({rows.back().name, metric, fits_from_json(f)});
+        // JSON objects come back sorted by key: take the metrics in evaluate()'s order.
+        for (const char* metric :
+             {"c2m", "c2m_signed", "c2c", "c2c_x", "c2c_y", "c2c_xy", "c2c_z"}) {
+          if (p["fits"].contains(metric)) {
+            fit_table.push_back({rows.back().name, metric, fits_from_json(p["fits"][metric])});
+          }
         }
       }
     } catch (const nlohmann::json::exception& e) {

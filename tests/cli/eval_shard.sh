@@ -4,7 +4,7 @@
 # options and the distribution fits on the command line; the bad-input paths.
 set -euo pipefail
 tactile=$1
-data=$2
+data=$(realpath "$2")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
@@ -71,6 +71,11 @@ assert m["c2m"]["max"] < 1e-9, m["c2m"]          # its own vertices lie on the m
 assert "gaussian" in j["fits"]["c2c"] and "weibull" in j["fits"]["c2c"]
 PY
 fi
-expect_error "excludes" "$tmp/x.json" eval --reference "$s/surface1.stl" --compared "$s/surface2.stl" --c2c-model ls --c2c-neighbours 6 --c2c-radius 1 --json "$tmp/x.json"
+# (A CLI11 usage error: its own two-line message.)
+if "$tactile" eval --reference "$s/surface1.stl" --compared "$s/surface2.stl" --c2c-model ls \
+  --c2c-neighbours 6 --c2c-radius 1 2>"$tmp/stderr" >/dev/null; then
+  echo "--c2c-neighbours with --c2c-radius was accepted"; exit 1
+fi
+grep -q "excludes" "$tmp/stderr"
 expect_error "histogram" "$tmp/x.png" eval --manifest "$tmp/m.json" --histogram "$tmp/x.png" -q
 echo "eval shard/merge and options: ok"
