@@ -29,6 +29,7 @@ m=$tmp/manifest.json
 } >"$m"
 opts=(--sample 5000 --reference-sample 10000 --metrics c2m,c2c)
 now() { date +%s.%N; }
+echo "load average before: $(cut -d" " -f1-3 /proc/loadavg) on $(nproc) cores"
 elapsed() { echo "$2 - $1" | bc; }
 
 t0=$(now)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/distance_stats.hpp"
 #include "tactile/eval/evaluation.hpp"
+#include "tactile/geom/mesh_io.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -147,6 +149,63 @@ TEST_F(LocalModelOracle, LeastSquaresKnn6AndMaxDistMatchCloudCompare) {
   EXPECT_NEAR(clamped.find_stats("c2c")->mean, cc_max.mean, kStatTolerance);
   EXPECT_NEAR(clamped.find_stats("c2c")->std, cc_max.std, kStatTolerance);
   EXPECT_NEAR(cc_max.max, max_distance, 1e-6);
+}
+
+// A grid mesh of z = surface(x, y) + offset on [0, 60]^2, n x n vertices, float coordinates.
+geom::Mesh grid_mesh(int n, double offset, double phase) {
+  geom::Mesh m;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double x = 60.0 * i / (n - 1), y = 60.0 * j / (n - 1);
+      m.vertices.emplace_back(to_float(x), to_float(y), to_float(surface(x + phase, y) + offset));
+    }
+  }
+  for (int j = 0; j + 1 < n; ++j) {
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i;
+      m.triangles.emplace_back(a, a + 1, a + n + 1);
+      m.triangles.emplace_back(a, a + n + 1, a + n);
+    }
+  }
+  return m;
+}
+
+// CloudCompare's log line "Mean distance = M / std deviation = S".
+bool read_logged_stats(const std::string& log, double& mean, double& std) {
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t at = line.find("Mean distance = ");
+    if (at == std::string::npos) continue;
+    return std::sscanf(line.c_str() + at, "Mean distance = %lf / std deviation = %lf", &mean,
+                       &std) == 2;
+  }
+  return false;
+}
+
+// Mesh against mesh: CloudCompare measures the first loaded mesh by its vertices, as
+// --compared-vertices does. Its log prints 6 decimals.
+TEST_F(LocalModelOracle, ComparedMeshVerticesMatchCloudCompare) {
+  const geom::Mesh reference = grid_mesh(41, 0.0, 0.0);
+  const geom::Mesh compared = grid_mesh(23, 0.3, 1.7);
+  geom::write_mesh(path("ref_mesh.ply"), reference);
+  geom::write_mesh(path("cmp_mesh.ply"), compared);
+  std::future<int> run = oracle("c2m cmp_mesh.ply ref_mesh.ply unused.asc", path("m.log"));
+  EvaluationOptions o;
+  o.c2c = o.hausdorff = o.thesis_octree = false;
+  o.sign = SignRule::CloudCompare;
+  o.compared_vertices = true;
+  Geometry rg, cg;
+  rg.mesh = reference;
+  cg.mesh = compared;
+  const EvaluationResult ours = evaluate(rg, cg, o);
+  // The run itself fails at the end: -SAVE_CLOUDS finds no cloud to save (2.11.3 logs
+  // "Will use the first mesh vertices as compared cloud" and the statistics first).
+  run.get();
+  double mean = 0, std = 0;
+  ASSERT_TRUE(read_logged_stats(path("m.log"), mean, std)) << "see " << path("m.log");
+  EXPECT_EQ(ours.compared_points.size(), compared.vertices.size());
+  EXPECT_NEAR(ours.find_stats("c2m_signed")->mean, mean, kStatTolerance);
+  EXPECT_NEAR(ours.find_stats("c2m_signed")->std, std, kStatTolerance);
 }
 
 }  // namespace
