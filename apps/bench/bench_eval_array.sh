@@ -14,7 +14,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 source "$here/../../tests/slurm/lib/local_cluster.bash"
 tmp=$(mktemp -d /tmp/tactile_bench_array.XXXXXX)
 chmod 755 "$tmp"
-trap 'stop_local_slurm; rm -rf "$tmp"' EXIT
+# (A second rm: a slurmstepd may still write its last file when slurmd is gone.)
+trap 'stop_local_slurm; rm -rf "$tmp" 2>/dev/null || { sleep 2; rm -rf "$tmp"; }' EXIT
 
 m=$tmp/manifest.json
 {

@@ -17,7 +17,8 @@ skip() { echo "SKIP: $*"; exit 77; }
 source "$here/lib/local_cluster.bash"
 tmp=$(mktemp -d /tmp/tactile_slurm.XXXXXX)
 chmod 755 "$tmp"
-trap 'stop_local_slurm; rm -rf "$tmp"' EXIT
+# (A second rm: a slurmstepd may still write its last file when slurmd is gone.)
+trap 'stop_local_slurm; rm -rf "$tmp" 2>/dev/null || { sleep 2; rm -rf "$tmp"; }' EXIT
 start_local_slurm "$tmp" || skip "$slurm_reason"
 
 # 20 pairs of the thesis surfaces (mesh vs mesh, sampled with fixed seeds).
