@@ -16,7 +16,7 @@ if(TACTILE_BUILD_TESTS)
     # The FPFH, RANSAC and PCD-decoder tests call libeval's private functions.
     target_include_directories(eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/libeval/src)
     target_link_libraries(eval_tests PRIVATE TBB::tbb)
-    # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_pcl_test.cpp).
+    # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_decoder_test.cpp).
     if(PCL_FOUND)
       target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_PCL=1 ${PCL_DEFINITIONS})
     endif()
