@@ -27,7 +27,7 @@ if(TACTILE_BUILD_TESTS)
     # The CloudCompare parity test reads a real Kinect depth TIFF with libsense's reader.
     target_link_libraries(eval_tests PRIVATE tactile::sense)
     target_compile_definitions(eval_tests PRIVATE TACTILE_HAVE_SENSE=1)
-    # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_pcl_test.cpp).
+    # PCL's FPFH and PCD reader as independent references (fpfh_test.cpp, pcd_decoder_test.cpp).
     if(TACTILE_WITH_PCL)
       target_link_libraries(eval_tests PRIVATE ${PCL_LIBRARIES})
       target_include_directories(eval_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
