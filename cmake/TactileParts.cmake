@@ -5,10 +5,8 @@
 # build/lib/tactile (found from build/bin as ../lib/tactile) and installed into
 # LIBDIR/tactile. The static tactile libraries it links stay private to it
 # (--exclude-libs), so its copy of them can never interpose on the program's. Its own
-# sources keep default visibility: the template code of the third-party library (PCL's
-# filters, say) must resolve to that library's instances, as in a program linked with it;
-# compiled hidden, the module used its own, built with other Eigen alignment settings, and
-# the memory they allocated was freed by the library's (a crash in `kinect compare --sor`).
+# sources keep default visibility, as in a program linked with the third-party library:
+# that library's template code (PCL's filters, say) resolves to one instance for both.
 set(TACTILE_PART_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/tactile)
 function(tactile_add_part name)
   cmake_parse_arguments(ARG "" "COMPONENT" "SOURCES;LIBS;INCLUDES" ${ARGN})

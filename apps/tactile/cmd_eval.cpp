@@ -184,13 +184,9 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
                  reference_path.c_str());
   const eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
   const eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
-  // The evaluation runs before the aggregate is built: with the call inside the braced
-  // initializer, an InputError thrown by evaluate() (too few point pairs, say) made the
-  // GCC 12 build destroy a never-constructed EvaluationResult (valgrind), a crash instead
-  // of exit 2.
-  eval::EvaluationResult result =
-      eval::evaluate(reference, compared, evaluation_options(o), progress_printer(o.quiet));
-  PairResult pair{name, reference_path, compared_path, std::move(result)};
+  PairResult pair{
+      name, reference_path, compared_path,
+      eval::evaluate(reference, compared, evaluation_options(o), progress_printer(o.quiet))};
   for (const std::string& w : pair.result.warnings) {
     std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
   }
