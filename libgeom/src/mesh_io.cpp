@@ -229,4 +229,31 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
   write_bytes_atomically(path, extension == ".ply" ? detail::ply_to_bytes(mesh) : obj_bytes(mesh));
 }
 
+void write_mesh_ply(const std::string& path, const Mesh& mesh,
+                    const std::map<std::string, std::vector<double>>& vertex_scalars) {
+  if (detail::lowercase_extension(path) != ".ply") {
+    throw InputError(path, "scalar fields are written to .ply only");
+  }
+  check_writable(mesh, path);
+  for (const auto& [name, values] : vertex_scalars) {
+    if (name.empty() || name.find_first_of(" \t\r\n,;") != std::string::npos) {
+      throw InputError(path, "bad scalar field name '" + name + "'");
+    }
+    if (values.size() != mesh.vertices.size()) {
+      throw InputError(path, "scalar field '" + name + "' has " + std::to_string(values.size()) +
+                                 " values for " + std::to_string(mesh.vertices.size()) +
+                                 " vertices");
+    }
+    for (double v : values) {
+      if (!std::isfinite(v)) throw InputError(path, "scalar field '" + name + "' is not finite");
+    }
+  }
+  if (has_vertex_normals(mesh)) {
+    for (const Eigen::Vector3d& n : mesh.normals) {
+      if (!n.allFinite()) throw InputError(path, "mesh has a non-finite normal");
+    }
+  }
+  write_bytes_atomically(path, detail::ply_to_bytes(mesh, vertex_scalars));
+}
+
 }  // namespace tactile::geom

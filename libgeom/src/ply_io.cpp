@@ -570,7 +570,8 @@ Mesh parse_ply(const std::string& bytes, const std::string& where) {
   return mesh;
 }
 
-std::string ply_to_bytes(const Mesh& mesh) {
+std::string ply_to_bytes(const Mesh& mesh,
+                         const std::map<std::string, std::vector<double>>& vertex_scalars) {
   const bool with_normals = !mesh.normals.empty() && mesh.normals.size() == mesh.vertices.size();
   std::string out =
       "ply\nformat binary_little_endian 1.0\ncomment written by tactile (units: mm)\n"
@@ -578,6 +579,7 @@ std::string ply_to_bytes(const Mesh& mesh) {
       std::to_string(mesh.vertices.size()) +
       "\nproperty double x\nproperty double y\nproperty double z\n";
   if (with_normals) out += "property double nx\nproperty double ny\nproperty double nz\n";
+  for (const auto& [name, values] : vertex_scalars) out += "property double scalar_" + name + "\n";
   out += "element face " + std::to_string(mesh.triangles.size()) +
          "\nproperty list uchar int vertex_indices\nend_header\n";
   out.reserve(out.size() + mesh.vertices.size() * (with_normals ? 48 : 24) +
@@ -587,6 +589,7 @@ std::string ply_to_bytes(const Mesh& mesh) {
     if (with_normals) {
       for (int c = 0; c < 3; ++c) append_double(out, mesh.normals[i][c]);
     }
+    for (const auto& [name, values] : vertex_scalars) append_double(out, values[i]);
   }
   for (const Eigen::Vector3i& t : mesh.triangles) {
     out += '\3';

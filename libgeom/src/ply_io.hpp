@@ -5,7 +5,9 @@
 // Why not assimp for PLY: Debian's assimp 5.2 is built with single-precision ai_real, so
 // a double PLY would lose its precision; it also loops forever on a truncated header,
 // crashes on truncated binary data and silently rewires out-of-range face indices.
+#include <map>
 #include <string>
+#include <vector>
 
 #include "tactile/geom/mesh.hpp"
 
@@ -21,8 +23,10 @@ namespace tactile::geom::detail {
 Mesh parse_ply(const std::string& bytes, const std::string& where);
 
 // Binary little-endian PLY: double x, y, z (and nx, ny, nz when the mesh has one normal per
-// vertex), faces as "list uchar int vertex_indices". The mesh must be valid (checked by
-// the caller).
-std::string ply_to_bytes(const Mesh& mesh);
+// vertex), then one double `scalar_<name>` per entry of `vertex_scalars` (name order),
+// faces as "list uchar int vertex_indices". The mesh and the scalars (one value per
+// vertex, names without whitespace) must be valid (checked by the caller).
+std::string ply_to_bytes(const Mesh& mesh,
+                         const std::map<std::string, std::vector<double>>& vertex_scalars = {});
 
 }  // namespace tactile::geom::detail

@@ -2,7 +2,9 @@
 // Mesh files by extension: STL, PLY and OBJ (plus the other formats assimp reads) in;
 // STL, PLY and OBJ out. Coordinates in mm. Formats, precision and error messages are
 // documented in doc/formats.md.
+#include <map>
 #include <string>
+#include <vector>
 
 #include "tactile/geom/mesh.hpp"
 
@@ -35,5 +37,14 @@ Mesh read_mesh(const std::string& path);
 // of range or a non-finite coordinate; Error(path, reason) when the file cannot be
 // written. On any failure no file is created and an existing one is left untouched.
 void write_mesh(const std::string& path, const Mesh& mesh);
+
+// Writes `mesh` as binary PLY like write_mesh, with one extra vertex property
+// `double scalar_<name>` per entry of `vertex_scalars` (name order; CloudCompare opens
+// them as scalar fields, libeval's read_cloud reads them back under <name>).
+// Throws as write_mesh, and InputError(path, reason) when `path` does not end in .ply, a
+// field has not one value per vertex, a value is not finite, or a name is empty or holds
+// whitespace, ',' or ';'.
+void write_mesh_ply(const std::string& path, const Mesh& mesh,
+                    const std::map<std::string, std::vector<double>>& vertex_scalars);
 
 }  // namespace tactile::geom

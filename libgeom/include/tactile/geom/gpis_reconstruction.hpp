@@ -1,0 +1,46 @@
+#pragma once
+// Surface, uncertainty and CAD patch from a Gaussian-process implicit surface over the
+// probed footprint (doc/reconstruction.md, section "GPIS").
+//
+// The footprint is the rectangle spanned by the contacts in the prior plane's tangents
+// (GpImplicitSurface::tangent_u/v); the lattice covers it exactly, and along the plane
+// normal reaches from the lowest to the highest contact plus a margin. Marching cubes
+// (marching_cubes.hpp) over the posterior mean gives the mesh, cut by the footprint's
+// sides (an open surface unless the level set closes inside the box); each vertex carries
+// the posterior standard deviation and the unit gradient of the mean as its normal.
+// Above each lattice column the mean's zero crossing (the highest one along the plane
+// normal, refined by regula falsi on the GP mean) samples the surface as a height field;
+// a bicubic B-spline least-squares fit of those samples (nurbs_fit.hpp) is the NURBS
+// surface for IGES / STEP.
+#include <Eigen/Core>
+#include <vector>
+
+#include "tactile/geom/gp_implicit_surface.hpp"
+#include "tactile/geom/mesh.hpp"
+#include "tactile/geom/nurbs_fit.hpp"
+
+namespace tactile::geom {
+
+struct GpisReconstructionOptions {
+  double step = 1.0;                // mm, largest lattice step
+  double margin = 0.0;              // mm, extra lattice beyond the footprint's sides
+  double nurbs_knot_spacing = 5.0;  // mm, largest knot interval of the NURBS fit
+};
+
+struct GpisReconstruction {
+  Mesh mesh;                   // marching cubes of the posterior mean, vertex normals set
+  std::vector<double> sigma;   // posterior std of the signed distance at each vertex (mm)
+  SurfaceFit nurbs;            // the least-squares NURBS over the footprint
+  int nx = 0, ny = 0, nz = 0;  // lattice size
+  double mesh_seconds = 0.0;   // lattice + marching cubes + sigma
+  double fit_seconds = 0.0;    // height samples + NURBS fit
+};
+
+// Throws InputError("GPIS", reason) for a non-positive step, a lattice above 50,000,000
+// points, a footprint of zero width, or a lattice column above which the mean has no zero
+// crossing (the contacts do not form a height field over their mean plane: the NURBS fit
+// needs one).
+GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
+                                    const GpisReconstructionOptions& options = {});
+
+}  // namespace tactile::geom

@@ -1,0 +1,95 @@
+// Gaussian-process implicit surface from contacts (gp_implicit_surface.hpp).
+#include "tactile/geom/gp_implicit_surface.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "tactile/geom/error.hpp"
+
+namespace tactile::geom {
+namespace {
+
+struct Plane {
+  Eigen::Vector3d centroid;
+  Eigen::Vector3d normal;
+  Eigen::Vector3d u;
+  Eigen::Vector3d v;
+};
+
+Plane mean_plane(const std::vector<Contact>& contacts) {
+  if (contacts.size() < 3) throw InputError("GPIS", "need at least 3 contacts");
+  Plane p{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {}, {}};
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
+    if (!c.position.allFinite() || !c.normal.allFinite()) {
+      throw InputError("GPIS", "contact " + std::to_string(i) + " is not finite");
+    }
+    if (c.normal.norm() < 1e-12) {
+      throw InputError("GPIS", "contact " + std::to_string(i) + " has a zero normal");
+    }
+    p.centroid += c.position / static_cast<double>(contacts.size());
+    p.normal += c.normal.normalized();
+  }
+  if (p.normal.norm() < 1e-9 * static_cast<double>(contacts.size())) {
+    throw InputError("GPIS", "the contact normals average to zero");
+  }
+  p.normal.normalize();
+  // Tangent u: the world axis least aligned with the normal, made orthogonal to it.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  if (std::abs(p.normal.x()) > 0.9) axis = Eigen::Vector3d::UnitY();
+  p.u = (axis - axis.dot(p.normal) * p.normal).normalized();
+  p.v = p.normal.cross(p.u);
+  return p;
+}
+
+GpObservations residual_observations(const std::vector<Contact>& contacts, const Plane& plane) {
+  GpObservations o;
+  for (const Contact& c : contacts) {
+    o.value_points.push_back(c.position);
+    o.values.push_back(-plane.normal.dot(c.position - plane.centroid));
+    o.gradient_points.push_back(c.position);
+    o.gradients.push_back(c.normal.normalized() - plane.normal);
+  }
+  return o;
+}
+
+GpHyperparameters hyperparameters(const GpObservations& o, const GpImplicitSurfaceOptions& opt) {
+  GpHyperparameters h;
+  h.value_noise = opt.value_noise;
+  h.gradient_noise = opt.gradient_noise;
+  h.length_scale = opt.length_scale > 0.0 ? opt.length_scale : 20.0;
+  h.signal_std = opt.signal_std > 0.0 ? opt.signal_std : 10.0;
+  if (opt.length_scale > 0.0 && opt.signal_std > 0.0) return h;
+  GpFitOptions fit = opt.fit;
+  if (opt.length_scale > 0.0) fit.min_length_scale = fit.max_length_scale = opt.length_scale;
+  if (opt.signal_std > 0.0) fit.min_signal_std = fit.max_signal_std = opt.signal_std;
+  return fit_hyperparameters(o, h, fit);
+}
+
+}  // namespace
+
+GpImplicitSurface::GpImplicitSurface(const std::vector<Contact>& contacts,
+                                     const GpImplicitSurfaceOptions& options)
+    : contacts_(contacts), gp_([&] {
+        const Plane plane = mean_plane(contacts);
+        centroid_ = plane.centroid;
+        normal_ = plane.normal;
+        tangent_u_ = plane.u;
+        tangent_v_ = plane.v;
+        GpObservations o = residual_observations(contacts, plane);
+        const GpHyperparameters h = hyperparameters(o, options);
+        return GpRegression(std::move(o), h);
+      }()) {}
+
+double GpImplicitSurface::mean(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+  const double f = normal_.dot(x - centroid_) + gp_.mean(x, gradient);
+  if (gradient != nullptr) *gradient += normal_;
+  return f;
+}
+
+double GpImplicitSurface::stddev(const Eigen::Vector3d& x) const {
+  return std::sqrt(gp_.variance(x));
+}
+
+}  // namespace tactile::geom
