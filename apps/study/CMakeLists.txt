@@ -12,3 +12,8 @@ if(TARGET tactile_classify)
   target_compile_definitions(tactile_fabricslide_pitch PRIVATE
                              TACTILE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 endif()
+
+# GPIS against the patch methods on the same contacts (run: build/bin/tactile_gpis_study).
+add_executable(tactile_gpis_study gpis_comparison.cpp)
+tactile_warnings(tactile_gpis_study)
+target_link_libraries(tactile_gpis_study PRIVATE tactile::geom)

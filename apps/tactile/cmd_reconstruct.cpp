@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "probing_cli.hpp"
+#include "reconstruct_gpis.hpp"
 #include "report_util.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/cad_export.hpp"
@@ -34,6 +35,7 @@ struct ReconstructOptions {
   int samples = 16;
   bool solid = false;
   double base_thickness = 2.0;
+  GpisCliOptions gpis;  // --method gpis
 };
 
 // Distances from the reconstruction's vertices to the reference mesh (mm): a quick
@@ -67,6 +69,22 @@ int run_reconstruct(const ReconstructOptions& o) {
   if (!o.probing.recording.path.empty()) {
     probing = run_probing(o.probing);
     print_probing_summary(*probing);
+  }
+  if (o.method == "gpis") {
+    if (o.solid) throw InputError("reconstruct", "--solid is not available with --method gpis");
+    return run_reconstruct_gpis(
+        probing ? probing->result.contacts : geom::read_contact_list_csv(o.contacts),
+        probing ? o.probing.recording.path : o.contacts,
+        {o.output, o.iges, o.step, o.summary, o.reference}, o.gpis,
+        [&](geom::StagedOutputs& outputs, nlohmann::json& summary) {
+          if (!probing) return;
+          summary["probing"] = probing_report(*probing);
+          if (o.contacts_out.empty()) return;
+          outputs.stage(o.contacts_out, [&](const std::string& tmp) {
+            geom::write_contact_list_csv(tmp, probing->result.contacts);
+          });
+          summary["outputs"]["contacts"] = o.contacts_out;
+        });
   }
   const geom::ContactGrid contacts =
       probing ? geom::assemble_contact_grid(probing->result.contacts, o.probing.recording.path)
@@ -153,8 +171,10 @@ Command add_reconstruct_command(CLI::App& parent) {
   app->add_option("-o,--output", options->output, "output mesh (.stl, .ply or .obj)")->required();
   app->add_option("--method", options->method,
                   "patch method: hermite (C1 bicubic, default), thesis (exactly the thesis: "
-                  "biquadratic, averaged centre), coons (biquadratic, Coons centre)")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons"}));
+                  "biquadratic, averaged centre), coons (biquadratic, Coons centre), gpis "
+                  "(Gaussian-process implicit surface: mesh with a sigma field, NURBS fit)")
+      ->check(CLI::IsMember({"hermite", "thesis", "coons", "gpis"}));
+  add_gpis_options(*app, options->gpis);
   app->add_option("--iges", options->iges, "also write the patches as IGES (entity 128)");
   app->add_option("--step", options->step, "also write the patches as STEP");
   app->add_option("--samples", options->samples, "samples per patch side (uniform in u, v)")

@@ -92,4 +92,10 @@ double GpImplicitSurface::stddev(const Eigen::Vector3d& x) const {
   return std::sqrt(gp_.variance(x));
 }
 
+std::vector<double> GpImplicitSurface::stddevs(const std::vector<Eigen::Vector3d>& points) const {
+  std::vector<double> v = gp_.variances(points);
+  for (double& x : v) x = std::sqrt(x);
+  return v;
+}
+
 }  // namespace tactile::geom

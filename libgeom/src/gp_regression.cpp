@@ -174,6 +174,24 @@ double GpRegression::variance(const Eigen::Vector3d& x) const {
   return std::max(0.0, kernel_.value(0.0) - v.squaredNorm());
 }
 
+std::vector<double> GpRegression::variances(const std::vector<Eigen::Vector3d>& points) const {
+  constexpr std::size_t kBlock = 512;
+  std::vector<double> out(points.size());
+  const double prior = kernel_.value(0.0);
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t end = std::min(points.size(), begin + kBlock);
+    Eigen::MatrixXd k(obs_.size(), static_cast<Eigen::Index>(end - begin));
+    for (std::size_t i = begin; i < end; ++i) {
+      k.col(static_cast<Eigen::Index>(i - begin)) = cross_covariance(points[i]);
+    }
+    chol_.triangularView<Eigen::Lower>().solveInPlace(k);
+    for (std::size_t i = begin; i < end; ++i) {
+      out[i] = std::max(0.0, prior - k.col(static_cast<Eigen::Index>(i - begin)).squaredNorm());
+    }
+  }
+  return out;
+}
+
 GpHyperparameters fit_hyperparameters(const GpObservations& observations,
                                       const GpHyperparameters& initial,
                                       const GpFitOptions& options) {

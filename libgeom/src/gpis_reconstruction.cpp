@@ -103,7 +103,6 @@ GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
                      step, out.nx, out.ny, out.nz);
   out.mesh = marching_cubes(lattice);
   if (out.mesh.empty()) throw InputError("GPIS", "the posterior mean has no zero level set");
-  out.sigma.resize(out.mesh.vertices.size());
   out.mesh.normals.resize(out.mesh.vertices.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.mesh.vertices.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
@@ -113,9 +112,9 @@ GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
                         const double norm = gradient.norm();
                         out.mesh.normals[i] =
                             norm > 0.0 ? Eigen::Vector3d(gradient / norm) : surface.plane_normal();
-                        out.sigma[i] = surface.stddev(out.mesh.vertices[i]);
                       }
                     });
+  out.sigma = surface.stddevs(out.mesh.vertices);
   out.mesh_seconds = seconds_since(start);
 
   // Height samples: the highest crossing above each lattice column, refined on the mean.

@@ -164,6 +164,17 @@ TEST(GpRegression, MeanGradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(GpRegression, BatchedVariancesEqualPointwiseOnes) {
+  const GpRegression gp(random_observations(4), hyper(6.0, 2.0, 0.05, 0.02));
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 1100; ++i) points.emplace_back(0.02 * i - 11.0, 0.01 * i, 0.5);
+  const std::vector<double> batched = gp.variances(points);
+  ASSERT_EQ(batched.size(), points.size());
+  for (std::size_t i = 0; i < points.size(); i += 37) {
+    EXPECT_NEAR(batched[i], gp.variance(points[i]), 1e-12);
+  }
+}
+
 TEST(GpRegression, NearlyNoiseFreeObservationsAreReproduced) {
   const GpObservations o = random_observations(5);
   const GpRegression gp(o, hyper(5.0, 2.0, 1e-4, 1e-4));

@@ -38,6 +38,7 @@ class GpImplicitSurface {
   double mean(const Eigen::Vector3d& x, Eigen::Vector3d* gradient = nullptr) const;
   // Posterior standard deviation of the signed distance at x (mm).
   double stddev(const Eigen::Vector3d& x) const;
+  std::vector<double> stddevs(const std::vector<Eigen::Vector3d>& points) const;
 
   // The prior's plane: centroid, unit normal and two unit tangents with
   // tangent_u x tangent_v = normal.

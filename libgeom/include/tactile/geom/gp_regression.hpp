@@ -67,6 +67,9 @@ class GpRegression {
   double mean(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const;
   // Posterior variance of f at x (>= 0).
   double variance(const Eigen::Vector3d& x) const;
+  // The same at many points, in blocks (one triangular solve with many right-hand sides:
+  // several times faster than point by point).
+  std::vector<double> variances(const std::vector<Eigen::Vector3d>& points) const;
   // log p(y | hyperparameters), Eq 2.30 of Rasmussen & Williams.
   double log_marginal_likelihood() const { return log_likelihood_; }
   const GpHyperparameters& hyperparameters() const { return hyper_; }
@@ -95,15 +98,15 @@ struct GpFitOptions {
   double min_signal_std = 0.01;
   double max_signal_std = 1000.0;
   int sweeps = 1;  // alternating golden-section searches over log l and log s
-  int golden_steps = 10;
-  int nelder_mead_steps = 60;  // then Nelder-Mead in (log l, log s)
-  double tolerance = 1e-4;     // of the simplex (log units) and of log p(y)
+  int golden_steps = 8;
+  int nelder_mead_steps = 40;  // then Nelder-Mead in (log l, log s)
+  double tolerance = 1e-3;     // of the simplex (log units) and of log p(y)
 };
 
 // Maximises log p(y) over length_scale and signal_std (noise fixed as given in
 // `initial`): alternating golden-section searches on log l and log s, each started from a
 // scan of 9 values over its range, then Nelder-Mead in (log l, log s) from there (about
-// 80-120 factorisations in all). Returns the best hyperparameters; the regression
+// 60-100 factorisations in all). Returns the best hyperparameters; the regression
 // built from them is GpRegression(observations, result).
 GpHyperparameters fit_hyperparameters(const GpObservations& observations,
                                       const GpHyperparameters& initial,
