@@ -6,6 +6,8 @@
 #include "report_util.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/gp_implicit_surface.hpp"
+#include "tactile/geom/gpis_reconstruction.hpp"
 #include "tactile/geom/patch_grid.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
 #include "tactile/geom/tessellate.hpp"
@@ -14,8 +16,9 @@
 namespace tactile::cli {
 
 void add_patch_method_option(CLI::App& app, std::string& method) {
-  app.add_option("--method", method, "patch method of the reconstructions: hermite, thesis, coons")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons"}))
+  app.add_option("--method", method,
+                 "method of the reconstructions: hermite, thesis, coons (patches) or gpis")
+      ->check(CLI::IsMember({"hermite", "thesis", "coons", "gpis"}))
       ->capture_default_str();
 }
 
@@ -117,6 +120,27 @@ ProbedSurface probe_mesh(const geom::Mesh& truth, sense::GridPlan plan, double m
   return out;
 }
 
+namespace {
+
+// GPIS over the unflagged contacts (holes allowed), default noise model, 1 mm lattice.
+geom::Mesh gpis_mesh(const std::vector<geom::Contact>& contacts) {
+  std::vector<geom::Contact> good;
+  for (const geom::Contact& c : contacts) {
+    if (c.flags == 0) good.push_back(c);
+  }
+  return geom::reconstruct_gpis(geom::GpImplicitSurface(good)).mesh;
+}
+
+geom::Mesh patch_mesh(const std::vector<geom::Contact>& contacts, const std::string& method) {
+  const geom::ContactGrid grid = geom::assemble_contact_grid(contacts, "simulated contacts");
+  geom::PatchGridOptions grid_options;
+  grid_options.method = geom::parse_patch_method(method);
+  const geom::PatchGrid patches(grid, grid_options);
+  return geom::tessellate(patches, geom::TessellationOptions{});
+}
+
+}  // namespace
+
 SurfaceEvaluation reconstruct_and_evaluate(const geom::Mesh& truth,
                                            const std::vector<geom::Contact>& contacts,
                                            const std::string& method,
@@ -124,11 +148,7 @@ SurfaceEvaluation reconstruct_and_evaluate(const geom::Mesh& truth,
   SurfaceEvaluation out;
   out.method = method;
   try {
-    const geom::ContactGrid grid = geom::assemble_contact_grid(contacts, "simulated contacts");
-    geom::PatchGridOptions grid_options;
-    grid_options.method = geom::parse_patch_method(method);
-    const geom::PatchGrid patches(grid, grid_options);
-    out.reconstruction = geom::tessellate(patches, geom::TessellationOptions{});
+    out.reconstruction = method == "gpis" ? gpis_mesh(contacts) : patch_mesh(contacts, method);
   } catch (const InputError& e) {
     out.error = e.what();
     return out;

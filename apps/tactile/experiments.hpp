@@ -45,7 +45,7 @@ struct ExperimentSettings {
 // --seed, --spacing, the noise options, -o, --resolution, --eval-samples, --threads.
 void add_experiment_options(CLI::App& app, ExperimentSettings& settings);
 
-// --method: the patch method of the tactile reconstructions (hermite, thesis, coons).
+// --method: the method of the tactile reconstructions (hermite, thesis, coons, gpis).
 void add_patch_method_option(CLI::App& app, std::string& method);
 
 // One thesis surface as the experiments probe it.
