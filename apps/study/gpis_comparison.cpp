@@ -83,9 +83,49 @@ Figures averaged(const Case& c, double noise, const std::function<Figures(const 
   return sum;
 }
 
+// Time of one GP build (kernel matrix + Cholesky) and one posterior variance for n
+// contacts on a 5 mm grid over surface 5's egg crate (4 n observations).
+void scaling_table() {
+  const std::unique_ptr<HeightField> field = reference_height_field("5");
+  std::printf("\n### GPIS cost against the number of contacts (one factorisation)\n\n");
+  std::printf("| contacts | observations | K and L (MiB) | build + Cholesky (s) | variance per point (ms) |\n");
+  std::printf("| --- | --- | --- | --- | --- |\n");
+  for (int n : {100, 200, 400, 800, 1600}) {
+    std::vector<Contact> contacts;
+    const int cols = static_cast<int>(std::ceil(std::sqrt(n * 1.25)));
+    for (int i = 0; contacts.size() < static_cast<std::size_t>(n); ++i) {
+      Contact c;
+      c.position = field->point(5.0 * (i % cols), 5.0 * (i / cols));
+      c.normal = field->normal(c.position.x(), c.position.y());
+      contacts.push_back(c);
+    }
+    GpImplicitSurfaceOptions options;
+    options.length_scale = 30.0;
+    options.signal_std = 3.0;
+    const auto start = std::chrono::steady_clock::now();
+    const GpImplicitSurface surface(contacts, options);
+    const double build =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::vector<Eigen::Vector3d> points(200, contacts[n / 2].position + Eigen::Vector3d(1, 1, 0));
+    const auto v_start = std::chrono::steady_clock::now();
+    const std::vector<double> sigma = surface.stddevs(points);
+    const double per_point =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - v_start).count() /
+        static_cast<double>(points.size());
+    const double mib = 8.0 * std::pow(4.0 * n, 2) / (1024.0 * 1024.0);
+    std::printf("| %d | %d | %.0f | %.3f | %.3f |\n", n, 4 * n, 2.0 * mib, build,
+                1e3 * per_point + 0.0 * sigma[0]);
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scaling") {
+    scaling_table();
+    return 0;
+  }
   const SphereSurface sphere({0, 0, 0}, 60.0);
   const CylinderSurface cylinder(0.0, 0.0, 30.0);
   std::vector<Case> cases = {

@@ -14,6 +14,7 @@
 #include "tactile/geom/cad_export.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/gpis_fill.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/mesh_query.hpp"
 #include "tactile/geom/patch_grid.hpp"
@@ -35,7 +36,8 @@ struct ReconstructOptions {
   int samples = 16;
   bool solid = false;
   double base_thickness = 2.0;
-  GpisCliOptions gpis;  // --method gpis
+  GpisCliOptions gpis;        // --method gpis
+  std::string fill = "none";  // --fill gpis: holes of the grid from a GPIS
 };
 
 // Distances from the reconstruction's vertices to the reference mesh (mm): a quick
@@ -86,10 +88,16 @@ int run_reconstruct(const ReconstructOptions& o) {
           summary["outputs"]["contacts"] = o.contacts_out;
         });
   }
-  const geom::ContactGrid contacts =
-      probing ? geom::assemble_contact_grid(probing->result.contacts, o.probing.recording.path)
-              : geom::read_contacts_csv(o.contacts);
   const std::string source = probing ? o.probing.recording.path : o.contacts;
+  std::optional<geom::FilledGrid> filled;
+  if (o.fill == "gpis") {
+    filled = geom::fill_grid_with_gpis(
+        probing ? probing->result.contacts : geom::read_contact_list_csv(o.contacts), source);
+  }
+  const geom::ContactGrid contacts =
+      filled    ? filled->grid
+      : probing ? geom::assemble_contact_grid(probing->result.contacts, o.probing.recording.path)
+                : geom::read_contacts_csv(o.contacts);
   geom::PatchGridOptions grid_options;
   grid_options.method = geom::parse_patch_method(o.method);
   const geom::PatchGrid patches(contacts, grid_options);
@@ -112,6 +120,15 @@ int run_reconstruct(const ReconstructOptions& o) {
   };
   if (patches.method() != geom::PatchMethod::Hermite) {
     summary["control_points"] = control_point_report(patches.report());
+  }
+  if (filled) {
+    nlohmann::json holes = nlohmann::json::array();
+    for (std::size_t i = 0; i < filled->filled.size(); ++i) {
+      holes.push_back({{"row", filled->filled[i].first},
+                       {"col", filled->filled[i].second},
+                       {"sigma_mm", filled->sigma[i]}});
+    }
+    summary["filled_by_gpis"] = holes;
   }
   if (!o.reference.empty()) summary["deviation"] = deviation_from_reference(mesh, o.reference);
 
@@ -175,6 +192,10 @@ Command add_reconstruct_command(CLI::App& parent) {
                   "(Gaussian-process implicit surface: mesh with a sigma field, NURBS fit)")
       ->check(CLI::IsMember({"hermite", "thesis", "coons", "gpis"}));
   add_gpis_options(*app, options->gpis);
+  app->add_option("--fill", options->fill,
+                  "patch methods: none (default: a grid with holes is refused) or gpis (each "
+                  "missing contact from a Gaussian-process implicit surface of the others)")
+      ->check(CLI::IsMember({"none", "gpis"}));
   app->add_option("--iges", options->iges, "also write the patches as IGES (entity 128)");
   app->add_option("--step", options->step, "also write the patches as STEP");
   app->add_option("--samples", options->samples, "samples per patch side (uniform in u, v)")

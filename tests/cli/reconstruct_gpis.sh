@@ -34,6 +34,16 @@ sed -n '8,30p' "$data/contacts/surface1.csv" >>"$tmp/holes.csv"
 "$tactile" reconstruct --contacts "$tmp/holes.csv" --method gpis -o "$tmp/holes.stl" \
   --summary "$tmp/holes.json" >/dev/null
 grep -q '"contact_count": 23' "$tmp/holes.json"
+# ... and hermite with --fill gpis takes its two holes from the GPIS.
+"$tactile" reconstruct --contacts "$tmp/holes.csv" --fill gpis -o "$tmp/filled.stl" \
+  --reference "$tmp/truth1.stl" --summary "$tmp/filled.json" >/dev/null
+/usr/bin/python3 - "$tmp/filled.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["method"] == "hermite"
+assert [(h["row"], h["col"]) for h in s["filled_by_gpis"]] == [(0, 4), (1, 0)], s["filled_by_gpis"]
+assert s["deviation"]["mean"] < 0.1, s["deviation"]
+PY
 
 # Bad input: one line, exit 2, nothing written.
 printf 'row,col,x,y,z,nx,ny,nz\n0,0,0,0,0,0,0,1\n0,1,20,0,0,0,0,1\n1,0,0,20,nan,0,0,1\n' >"$tmp/nan.csv"

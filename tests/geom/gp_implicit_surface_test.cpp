@@ -7,7 +7,9 @@
 
 #include "tactile/geom/analytic_surface.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/gpis_fill.hpp"
 #include "tactile/geom/gpis_reconstruction.hpp"
+#include "tactile/geom/patch_grid.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -86,6 +88,50 @@ TEST(GpImplicitSurface, RejectsBadContacts) {
   GpisReconstructionOptions bad;
   bad.step = 0.0;
   EXPECT_THROW(reconstruct_gpis(GpImplicitSurface(sphere_contacts()), bad), InputError);
+}
+
+}  // namespace
+}  // namespace tactile::geom
+
+namespace tactile::geom {
+namespace {
+
+TEST(GpisFill, HolesInASphereGridAreFilledOnTheSurface) {
+  const ContactGrid full = sample_contact_grid(kSphere, -40, -40, 20, 5, 5, 0.0, 1);
+  std::vector<Contact> holed;
+  for (const Contact& c : full.contacts()) {
+    if (!((c.row == 2 && c.col == 2) || (c.row == 0 && c.col == 4))) holed.push_back(c);
+  }
+  const FilledGrid f = fill_grid_with_gpis(holed, "test");
+  ASSERT_EQ(f.filled.size(), 2u);
+  EXPECT_EQ(f.grid.rows(), 5);
+  EXPECT_EQ(f.grid.cols(), 5);
+  // The interior hole lies on the surface, near where the grid puts it (its place along
+  // the surface is the affine fit of the grid in the mean plane, projected along that
+  // plane's normal, which the missing corner tilts).
+  const Contact& centre = f.grid.at(2, 2);
+  EXPECT_LT(kSphere.distance(centre.position), 0.05);
+  EXPECT_LT((centre.position - full.at(2, 2).position).norm(), 1.5);
+  EXPECT_LT((centre.normal - kSphere.normal(centre.position.x(), centre.position.y())).norm(),
+            0.01);
+  // The corner is an extrapolation, 40 mm down the sphere from the pole: within 2 mm.
+  const Contact& corner = f.grid.at(0, 4);
+  EXPECT_LT(kSphere.distance(corner.position), 2.0);
+  EXPECT_GT(f.sigma[0], f.sigma[1]);  // (0, 4) first, then (2, 2): less known at the corner
+  // The filled grid goes through the patch methods.
+  EXPECT_NO_THROW(PatchGrid{f.grid});
+}
+
+TEST(GpisFill, RejectsDuplicatesAndDegenerateGrids) {
+  std::vector<Contact> c = sample_contact_grid(kSphere, -40, -40, 20, 5, 5, 0.0, 1).contacts();
+  c.push_back(c.front());
+  EXPECT_THROW(fill_grid_with_gpis(c, "test"), InputError);
+  std::vector<Contact> row;
+  const ContactGrid grid = sample_contact_grid(kSphere, -40, -40, 20, 5, 5, 0.0, 1);
+  for (const Contact& x : grid.contacts()) {
+    if (x.row == 0) row.push_back(x);
+  }
+  EXPECT_THROW(fill_grid_with_gpis(row, "test"), InputError);
 }
 
 }  // namespace
