@@ -88,7 +88,9 @@ Figures averaged(const Case& c, double noise, const std::function<Figures(const 
 void scaling_table() {
   const std::unique_ptr<HeightField> field = reference_height_field("5");
   std::printf("\n### GPIS cost against the number of contacts (one factorisation)\n\n");
-  std::printf("| contacts | observations | K and L (MiB) | build + Cholesky (s) | variance per point (ms) |\n");
+  std::printf(
+      "| contacts | observations | K and L (MiB) | build + Cholesky (s) | variance per point (ms) "
+      "|\n");
   std::printf("| --- | --- | --- | --- | --- |\n");
   for (int n : {100, 200, 400, 800, 1600}) {
     std::vector<Contact> contacts;
