@@ -101,13 +101,23 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
       {"lattice", {{"nx", r.nx}, {"ny", r.ny}, {"nz", r.nz}, {"seconds", r.mesh_seconds}}},
       {"mesh", mesh_summary(r.mesh)},
       {"sigma", summarize_values(r.sigma)},
-      {"nurbs",
-       {{"degree", r.nurbs.surface.degree_u()},
-        {"control_points", {r.nurbs.surface.count_u(), r.nurbs.surface.count_v()}},
-        {"fit_max_error_mm", r.nurbs.max_error},
-        {"fit_rms_error_mm", r.nurbs.rms_error},
-        {"seconds", r.fit_seconds}}},
   };
+  summary["prior"] = surface.prior() == geom::GpisPrior::Sphere ? "sphere" : "plane";
+  if (r.nurbs) {
+    summary["nurbs"] = {
+        {"degree", r.nurbs->surface.degree_u()},
+        {"control_points", {r.nurbs->surface.count_u(), r.nurbs->surface.count_v()}},
+        {"fit_max_error_mm", r.nurbs->max_error},
+        {"fit_rms_error_mm", r.nurbs->rms_error},
+        {"seconds", r.fit_seconds}};
+  } else {
+    summary["nurbs"] = nullptr;
+    if (!out.iges.empty() || !out.step.empty()) {
+      throw InputError("GPIS",
+                       "contacts all around an object give a closed surface: no NURBS "
+                       "patch for --iges / --step (write the mesh instead)");
+    }
+  }
   if (!out.reference.empty()) summary["deviation"] = deviation(r.mesh, out.reference);
 
   geom::StagedOutputs outputs;
@@ -119,7 +129,8 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
     }
   });
   summary["outputs"]["mesh"] = out.mesh;
-  const std::vector<geom::NurbsSurface> patches = {r.nurbs.surface};
+  std::vector<geom::NurbsSurface> patches;
+  if (r.nurbs) patches.push_back(r.nurbs->surface);
   if (!out.iges.empty()) {
     outputs.stage(out.iges, [&](const std::string& tmp) { geom::write_iges(tmp, patches); });
     summary["outputs"]["iges"] = out.iges;
@@ -153,8 +164,10 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
               m["vertices"].get<std::size_t>(), m["triangles"].get<std::size_t>(),
               m["area_mm2"].get<double>(), summary["sigma"]["mean"].get<double>(),
               summary["sigma"]["max"].get<double>());
-  std::printf("nurbs: %d x %d control points, fit max %.2g mm\n", r.nurbs.surface.count_u(),
-              r.nurbs.surface.count_v(), r.nurbs.max_error);
+  if (r.nurbs) {
+    std::printf("nurbs: %d x %d control points, fit max %.2g mm\n", r.nurbs->surface.count_u(),
+                r.nurbs->surface.count_v(), r.nurbs->max_error);
+  }
   if (summary.contains("deviation")) {
     const auto& d = summary["deviation"];
     std::printf("distance to reference: mean %.4f mm, rms %.4f mm, max %.4f mm (%zu vertices)\n",

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "tactile/geom/error.hpp"
@@ -10,11 +11,14 @@
 namespace tactile::geom {
 namespace {
 
+constexpr double kClosedThreshold = 0.3;  // |mean unit normal| below: contacts all around
+
 struct Plane {
   Eigen::Vector3d centroid;
   Eigen::Vector3d normal;
   Eigen::Vector3d u;
   Eigen::Vector3d v;
+  double mean_normal_length = 0.0;
 };
 
 Plane mean_plane(const std::vector<Contact>& contacts) {
@@ -31,10 +35,9 @@ Plane mean_plane(const std::vector<Contact>& contacts) {
     p.centroid += c.position / static_cast<double>(contacts.size());
     p.normal += c.normal.normalized();
   }
-  if (p.normal.norm() < 1e-9 * static_cast<double>(contacts.size())) {
-    throw InputError("GPIS", "the contact normals average to zero");
-  }
-  p.normal.normalize();
+  p.mean_normal_length = p.normal.norm() / static_cast<double>(contacts.size());
+  p.normal = p.mean_normal_length > 1e-9 ? Eigen::Vector3d(p.normal.normalized())
+                                         : Eigen::Vector3d::UnitZ();
   // Tangent u: the world axis least aligned with the normal, made orthogonal to it.
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
   if (std::abs(p.normal.x()) > 0.9) axis = Eigen::Vector3d::UnitY();
@@ -43,13 +46,18 @@ Plane mean_plane(const std::vector<Contact>& contacts) {
   return p;
 }
 
-GpObservations residual_observations(const std::vector<Contact>& contacts, const Plane& plane) {
+// Observations of f - m for the prior mean m (value and gradient at each contact).
+GpObservations residual_observations(
+    const std::vector<Contact>& contacts,
+    const std::function<double(const Eigen::Vector3d&, Eigen::Vector3d*)>& prior) {
   GpObservations o;
   for (const Contact& c : contacts) {
+    Eigen::Vector3d gradient;
+    const double m = prior(c.position, &gradient);
     o.value_points.push_back(c.position);
-    o.values.push_back(-plane.normal.dot(c.position - plane.centroid));
+    o.values.push_back(-m);
     o.gradient_points.push_back(c.position);
-    o.gradients.push_back(c.normal.normalized() - plane.normal);
+    o.gradients.push_back(c.normal.normalized() - gradient);
   }
   return o;
 }
@@ -77,14 +85,42 @@ GpImplicitSurface::GpImplicitSurface(const std::vector<Contact>& contacts,
         normal_ = plane.normal;
         tangent_u_ = plane.u;
         tangent_v_ = plane.v;
-        GpObservations o = residual_observations(contacts, plane);
+        prior_ = options.prior;
+        if (prior_ == GpisPrior::Auto) {
+          prior_ =
+              plane.mean_normal_length < kClosedThreshold ? GpisPrior::Sphere : GpisPrior::Plane;
+        }
+        if (prior_ == GpisPrior::Plane && plane.mean_normal_length <= 1e-9) {
+          throw InputError("GPIS", "the contact normals average to zero (use the sphere prior)");
+        }
+        if (prior_ == GpisPrior::Sphere) {
+          for (const Contact& c : contacts) {
+            radius_ += (c.position - centroid_).norm() / static_cast<double>(contacts.size());
+          }
+        }
+        GpObservations o = residual_observations(
+            contacts,
+            [&](const Eigen::Vector3d& x, Eigen::Vector3d* g) { return prior_mean(x, g); });
         const GpHyperparameters h = hyperparameters(o, options);
         return GpRegression(std::move(o), h);
       }()) {}
 
+double GpImplicitSurface::prior_mean(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+  if (prior_ == GpisPrior::Plane) {
+    if (gradient != nullptr) *gradient = normal_;
+    return normal_.dot(x - centroid_);
+  }
+  const Eigen::Vector3d d = x - centroid_;
+  const double r = d.norm();
+  if (gradient != nullptr) *gradient = r > 0.0 ? Eigen::Vector3d(d / r) : normal_;
+  return r - radius_;
+}
+
 double GpImplicitSurface::mean(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
-  const double f = normal_.dot(x - centroid_) + gp_.mean(x, gradient);
-  if (gradient != nullptr) *gradient += normal_;
+  Eigen::Vector3d prior_gradient;
+  const double f =
+      prior_mean(x, gradient != nullptr ? &prior_gradient : nullptr) + gp_.mean(x, gradient);
+  if (gradient != nullptr) *gradient += prior_gradient;
   return f;
 }
 

@@ -74,9 +74,16 @@ GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
   if (hi.x() - lo.x() < 1e-9 || hi.y() - lo.y() < 1e-9) {
     throw InputError("GPIS", "the contacts span no area over their mean plane");
   }
-  const double height_pad = std::max({0.25 * (hi.z() - lo.z()), 4.0 * options.step, 2.0});
-  lo -= Eigen::Vector3d(options.margin, options.margin, height_pad);
-  hi += Eigen::Vector3d(options.margin, options.margin, height_pad);
+  const bool closed = surface.prior() == GpisPrior::Sphere;
+  if (closed) {
+    const double pad = std::max(0.15 * (hi - lo).maxCoeff(), 4.0 * options.step) + options.margin;
+    lo -= Eigen::Vector3d::Constant(pad);
+    hi += Eigen::Vector3d::Constant(pad);
+  } else {
+    const double height_pad = std::max({0.25 * (hi.z() - lo.z()), 4.0 * options.step, 2.0});
+    lo -= Eigen::Vector3d(options.margin, options.margin, height_pad);
+    hi += Eigen::Vector3d(options.margin, options.margin, height_pad);
+  }
   const Eigen::Vector3d extent = hi - lo;
   const auto count = [&](double length) {
     const double n = std::ceil(length / options.step) + 1.0;
@@ -117,6 +124,16 @@ GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
   out.sigma = surface.stddevs(out.mesh.vertices);
   out.mesh_seconds = seconds_since(start);
 
+  if (closed) {
+    return GpisReconstruction{std::move(out.mesh),
+                              std::move(out.sigma),
+                              std::nullopt,
+                              out.nx,
+                              out.ny,
+                              out.nz,
+                              out.mesh_seconds,
+                              0.0};
+  }
   // Height samples: the highest crossing above each lattice column, refined on the mean.
   const auto fit_start = std::chrono::steady_clock::now();
   std::vector<Eigen::Vector3d> samples(static_cast<std::size_t>(out.nx) * out.ny);

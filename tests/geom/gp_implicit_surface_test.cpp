@@ -48,12 +48,42 @@ TEST(GpImplicitSurface, SphereCapIsReconstructedWithinATenthOfAMillimetre) {
   // Oriented like the contacts (up).
   for (const Eigen::Vector3d& n : r.mesh.normals) EXPECT_GT(n.z(), 0.0);
   // The NURBS follows the mean's zero set and covers the footprint.
-  EXPECT_LT(r.nurbs.max_error, 0.02);
-  const Eigen::Vector3d corner = r.nurbs.surface.point(0, 0);
+  EXPECT_LT(r.nurbs->max_error, 0.02);
+  const Eigen::Vector3d corner = r.nurbs->surface.point(0, 0);
   EXPECT_NEAR(std::abs(corner.x()), 40.0, 1e-6);
   EXPECT_NEAR(std::abs(corner.y()), 40.0, 1e-6);
-  EXPECT_LT(kSphere.distance(r.nurbs.surface.point(0.5, 0.5)), 0.05);
-  EXPECT_GT(r.nurbs.surface.normal(0.3, 0.6).z(), 0.0);
+  EXPECT_LT(kSphere.distance(r.nurbs->surface.point(0.5, 0.5)), 0.05);
+  EXPECT_GT(r.nurbs->surface.normal(0.3, 0.6).z(), 0.0);
+}
+
+TEST(GpImplicitSurface, ContactsAllAroundASphereGiveAClosedWatertightSurface) {
+  // 60 contacts spread over a whole sphere of radius 30 (Fibonacci lattice).
+  const Eigen::Vector3d centre(5, -3, 40);
+  std::vector<Contact> contacts;
+  const int n = 60;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n;
+    const double phi = 2.399963229728653 * i;
+    const Eigen::Vector3d d(std::sqrt(1 - z * z) * std::cos(phi),
+                            std::sqrt(1 - z * z) * std::sin(phi), z);
+    Contact c;
+    c.position = centre + 30.0 * d;
+    c.normal = d;
+    contacts.push_back(c);
+  }
+  const GpImplicitSurface s(contacts);
+  EXPECT_EQ(s.prior(), GpisPrior::Sphere);
+  GpisReconstructionOptions o;
+  o.step = 1.5;
+  const GpisReconstruction r = reconstruct_gpis(s, o);
+  EXPECT_FALSE(r.nurbs.has_value());
+  EXPECT_TRUE(edge_report(r.mesh).watertight());
+  double worst = 0.0;
+  for (const Eigen::Vector3d& v : r.mesh.vertices) {
+    worst = std::max(worst, std::abs((v - centre).norm() - 30.0));
+  }
+  EXPECT_LT(worst, 0.1);
+  EXPECT_GT(signed_volume(r.mesh), 0.0);
 }
 
 TEST(GpImplicitSurface, SigmaGrowsWithNormalNoiseOnlyWhenTheNoiseModelSaysSo) {

@@ -62,12 +62,12 @@ TEST(MeshPlyScalars, GpisNurbsGoesThroughStepUnchanged) {
   o.step = 2.0;
   const GpisReconstruction r = reconstruct_gpis(s, o);
   const ScratchDir dir;
-  write_step(dir.file("g.stp"), {r.nurbs.surface});
+  write_step(dir.file("g.stp"), {r.nurbs->surface});
   const std::vector<NurbsSurface> back = read_cad_surfaces(dir.file("g.stp"));
   ASSERT_EQ(back.size(), 1u);
   for (double u : {0.0, 0.3, 1.0}) {
     for (double v : {0.0, 0.7}) {
-      EXPECT_LT((back[0].point(u, v) - r.nurbs.surface.point(u, v)).norm(), 1e-9);
+      EXPECT_LT((back[0].point(u, v) - r.nurbs->surface.point(u, v)).norm(), 1e-9);
     }
   }
 }

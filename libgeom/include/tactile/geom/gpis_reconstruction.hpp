@@ -12,7 +12,12 @@
 // normal, refined by regula falsi on the GP mean) samples the surface as a height field;
 // a bicubic B-spline least-squares fit of those samples (nurbs_fit.hpp) is the NURBS
 // surface for IGES / STEP.
+//
+// With the sphere prior (contacts all around an object) the lattice is the contacts'
+// bounding box grown by 15 % of its largest side on every side, the mesh is closed
+// (watertight when the level set closes inside it) and there is no NURBS fit.
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "tactile/geom/gp_implicit_surface.hpp"
@@ -28,18 +33,18 @@ struct GpisReconstructionOptions {
 };
 
 struct GpisReconstruction {
-  Mesh mesh;                   // marching cubes of the posterior mean, vertex normals set
-  std::vector<double> sigma;   // posterior std of the signed distance at each vertex (mm)
-  SurfaceFit nurbs;            // the least-squares NURBS over the footprint
-  int nx = 0, ny = 0, nz = 0;  // lattice size
-  double mesh_seconds = 0.0;   // lattice + marching cubes + sigma
-  double fit_seconds = 0.0;    // height samples + NURBS fit
+  Mesh mesh;                        // marching cubes of the posterior mean, vertex normals set
+  std::vector<double> sigma;        // posterior std of the signed distance at each vertex (mm)
+  std::optional<SurfaceFit> nurbs;  // least-squares NURBS over the footprint (plane prior)
+  int nx = 0, ny = 0, nz = 0;       // lattice size
+  double mesh_seconds = 0.0;        // lattice + marching cubes + sigma
+  double fit_seconds = 0.0;         // height samples + NURBS fit
 };
 
 // Throws InputError("GPIS", reason) for a non-positive step, a lattice above 50,000,000
-// points, a footprint of zero width, or a lattice column above which the mean has no zero
-// crossing (the contacts do not form a height field over their mean plane: the NURBS fit
-// needs one).
+// points, a footprint of zero width, a mean without zero level set, or (plane prior) a
+// lattice column above which the mean has no zero crossing (the contacts do not form a
+// height field over their mean plane: the NURBS fit needs one).
 GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
                                     const GpisReconstructionOptions& options = {});
 
