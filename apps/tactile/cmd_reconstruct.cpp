@@ -8,11 +8,13 @@
 
 #include "commands.hpp"
 #include "probing_cli.hpp"
+#include "reconstruct_gpis.hpp"
 #include "report_util.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/cad_export.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/gpis_fill.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/mesh_query.hpp"
 #include "tactile/geom/patch_grid.hpp"
@@ -34,6 +36,8 @@ struct ReconstructOptions {
   int samples = 16;
   bool solid = false;
   double base_thickness = 2.0;
+  GpisCliOptions gpis;        // --method gpis
+  std::string fill = "none";  // --fill gpis: holes of the grid from a GPIS
 };
 
 // Distances from the reconstruction's vertices to the reference mesh (mm): a quick
@@ -68,10 +72,32 @@ int run_reconstruct(const ReconstructOptions& o) {
     probing = run_probing(o.probing);
     print_probing_summary(*probing);
   }
-  const geom::ContactGrid contacts =
-      probing ? geom::assemble_contact_grid(probing->result.contacts, o.probing.recording.path)
-              : geom::read_contacts_csv(o.contacts);
+  if (o.method == "gpis") {
+    if (o.solid) throw InputError("reconstruct", "--solid is not available with --method gpis");
+    return run_reconstruct_gpis(
+        probing ? probing->result.contacts : geom::read_contact_list_csv(o.contacts),
+        probing ? o.probing.recording.path : o.contacts,
+        {o.output, o.iges, o.step, o.summary, o.reference}, o.gpis,
+        [&](geom::StagedOutputs& outputs, nlohmann::json& summary) {
+          if (!probing) return;
+          summary["probing"] = probing_report(*probing);
+          if (o.contacts_out.empty()) return;
+          outputs.stage(o.contacts_out, [&](const std::string& tmp) {
+            geom::write_contact_list_csv(tmp, probing->result.contacts);
+          });
+          summary["outputs"]["contacts"] = o.contacts_out;
+        });
+  }
   const std::string source = probing ? o.probing.recording.path : o.contacts;
+  std::optional<geom::FilledGrid> filled;
+  if (o.fill == "gpis") {
+    filled = geom::fill_grid_with_gpis(
+        probing ? probing->result.contacts : geom::read_contact_list_csv(o.contacts), source);
+  }
+  const geom::ContactGrid contacts =
+      filled    ? filled->grid
+      : probing ? geom::assemble_contact_grid(probing->result.contacts, o.probing.recording.path)
+                : geom::read_contacts_csv(o.contacts);
   geom::PatchGridOptions grid_options;
   grid_options.method = geom::parse_patch_method(o.method);
   const geom::PatchGrid patches(contacts, grid_options);
@@ -94,6 +120,15 @@ int run_reconstruct(const ReconstructOptions& o) {
   };
   if (patches.method() != geom::PatchMethod::Hermite) {
     summary["control_points"] = control_point_report(patches.report());
+  }
+  if (filled) {
+    nlohmann::json holes = nlohmann::json::array();
+    for (std::size_t i = 0; i < filled->filled.size(); ++i) {
+      holes.push_back({{"row", filled->filled[i].first},
+                       {"col", filled->filled[i].second},
+                       {"sigma_mm", filled->sigma[i]}});
+    }
+    summary["filled_by_gpis"] = holes;
   }
   if (!o.reference.empty()) summary["deviation"] = deviation_from_reference(mesh, o.reference);
 
@@ -153,8 +188,14 @@ Command add_reconstruct_command(CLI::App& parent) {
   app->add_option("-o,--output", options->output, "output mesh (.stl, .ply or .obj)")->required();
   app->add_option("--method", options->method,
                   "patch method: hermite (C1 bicubic, default), thesis (exactly the thesis: "
-                  "biquadratic, averaged centre), coons (biquadratic, Coons centre)")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons"}));
+                  "biquadratic, averaged centre), coons (biquadratic, Coons centre), gpis "
+                  "(Gaussian-process implicit surface: mesh with a sigma field, NURBS fit)")
+      ->check(CLI::IsMember({"hermite", "thesis", "coons", "gpis"}));
+  add_gpis_options(*app, options->gpis);
+  app->add_option("--fill", options->fill,
+                  "patch methods: none (default: a grid with holes is refused) or gpis (each "
+                  "missing contact from a Gaussian-process implicit surface of the others)")
+      ->check(CLI::IsMember({"none", "gpis"}));
   app->add_option("--iges", options->iges, "also write the patches as IGES (entity 128)");
   app->add_option("--step", options->step, "also write the patches as STEP");
   app->add_option("--samples", options->samples, "samples per patch side (uniform in u, v)")
