@@ -10,6 +10,7 @@
 #include "tactile/geom/gp_implicit_surface.hpp"
 #include "tactile/geom/gpis_reconstruction.hpp"
 #include "tactile/geom/mesh_io.hpp"
+#include "tactile/geom/optional_part.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -56,6 +57,9 @@ TEST(MeshPlyScalars, RejectsBadFieldsAndLeavesNoFile) {
 }
 
 TEST(MeshPlyScalars, GpisNurbsGoesThroughStepUnchanged) {
+  if (!tactile::geom::part_available("cad")) {
+    GTEST_SKIP() << "the CAD part (OpenCASCADE) is not in this build";
+  }
   const SphereSurface sphere({0, 0, 0}, 60.0);
   const GpImplicitSurface s(sample_contact_grid(sphere, -40, -40, 20, 5, 5).contacts());
   GpisReconstructionOptions o;
