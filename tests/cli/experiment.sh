@@ -2,11 +2,13 @@
 # CI-sized runs of `tactile experiment table-5.1|table-5.2|table-5.3` (coarse meshes, few
 # evaluation samples) compared with the committed expectations
 # testdata/expected/table-5.{1,2,3}.json: every metric's mean and standard deviation
-# within a quarter of its seed-to-seed standard deviation (at least 0.0005 mm; the spread of
-# the same runs over other seeds is testdata/expected/experiment-spread.json), the probing
-# counts exactly, the Kinect point counts within a quarter of their spread. The comparison
-# is checked to fail for every row's C2M/C2C made 5 % worse (tests/cli/lib/
-# experiment_compare.py). table-5.2 takes its
+# within a tenth of its seed-to-seed standard deviation (at least 0.0005 mm; the spread of
+# the same runs over seeds 2-4 is testdata/expected/experiment-spread.json), the probing
+# counts exactly, the Kinect point counts within a tenth of their spread. A run is
+# deterministic for its seed, so a tenth of sigma passes only last-digit changes (a
+# library, a compiler), and every row's C2M/C2C mean and std made 5 % worse must fail: the
+# widest spread, the comb's tactile C2M in table 5.3 (31 % of its mean), still gives 3 %.
+# (tests/cli/lib/experiment_compare.py; the old rule, 0.05 mm + 10 %, let 5-10 % through.) table-5.2 takes its
 # tactile side from the table-5.1 run (--tactile), so nothing is probed twice.
 # Regenerate the expectations after an intended change with:
 #   EXPERIMENT_UPDATE=1 bash tests/cli/experiment.sh TACTILE TESTDATA

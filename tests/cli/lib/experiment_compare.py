@@ -15,7 +15,7 @@ import json
 import statistics
 import sys
 
-K_SPREAD = 0.25   # a quarter of the seed-to-seed standard deviation
+K_SPREAD = 0.1  # a tenth of the seed-to-seed standard deviation (see experiment.sh)
 FLOOR_MM = 0.0005
 REGRESSION = 1.05  # the self test: every magnitude 5 % worse must be caught
 TABLE_KEYS = ("rows", "rows_tactile", "rows_tactile_truth", "rows_kinect_truth")
