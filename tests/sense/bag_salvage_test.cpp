@@ -188,23 +188,30 @@ TEST_F(BagSalvageTest, BagCutAnywhereKeepsTheChunksBeforeTheCut) {
     const std::string bytes = write_bag("whole.bag", compression);
     std::size_t chunks_before = 0, last_chunk_end = 0;
     const std::size_t cut = bytes.size() * 3 / 5;
+    std::uint8_t cut_op = 0;  // the record the cut falls in
     for (const TopRecord& r : top_records(bytes)) {
       if (r.op == 0x05 && r.end <= cut) ++chunks_before;
       if (r.end <= cut) last_chunk_end = r.end;
+      if (r.start < cut && cut < r.end) cut_op = r.op;
     }
     ASSERT_GE(chunks_before, 2u);
     write_bytes(path("cut.bag"), bytes.substr(0, cut));
     const BagSalvageReport report = salvage_bag(path("cut.bag"), path("salvaged.bag"));
+    SCOPED_TRACE(describe_salvage(report));
     EXPECT_EQ(report.chunks, chunks_before);
     EXPECT_GT(report.messages, 0u);
     EXPECT_LT(report.messages, static_cast<std::size_t>(kMessages));
     EXPECT_EQ(report.bytes_dropped, cut - last_chunk_end);
-    if (compression == rosbag::compression::Uncompressed) {
+    if (cut_op != 0x05) {  // cut inside the index records after a complete chunk
+      EXPECT_EQ(report.messages_dropped, 0u);
+      EXPECT_FALSE(report.uncounted_dropped);
+    } else if (compression == rosbag::compression::Uncompressed) {
       EXPECT_FALSE(report.uncounted_dropped);
       EXPECT_GT(report.messages_dropped, 0u);
       EXPECT_LE(report.messages + report.messages_dropped, static_cast<std::size_t>(kMessages));
-    } else {  // a chunk of 4 kB is one bz2 block: cut, it decodes to nothing
-      EXPECT_TRUE(report.uncounted_dropped);
+    } else {  // counted as far as the cut chunk decodes, else said to be uncounted
+      EXPECT_TRUE(report.uncounted_dropped || report.messages_dropped > 0);
+      EXPECT_LE(report.messages + report.messages_dropped, static_cast<std::size_t>(kMessages));
     }
     expect_first_messages(read_bag_recording(path("salvaged.bag"), imu_only()), report.messages);
   }
