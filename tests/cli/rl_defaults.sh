@@ -21,7 +21,7 @@ cpu=$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.1f", u + s }')
 "$tactile" rl eval --policy "$tmp/policy" --json "$tmp/eval.json" >"$tmp/eval.txt"
 reward=$(grep -o '"mean_episode_reward": [-0-9.e+]*' "$tmp/eval.json" | awk '{print $2}')
 length=$(grep -o '"mean_episode_length": [-0-9.e+]*' "$tmp/eval.json" | awk '{print $2}')
-echo "seed $seed: $(cat "$tmp/eval.txt"); trained in $wall s wall, $cpu s CPU"
+echo "seed $seed: $(tail -n 1 "$tmp/eval.txt"); trained in $wall s wall, $cpu s CPU"
 awk -v r="$reward" -v l="$length" -v c="$cpu" 'BEGIN {
   bad = 0
   if (r < 40) { print "mean episode reward " r " < 40"; bad = 1 }
