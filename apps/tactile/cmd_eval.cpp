@@ -78,29 +78,22 @@ eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
   e.compared_sampling.seed = o.seed;
   e.reference_sampling.seed = o.seed + 1;
 
-  if (o.align == "none") {
-    e.align = eval::AlignMethod::None;
-  } else if (o.align == "icp") {
-    e.align = eval::AlignMethod::Icp;
-  } else if (o.align == "auto") {
-    e.align = eval::AlignMethod::Auto;
-  } else if (o.align.rfind("pairs:", 0) == 0 && o.align.size() > 6) {
+  if (o.align.rfind("pairs:", 0) == 0 && o.align.size() > 6) {
     e.align = eval::AlignMethod::Pairs;
     e.pairs_file = o.align.substr(6);
     e.pairs_with_scale = o.icp_scale;
+  } else if (o.align == "pairs") {
+    throw InputError("--align", "pairs needs a file: pairs:FILE");
   } else {
-    throw InputError("--align", "'" + o.align + "' is not one of none, icp, auto, pairs:FILE");
+    e.align = eval::parse_align_method(o.align);  // none, icp, auto, best
   }
-  e.icp.kind =
-      o.icp_kind == "point" ? eval::IcpOptions::PointToPoint : eval::IcpOptions::PointToPlane;
+  e.icp.kind = eval::parse_icp_kind(o.icp_kind);
   e.icp.max_iterations = o.icp_iterations;
   e.icp.rms_decrease = o.icp_rms_decrease;
   e.icp.final_overlap = o.icp_overlap;
   e.icp.sampling_limit = o.icp_sampling_limit;
   e.icp.adjust_scale = o.icp_scale;
-  e.icp.loss = o.icp_loss == "huber"   ? eval::IcpOptions::Huber
-               : o.icp_loss == "tukey" ? eval::IcpOptions::Tukey
-                                       : eval::IcpOptions::L2;
+  e.icp.loss = eval::parse_icp_loss(o.icp_loss);
   e.icp.loss_scale_mm = o.icp_loss_scale;
   e.icp.threads = o.threads;
   e.icp.seed = o.seed;
@@ -132,7 +125,7 @@ eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
       throw InputError("--metrics", "'" + m + "' is not one of c2c, c2m, hausdorff, octree");
     }
   }
-  e.sign = o.sign == "cloudcompare" ? eval::SignRule::CloudCompare : eval::SignRule::Robust;
+  e.sign = eval::parse_sign_rule(o.sign);
   e.max_distance = o.max_distance;
   e.threads = o.threads;
   return e;
@@ -257,9 +250,11 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--reference-sample", o->reference_sample,
                   "points sampled on a reference mesh for C2C/alignment (default 200000)");
   app->add_option("--seed", o->seed, "seed of all sampling (reproducible)");
-  app->add_option("--align", o->align, "none | pairs:FILE | icp | auto (coarse + ICP)");
+  app->add_option("--align", o->align,
+                  "none | pairs:FILE | icp | auto (coarse + ICP) | best (auto or icp, the lower "
+                  "ICP RMS)");
   app->add_option("--icp-kind", o->icp_kind, "point | plane")
-      ->check(CLI::IsMember({"point", "plane"}));
+      ->check(CLI::IsMember(eval::icp_kind_names()));
   app->add_option("--icp-iterations", o->icp_iterations, "maximum ICP iterations")
       ->check(CLI::PositiveNumber);
   app->add_option("--icp-rms-decrease", o->icp_rms_decrease,
@@ -270,13 +265,13 @@ Command add_eval_command(CLI::App& parent) {
                   "random subset of compared points for ICP (0 = all, no subsampling bias)");
   app->add_flag("--icp-scale", o->icp_scale, "estimate a scale too (ICP and point pairs)");
   app->add_option("--icp-loss", o->icp_loss, "l2 | huber | tukey")
-      ->check(CLI::IsMember({"l2", "huber", "tukey"}));
+      ->check(CLI::IsMember(eval::icp_loss_names()));
   app->add_option("--icp-loss-scale", o->icp_loss_scale, "robust loss scale (mm)")
       ->check(CLI::PositiveNumber);
   app->add_option("--lock", o->locks, "comma list of locked parameters: rx,ry,rz,tx,ty,tz");
   app->add_option("--metrics", o->metrics, "comma list of c2c, c2m, hausdorff, octree");
   app->add_option("--sign", o->sign, "C2M sign rule: robust (pseudo-normals) | cloudcompare")
-      ->check(CLI::IsMember({"robust", "cloudcompare"}));
+      ->check(CLI::IsMember(eval::sign_rule_names()));
   app->add_option("--max-distance", o->max_distance,
                   "points farther than this (mm) are reported apart, not clamped")
       ->check(CLI::PositiveNumber);
@@ -288,7 +283,7 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--table", o->table, "write a Markdown table in the thesis layout");
   app->add_option("--layout", o->layout,
                   "table layout: full (Tables 5.1/5.2/5.4) | cloud (Table 5.3)")
-      ->check(CLI::IsMember({"full", "cloud"}));
+      ->check(CLI::IsMember(eval::thesis_table_layout_names()));
   app->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   return {app, [o] { return o->manifest.empty() ? run_single(*o) : run_manifest(*o); }};
 }

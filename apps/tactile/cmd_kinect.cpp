@@ -387,9 +387,7 @@ struct CompareOptions {
 
 eval::EvaluationOptions compare_evaluation_options(const CompareOptions& o) {
   eval::EvaluationOptions options;
-  options.align = o.align == "none"  ? eval::AlignMethod::None
-                  : o.align == "icp" ? eval::AlignMethod::Icp
-                                     : eval::AlignMethod::Auto;
+  options.align = eval::parse_align_method(o.align);
   options.reference_sampling.count = o.samples;
   options.reference_sampling.seed = o.seed;
   options.coarse.seed = options.icp.seed = o.seed;
@@ -406,8 +404,7 @@ int run_compare(const CompareOptions& o) {
   nlohmann::json summary;
   const geom::PointCloud cloud = load_source(o.load, summary);
   summary["points_in"] = cloud.size();
-  eval::Geometry compared;
-  compared.cloud = apply_roi(cloud, o.load.roi, summary);
+  const eval::Geometry compared(apply_roi(cloud, o.load.roi, summary));
   const eval::EvaluationResult result =
       eval::evaluate(reference, compared, compare_evaluation_options(o));
 
@@ -511,8 +508,11 @@ Command add_kinect_command(CLI::App& parent) {
   add_roi_options(*compare_app, compare->load.roi);
   compare_app
       ->add_option("--align", compare->align,
-                   "auto (coarse + ICP), icp (from the cloud's frame) or none")
-      ->check(CLI::IsMember({"auto", "icp", "none"}))
+                   "auto (coarse + ICP), icp (from the cloud's frame), best (both, the lower "
+                   "ICP RMS) or none")
+      ->check(CLI::IsMember(
+          {eval::to_string(eval::AlignMethod::Auto), eval::to_string(eval::AlignMethod::Icp),
+           eval::to_string(eval::AlignMethod::Best), eval::to_string(eval::AlignMethod::None)}))
       ->capture_default_str();
   compare_app->add_option("--samples", compare->samples, "points sampled on a reference mesh")
       ->check(CLI::Range(std::size_t{100}, std::size_t{10000000}))

@@ -154,7 +154,7 @@ Command add_reconstruct_command(CLI::App& parent) {
   app->add_option("--method", options->method,
                   "patch method: hermite (C1 bicubic, default), thesis (exactly the thesis: "
                   "biquadratic, averaged centre), coons (biquadratic, Coons centre)")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons"}));
+      ->check(CLI::IsMember(geom::patch_method_names()));
   app->add_option("--iges", options->iges, "also write the patches as IGES (entity 128)");
   app->add_option("--step", options->step, "also write the patches as STEP");
   app->add_option("--samples", options->samples, "samples per patch side (uniform in u, v)")

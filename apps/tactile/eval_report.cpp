@@ -34,7 +34,9 @@ nlohmann::json evaluation_json(const eval::EvaluationResult& r, const std::strin
                     {"overlap", r.alignment.overlap},
                     {"residuals_mm", r.alignment.residuals_mm}};
   j["metrics"] = nlohmann::json::object();
-  for (const auto& [name, stats] : r.stats) j["metrics"][name] = stats_json(stats);
+  for (const auto& [metric, stats] : r.statistics) {
+    j["metrics"][eval::to_string(metric)] = stats_json(stats);
+  }
   if (r.hausdorff) {
     j["metrics"]["hausdorff"] = {{"ref_to_cmp", r.hausdorff->ref_to_cmp},
                                  {"cmp_to_ref", r.hausdorff->cmp_to_ref},
@@ -61,22 +63,20 @@ nlohmann::json evaluation_json(const eval::EvaluationResult& r, const std::strin
 eval::ThesisTableRow thesis_row(const std::string& name, const eval::EvaluationResult& r) {
   eval::ThesisTableRow row;
   row.name = name;
-  const auto take = [&r](const char* metric, eval::DistanceStats& into) {
+  const auto take = [&r](eval::Metric metric, eval::DistanceStats& into) {
     if (const eval::DistanceStats* s = r.find_stats(metric)) into = *s;
   };
-  take("c2m", row.c2m);
-  take("c2m_signed", row.c2m_signed);
-  take("c2c", row.c2c);
-  take("c2c_x", row.c2c_x);
-  take("c2c_y", row.c2c_y);
-  take("c2c_z", row.c2c_z);
+  take(eval::Metric::C2M, row.c2m);
+  take(eval::Metric::C2MSigned, row.c2m_signed);
+  take(eval::Metric::C2C, row.c2c);
+  take(eval::Metric::C2CX, row.c2c_x);
+  take(eval::Metric::C2CY, row.c2c_y);
+  take(eval::Metric::C2CZ, row.c2c_z);
   return row;
 }
 
 eval::ThesisTableLayout table_layout(const std::string& name) {
-  if (name == "full") return eval::ThesisTableLayout::Full;
-  if (name == "cloud") return eval::ThesisTableLayout::CloudOnly;
-  throw InputError("layout", "'" + name + "' is not one of full, cloud");
+  return eval::parse_thesis_table_layout(name, "layout");
 }
 
 void write_distance_heatmap(const std::string& path, const eval::EvaluationResult& r) {
@@ -102,9 +102,9 @@ void print_evaluation(const eval::EvaluationResult& r) {
   std::printf("alignment: %s, rms %.4f mm\n", r.alignment.method.c_str(), r.alignment.rms_mm);
   std::printf("%-11s %9s %9s %9s %9s %9s %9s\n", "metric (mm)", "mean", "std", "rms", "max", "p95",
               "count");
-  for (const auto& [name, s] : r.stats) {
-    std::printf("%-11s %9.4f %9.4f %9.4f %9.4f %9.4f %9zu\n", name.c_str(), s.mean, s.std, s.rms,
-                s.max, s.p95, s.count);
+  for (const auto& [metric, s] : r.statistics) {
+    std::printf("%-11s %9.4f %9.4f %9.4f %9.4f %9.4f %9zu\n", eval::to_string(metric), s.mean,
+                s.std, s.rms, s.max, s.p95, s.count);
     if (s.invalid > 0) std::printf("%-11s %zu points beyond --max-distance\n", "", s.invalid);
   }
   if (r.hausdorff) {

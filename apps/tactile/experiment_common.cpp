@@ -15,8 +15,19 @@ namespace tactile::cli {
 
 void add_patch_method_option(CLI::App& app, std::string& method) {
   app.add_option("--method", method, "patch method of the reconstructions: hermite, thesis, coons")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons"}))
+      ->check(CLI::IsMember(geom::patch_method_names()))
       ->capture_default_str();
+}
+
+std::vector<std::string> experiment_align_names() {
+  return {eval::to_string(eval::AlignMethod::Auto), eval::to_string(eval::AlignMethod::Icp),
+          eval::to_string(eval::AlignMethod::Best)};
+}
+
+std::vector<std::string> patch_method_names_or_none() {
+  std::vector<std::string> names = geom::patch_method_names();
+  names.emplace_back("none");
+  return names;
 }
 
 void add_experiment_options(CLI::App& app, ExperimentSettings& s) {
@@ -36,7 +47,7 @@ void add_experiment_options(CLI::App& app, ExperimentSettings& s) {
   app.add_option("--align", s.align,
                  "alignment before measuring: auto (coarse + ICP), icp (from the simulation "
                  "frame), best (both, the lower RMS kept)")
-      ->check(CLI::IsMember({"auto", "icp", "best"}))
+      ->check(CLI::IsMember(experiment_align_names()))
       ->capture_default_str();
   app.add_option("--threads", s.threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
 }
@@ -133,11 +144,8 @@ SurfaceEvaluation reconstruct_and_evaluate(const geom::Mesh& truth,
     out.error = e.what();
     return out;
   }
-  eval::Geometry reference;
-  reference.mesh = truth;
-  eval::Geometry compared;
-  compared.mesh = *out.reconstruction;
-  out.evaluation = evaluate_aligned(reference, compared, settings);
+  out.evaluation =
+      evaluate_aligned(eval::Geometry(truth), eval::Geometry(*out.reconstruction), settings);
   return out;
 }
 
@@ -156,17 +164,10 @@ eval::EvaluationResult evaluate_aligned(const eval::Geometry& reference,
   options.hausdorff = false;
   options.thesis_octree = false;
   options.threads = settings.threads;
-  std::optional<eval::EvaluationResult> best;
-  if (settings.align != "icp") {
-    options.align = eval::AlignMethod::Auto;
-    best = eval::evaluate(reference, compared, options);
-  }
-  if (settings.align != "auto") {
-    options.align = eval::AlignMethod::Icp;
-    eval::EvaluationResult icp = eval::evaluate(reference, compared, options);
-    if (!best || icp.alignment.rms_mm < best->alignment.rms_mm) best = std::move(icp);
-  }
-  return std::move(*best);
+  // auto, icp (from the simulation's frame: identity) or best (libeval: both, the lower
+  // ICP RMS kept).
+  options.align = eval::parse_align_method(settings.align);
+  return eval::evaluate(reference, compared, options);
 }
 
 nlohmann::json table_row_json(const std::string& name, const SurfaceEvaluation& e) {
@@ -175,9 +176,9 @@ nlohmann::json table_row_json(const std::string& name, const SurfaceEvaluation& 
     row["error"] = e.error;
     return row;
   }
-  for (const char* metric : {"c2m", "c2m_signed", "c2c", "c2c_x", "c2c_y", "c2c_z"}) {
+  for (const eval::Metric metric : eval::all_metrics()) {
     if (const eval::DistanceStats* s = e.evaluation->find_stats(metric)) {
-      row[metric] = stats_json(*s);
+      row[eval::to_string(metric)] = stats_json(*s);
     }
   }
   row["alignment"] = {{"method", e.evaluation->alignment.method},

@@ -73,7 +73,7 @@ std::vector<geom::Contact> tilt_normals(std::vector<geom::Contact> contacts, dou
   return contacts;
 }
 
-double mean_of(const SurfaceEvaluation& e, const char* metric) {
+double mean_of(const SurfaceEvaluation& e, eval::Metric metric) {
   if (!e.evaluation) return NAN;
   const eval::DistanceStats* s = e.evaluation->find_stats(metric);
   return s ? s->mean : NAN;
@@ -130,7 +130,7 @@ int run_sensitivity(const SensitivityOptions& o) {
       row["spacing_mm"] = spacing;
       by_spacing.push_back(row);
       sp.x.push_back(spacing);
-      sp.y.push_back(mean_of(e, "c2m"));
+      sp.y.push_back(mean_of(e, eval::Metric::C2M));
       spacing_md << " " << (std::isnan(sp.y.back()) ? "n/a" : format_number(sp.y.back())) << " |";
     }
     spacing_md << "\n";
@@ -153,7 +153,7 @@ int run_sensitivity(const SensitivityOptions& o) {
       row["normal_noise_deg"] = tilt;
       by_tilt.push_back(row);
       tp.x.push_back(tilt);
-      tp.y.push_back(mean_of(e, "c2m"));
+      tp.y.push_back(mean_of(e, eval::Metric::C2M));
       tilt_md << " " << (std::isnan(tp.y.back()) ? "n/a" : format_number(tp.y.back())) << " |";
     }
     tilt_md << "\n";

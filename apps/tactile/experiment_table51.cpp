@@ -217,7 +217,7 @@ Command add_table51_experiment(CLI::App& parent) {
   add_patch_method_option(*app, o->method);
   app->add_option("--compare-method", o->compare_method,
                   "a second patch method evaluated on the same contacts (none: skip)")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons", "none"}))
+      ->check(CLI::IsMember(patch_method_names_or_none()))
       ->capture_default_str();
   app->add_option("--surfaces", o->surfaces, "which surfaces, e.g. 1,3")->capture_default_str();
   app->add_option("--surface2-offset", o->surface2_offset,

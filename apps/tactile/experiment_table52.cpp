@@ -125,7 +125,7 @@ std::string markdown(const std::vector<SurfaceResult>& results, const Table52Opt
     }
     const double t = stat_of(r.tactile, "c2m", "mean");
     if (r.kinect.evaluation && std::isfinite(t)) {
-      sum_kinect += r.kinect.evaluation->find_stats("c2m")->mean;
+      sum_kinect += r.kinect.evaluation->stats(eval::Metric::C2M).mean;
       sum_tactile += t;
       ++paired;
     }
@@ -172,12 +172,9 @@ int run_table52(const Table52Options& o) {
     r.view = simulate_kinect_view(truth, o.kinect, seed + 500);
     log_stage(surface.name + ": " + std::to_string(r.view.roi.cloud.size()) +
               " Kinect points; align and evaluate");
-    eval::Geometry reference;
-    reference.mesh = truth;
-    eval::Geometry compared;
-    compared.cloud = r.view.roi.cloud;
     r.kinect.method = "kinect";
-    r.kinect.evaluation = evaluate_aligned(reference, compared, s);
+    r.kinect.evaluation =
+        evaluate_aligned(eval::Geometry(truth), eval::Geometry(r.view.roi.cloud), s);
     if (!o.tactile_table.empty()) {
       r.tactile = given.contains(surface.name) ? given[surface.name] : nlohmann::json();
     } else if (!o.no_tactile) {

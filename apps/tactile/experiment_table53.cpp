@@ -155,18 +155,15 @@ ObjectResult run_object(const ObjectCase& object, const Table53Options& o, std::
   r.tactile_truth = reconstruct_and_evaluate(truth, r.probed.contacts.contacts, o.method, s);
   log_stage(object.name + ": Kinect");
   r.view = simulate_kinect_view(truth, o.kinect, seed + 500);
-  eval::Geometry truth_geometry;
-  truth_geometry.mesh = truth;
-  eval::Geometry kinect_geometry;
-  kinect_geometry.cloud = r.view.roi.cloud;
+  const eval::Geometry truth_geometry(truth);
+  const eval::Geometry kinect_geometry(r.view.roi.cloud);
   r.kinect_truth.method = "kinect";
   r.kinect_truth.evaluation = evaluate_aligned(truth_geometry, kinect_geometry, s);
   r.tactile_kinect.method = o.method;
   if (r.tactile_truth.reconstruction) {
     log_stage(object.name + ": tactile vs Kinect");
-    eval::Geometry tactile_geometry;
-    tactile_geometry.mesh = *r.tactile_truth.reconstruction;
-    r.tactile_kinect.evaluation = evaluate_aligned(kinect_geometry, tactile_geometry, s);
+    r.tactile_kinect.evaluation =
+        evaluate_aligned(kinect_geometry, eval::Geometry(*r.tactile_truth.reconstruction), s);
   } else {
     r.tactile_kinect.error = r.tactile_truth.error;
   }

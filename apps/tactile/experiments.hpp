@@ -42,11 +42,17 @@ struct ExperimentSettings {
   std::string align = "best";
 };
 
+// The --align values of the experiments: auto, icp, best (eval::AlignMethod names).
+std::vector<std::string> experiment_align_names();
+
 // --seed, --spacing, the noise options, -o, --resolution, --eval-samples, --threads.
 void add_experiment_options(CLI::App& app, ExperimentSettings& settings);
 
 // --method: the patch method of the tactile reconstructions (hermite, thesis, coons).
 void add_patch_method_option(CLI::App& app, std::string& method);
+
+// geom::patch_method_names() and "none" (a --compare-method that skips the comparison).
+std::vector<std::string> patch_method_names_or_none();
 
 // One thesis surface as the experiments probe it.
 struct SurfaceCase {

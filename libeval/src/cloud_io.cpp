@@ -132,14 +132,18 @@ Geometry mesh_geometry(const std::string& path, double scale) {
       throw InputError(path, reason.str());
     }
   }
-  Geometry geometry;
-  geometry.cloud.points = mesh.vertices;
-  if (mesh.normals.size() == mesh.vertices.size()) geometry.cloud.normals = mesh.normals;
-  geometry.mesh = std::move(mesh);
-  return geometry;
+  return Geometry(std::move(mesh));
 }
 
 }  // namespace
+
+Geometry::Geometry(geom::Mesh m) {
+  cloud.points = m.vertices;
+  if (m.normals.size() == m.vertices.size()) cloud.normals = m.normals;
+  mesh = std::move(m);
+}
+
+Geometry::Geometry(geom::PointCloud c) : cloud(std::move(c)) {}
 
 geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& options,
                             CloudReadReport* report) {

@@ -59,31 +59,58 @@ AlignmentResult align(const geom::PointCloud& compared, const geom::PointCloud& 
       return align_point_pairs(from, to, options.pairs_with_scale);
     }
     case AlignMethod::Icp:
-      return icp(compared.points, reference, Eigen::Matrix4d::Identity(), options.icp);
+      return icp(compared.points, reference, options.initial_pose, options.icp);
     case AlignMethod::Auto:
       return auto_align(compared, reference, options.coarse, options.icp);
+    case AlignMethod::Best: {
+      // Automatic alignment first; ICP from the given start replaces it only when its RMS
+      // is strictly lower (the rule of the Table 5.1 experiments).
+      AlignmentResult best = auto_align(compared, reference, options.coarse, options.icp);
+      AlignmentResult from_start =
+          icp(compared.points, reference, options.initial_pose, options.icp);
+      if (from_start.rms_mm < best.rms_mm) best = std::move(from_start);
+      return best;
+    }
   }
   throw Error("evaluation", "unknown alignment method");
 }
 
-void add_stats(EvaluationResult& result, const std::string& name, const std::vector<double>& v,
+void add_stats(EvaluationResult& result, Metric metric, const std::vector<double>& v,
                const std::vector<std::uint8_t>& valid) {
-  result.stats.emplace_back(name, compute_stats(v, valid));
+  result.statistics.emplace_back(metric, compute_stats(v, valid));
 }
 
 void c2c_component_stats(EvaluationResult& result) {
   const DistanceField& f = result.field;
-  const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
-  for (int k = 0; k < 3; ++k) add_stats(result, names[k], c2c_component(f, k), f.c2c_valid);
+  const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
+  for (int k = 0; k < 3; ++k) add_stats(result, metrics[k], c2c_component(f, k), f.c2c_valid);
 }
 
 }  // namespace
 
-const DistanceStats* EvaluationResult::find_stats(const std::string& name) const {
-  for (const auto& [n, s] : stats) {
-    if (n == name) return &s;
+const DistanceStats* EvaluationResult::find_stats(Metric metric) const {
+  for (const auto& [m, s] : statistics) {
+    if (m == metric) return &s;
   }
   return nullptr;
+}
+
+const DistanceStats& EvaluationResult::stats(Metric metric) const {
+  if (const DistanceStats* s = find_stats(metric)) return *s;
+  std::string computed;
+  for (const auto& entry : statistics) {
+    computed += (computed.empty() ? "" : ", ") + std::string(to_string(entry.first));
+  }
+  std::string reason = std::string("metric '") + to_string(metric) + "' was not computed (" +
+                       (computed.empty() ? std::string("none was") : "computed: " + computed) + ")";
+  if ((metric == Metric::C2M || metric == Metric::C2MSigned) && !reference_is_mesh) {
+    reason += "; C2M needs a mesh reference";
+  }
+  throw Error("evaluation", reason);
+}
+
+const DistanceStats* EvaluationResult::find_stats(const std::string& name) const {
+  return find_stats(parse_metric(name));
 }
 
 EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
@@ -124,8 +151,8 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
     c2m.max_distance = options.max_distance;
     c2m.threads = options.threads;
     c2m_distances(points, *mesh_index, c2m, result.field);
-    add_stats(result, "c2m", result.field.c2m, result.field.c2m_valid);
-    add_stats(result, "c2m_signed", result.field.c2m_signed, result.field.c2m_valid);
+    add_stats(result, Metric::C2M, result.field.c2m, result.field.c2m_valid);
+    add_stats(result, Metric::C2MSigned, result.field.c2m_signed, result.field.c2m_valid);
     timer.done("c2m");
   } else if (options.c2m) {
     result.warnings.push_back("C2M skipped: the reference is a cloud, not a mesh");
@@ -135,7 +162,7 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
     c2c.max_distance = options.max_distance;
     c2c.threads = options.threads;
     c2c_distances(points, reference_cloud.points, c2c, result.field);
-    add_stats(result, "c2c", result.field.c2c, result.field.c2c_valid);
+    add_stats(result, Metric::C2C, result.field.c2c, result.field.c2c_valid);
     c2c_component_stats(result);
     timer.done("c2c");
   }
@@ -181,8 +208,10 @@ geom::PointCloud distances_as_cloud(const EvaluationResult& result) {
   }
   if (!f.c2c.empty()) {
     cloud.scalars["c2c"] = masked(f.c2c, f.c2c_valid);
-    const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
-    for (int k = 0; k < 3; ++k) cloud.scalars[names[k]] = masked(c2c_component(f, k), f.c2c_valid);
+    const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
+    for (int k = 0; k < 3; ++k) {
+      cloud.scalars[to_string(metrics[k])] = masked(c2c_component(f, k), f.c2c_valid);
+    }
   }
   return cloud;
 }

@@ -49,13 +49,14 @@ NurbsSurface to_patch(const detail::ControlNet& net, int degree, bool swapped) {
 
 }  // namespace
 
-PatchMethod parse_patch_method(const std::string& name) {
-  if (name == "thesis") return PatchMethod::Thesis;
-  if (name == "coons") return PatchMethod::Coons;
-  if (name == "hermite") return PatchMethod::Hermite;
-  throw InputError("--method",
-                   "unknown patch method '" + name + "' (valid: hermite, thesis, coons)");
+PatchMethod parse_patch_method(const std::string& name, const std::string& where) {
+  for (PatchMethod m : {PatchMethod::Hermite, PatchMethod::Thesis, PatchMethod::Coons}) {
+    if (name == to_string(m)) return m;
+  }
+  throw InputError(where, "unknown patch method '" + name + "' (valid: hermite, thesis, coons)");
 }
+
+std::vector<std::string> patch_method_names() { return {"hermite", "thesis", "coons"}; }
 
 const char* to_string(PatchMethod method) {
   switch (method) {

@@ -69,6 +69,19 @@ assert j["metrics"]["c2m"]["mean"] < 0.02, j["metrics"]["c2m"]
 PY
 fi
 
+# --align best: automatic alignment and ICP from the data's own frame, the lower ICP RMS
+# kept. ICP alone cannot undo 40 mm on this surface, so best is auto here, to the bit.
+"$tactile" eval --reference "$tmp/rec3.stl" --compared "$tmp/moved.stl" --sample 5000 \
+  --reference-sample 20000 --align best --metrics c2m --json "$tmp/b.json" -q >/dev/null
+if [ -x "$py" ]; then
+  "$py" - "$tmp/a.json" "$tmp/b.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["alignment"]["rms_mm"] <= a["alignment"]["rms_mm"], (a["alignment"], b["alignment"])
+assert b["metrics"]["c2m"]["mean"] < 0.02, b["metrics"]["c2m"]
+PY
+fi
+
 # Batch mode: a manifest of two pairs gives one table with two rows.
 cat >"$tmp/pairs.json" <<JSON
 {"pairs": [{"name": "3", "reference": "$truth", "compared": "rec3.stl"},
@@ -94,6 +107,8 @@ printf 'x y z\n' >"$tmp/empty.xyz"
 expect_error "empty.xyz: no points" eval --reference "$truth" --compared "$tmp/empty.xyz" --json "$tmp/out.json"
 printf '0,0,0,0,0,0\n1,0,0,1,0,0\n' >"$tmp/two.csv"
 expect_error "two.csv" eval --reference "$truth" --compared "$tmp/rec3.stl" --align "pairs:$tmp/two.csv" --json "$tmp/out.json"
+expect_error "--align: unknown alignment method 'bogus' (valid: none, pairs, icp, auto, best)" eval --reference "$truth" --compared "$tmp/rec3.stl" --align bogus --json "$tmp/out.json"
+expect_error "--align: pairs needs a file" eval --reference "$truth" --compared "$tmp/rec3.stl" --align pairs --json "$tmp/out.json"
 printf '{"pairs": [{"reference": 3}]}' >"$tmp/bad_manifest.json"
 expect_error "bad_manifest.json: pair 1 needs a string" eval --manifest "$tmp/bad_manifest.json" --json "$tmp/out.json"
 echo "eval CLI: all checks passed"

@@ -230,5 +230,20 @@ TEST(PatchGrid, NonFiniteContactIsAnInputError) {
   EXPECT_THROW(parse_patch_method("bspline"), InputError);
 }
 
+TEST(PatchGrid, PatchMethodNamesRoundTripAndUnknownOnesListThem) {
+  const std::vector<std::string> names = patch_method_names();
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(names.front(), "hermite");  // the default first
+  for (const std::string& n : names) EXPECT_EQ(to_string(parse_patch_method(n)), n);
+  try {
+    parse_patch_method("Hermite", "reconstruction.method");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "reconstruction.method: unknown patch method 'Hermite' (valid: hermite, thesis, "
+              "coons)");
+  }
+}
+
 }  // namespace
 }  // namespace tactile::geom

@@ -60,44 +60,6 @@ void add_filter_flags(CLI::App* app, FilterFlags& f) {
   app->add_option("--min-joint-speed", f.min_joint_speed, "motion filter threshold (rad/s)");
 }
 
-// MODEL/preprocess.json: what `train` did to the recordings before the network (frame
-// filters, decimation, window centring), so that eval and classify do the same.
-nlohmann::json preprocess_to_json(const PreprocessOptions& p) {
-  const FrameFilterOptions& f = p.filter;
-  nlohmann::json j = {{"motion_only", f.motion_only}, {"min_joint_speed", f.min_joint_speed},
-                      {"baro_range", f.baro_range},   {"baro_channel", f.baro_channel},
-                      {"baro_max", f.baro_max},       {"decimation", p.decimation},
-                      {"center", p.window.center}};
-  j["baro_min"] = std::isfinite(f.baro_min) ? nlohmann::json(f.baro_min) : nlohmann::json(nullptr);
-  return j;
-}
-
-// The model's preprocessing; window length and stride are the caller's. A model saved by
-// the library alone has no preprocess.json: the defaults. Files written before decimation
-// and centring were stored lack those keys: off.
-PreprocessOptions read_preprocess(const std::string& model_dir) {
-  PreprocessOptions p;
-  FrameFilterOptions& f = p.filter;
-  const std::string path = (fs::path(model_dir) / "preprocess.json").string();
-  std::ifstream in(path);
-  if (!in) return p;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    f.motion_only = j.at("motion_only").get<bool>();
-    f.min_joint_speed = j.at("min_joint_speed").get<double>();
-    f.baro_range = j.at("baro_range").get<bool>();
-    f.baro_channel = j.at("baro_channel").get<std::string>();
-    f.baro_max = j.at("baro_max").get<double>();
-    if (!j.at("baro_min").is_null()) f.baro_min = j.at("baro_min").get<double>();
-    p.decimation = j.value("decimation", 1);
-    p.window.center = j.value("center", false);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("malformed: ") + e.what());
-  }
-  if (p.decimation < 1) throw InputError(path, "decimation must be at least 1");
-  return p;
-}
-
 Head parse_head(const std::string& s) { return s == "encoder" ? Head::Encoder : Head::Plain; }
 
 // ---- import ---------------------------------------------------------------------------
@@ -306,9 +268,7 @@ int run_train(const TrainFlags& f) {
           confusion_matrix(val.labels, model.predict(val, Head::Encoder), val.classes).accuracy();
   }
   model.save(f.output);
-  const nlohmann::json preprocess = preprocess_to_json(p);
-  geom::write_file_atomically((fs::path(f.output) / "preprocess.json").string(),
-                              [&](std::ostream& out) { out << preprocess.dump(2) << '\n'; });
+  write_preprocess_file(f.output, p);  // MODEL/preprocess.json, for eval and classify
   write_training_curves_png((fs::path(f.output) / "training.png").string(), h,
                             "training: " + f.data);
   write_json((fs::path(f.output) / "training.json").string(), report);
@@ -374,7 +334,7 @@ int run_eval(const EvalFlags& f) {
   const TextureClassifier model = TextureClassifier::load(f.model);
   const Dataset d = read_dataset(f.data);
   model.require_compatible(d.manifest.channels, d.manifest.classes, f.data);
-  PreprocessOptions p = read_preprocess(f.model);
+  PreprocessOptions p = read_preprocess_file(f.model);
   p.window.length = model.window_length();
   p.window.stride = f.stride > 0 ? f.stride : model.window_length();
   const WindowSet w = make_windows(d, parse_split(f.split, "--split"), p);
@@ -464,7 +424,7 @@ std::string result_header(const std::vector<std::string>& classes) {
 // Streams a series CSV (header `t,<channels...>`) from stdin: each frame that passes the
 // barometer filter advances the classifier; one line per completed window on stdout.
 int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int stride) {
-  const PreprocessOptions p = read_preprocess(f.model);
+  const PreprocessOptions p = read_preprocess_file(f.model);
   const FrameFilterOptions& filter = p.filter;
   if (p.window.center)
     throw InputError((fs::path(f.model) / "preprocess.json").string(),
@@ -526,7 +486,7 @@ int run_classify(const ClassifyFlags& f) {
   if (f.stream_stdin) return run_stream(f, model, stride);
   if (f.recording.empty()) throw InputError("--recording", "give a recording or --stdin");
   const Series s = read_series_file(f.recording, f.format);
-  PreprocessOptions p = read_preprocess(f.model);
+  PreprocessOptions p = read_preprocess_file(f.model);
   p.window.length = model.window_length();
   p.window.stride = stride;
   const WindowSet w = make_windows(s, model.channels(), p);

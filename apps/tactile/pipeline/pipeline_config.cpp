@@ -8,7 +8,9 @@
 #include <regex>
 #include <sstream>
 
+#include "tactile/eval/evaluation.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/patch_grid.hpp"
 
 namespace tactile::cli::pipeline {
 namespace {
@@ -50,6 +52,11 @@ ConfigKey list_key(std::string name, std::string full, std::string quick, std::s
   return k;
 }
 
+std::vector<std::string> with_none(std::vector<std::string> names) {
+  names.emplace_back("none");
+  return names;
+}
+
 std::vector<ConfigKey> make_schema() {
   return {
       key("seed", Type::Integer, 1, 1, "seed of every random generator of the run", 0,
@@ -67,14 +74,16 @@ std::vector<ConfigKey> make_schema() {
       key("probing.noise", Type::Text, "default", "default", "sensor imperfections", -1e300, 1e300,
           {"off", "calibrated", "default"}),
       key("reconstruction.method", Type::Text, "hermite", "hermite", "patch method", -1e300, 1e300,
-          {"hermite", "thesis", "coons"}),
+          geom::patch_method_names()),
       key("reconstruction.compare_method", Type::Text, "thesis", "thesis",
           "a second patch method evaluated on the same contacts", -1e300, 1e300,
-          {"hermite", "thesis", "coons", "none"}),
+          with_none(geom::patch_method_names())),
       key("evaluation.points", Type::Integer, 100000, 20000,
           "points sampled on each reconstruction (the truth gets twice as many)", 100, 10000000),
       key("evaluation.align", Type::Text, "best", "best", "alignment before the distances", -1e300,
-          1e300, {"auto", "icp", "best"}),
+          1e300,
+          {eval::to_string(eval::AlignMethod::Auto), eval::to_string(eval::AlignMethod::Icp),
+           eval::to_string(eval::AlignMethod::Best)}),
       list_key("sensitivity.surfaces", "1,2,3,4,5", "1,3,5", "surfaces of the sensitivity study",
                kSurfaces),
       list_key("sensitivity.spacings_mm", "10,15,20,25,30", "10,15,20,25,30",

@@ -63,6 +63,18 @@ struct PreprocessOptions {
   int decimation = 1;
 };
 
+// MODEL_DIR/preprocess.json: what `tactile texture train` did to the recordings before the
+// network (frame filters, decimation, window centring), so that whoever classifies with
+// the model does the same. Window length and stride are the caller's (the model's window
+// length, a stride of choice). A folder without the file (a model saved by
+// TextureClassifier::save alone) gives the defaults; a file written before decimation and
+// centring were stored lacks those keys: off. Throws InputError(path, "malformed: ...")
+// for a file that is not the expected JSON, and for a decimation below 1.
+PreprocessOptions read_preprocess_file(const std::string& model_dir);
+// Writes MODEL_DIR/preprocess.json (atomically; the folder must exist). Throws
+// tactile::Error when the file cannot be written.
+void write_preprocess_file(const std::string& model_dir, const PreprocessOptions& options);
+
 // Block means of `factor` consecutive rows (frames x channels): row i of the result is the
 // mean of rows i*factor .. i*factor+factor-1; floor(rows / factor) rows. Throws
 // InputError("decimation", ...) for factor < 1.

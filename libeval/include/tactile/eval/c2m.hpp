@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "tactile/eval/distance_field.hpp"
@@ -33,6 +34,12 @@ enum class SignRule {
   // elsewhere the signed distances agree with CloudCompare's to its printed precision.
   CloudCompare,
 };
+
+// "robust", "cloudcompare" <-> SignRule. parse_sign_rule throws InputError(where, "unknown
+// sign rule 'X' (valid: robust, cloudcompare)").
+SignRule parse_sign_rule(const std::string& name, const std::string& where = "--sign");
+const char* to_string(SignRule rule);
+std::vector<std::string> sign_rule_names();
 
 struct C2MOptions {
   SignRule sign = SignRule::Robust;

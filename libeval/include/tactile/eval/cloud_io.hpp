@@ -69,10 +69,19 @@ geom::PointCloud parse_xyz_cloud(const std::string& text, const std::string& nam
 
 // Reference or compared data of `tactile eval`: a mesh (then `cloud` holds its vertices,
 // with its vertex normals if it has them) or a cloud (then `mesh` is empty).
+//   eval::Geometry truth(geom::read_mesh("truth.stl"));     // a mesh
+//   eval::Geometry scan(eval::read_cloud("kinect.pcd"));    // a cloud
+//   eval::Geometry any = eval::read_geometry("file.ply");   // either, by extension
 struct Geometry {
   std::optional<geom::Mesh> mesh;
   geom::PointCloud cloud;
   std::size_t dropped_non_finite = 0;  // clouds read with drop_non_finite only
+
+  Geometry() = default;
+  // A mesh: `cloud` gets its vertices (and its vertex normals when there is one per vertex).
+  explicit Geometry(geom::Mesh mesh);
+  // A cloud (no mesh).
+  explicit Geometry(geom::PointCloud cloud);
 };
 
 // Reads a mesh or a cloud by extension: .stl .obj .off, and .ply with a non-empty face

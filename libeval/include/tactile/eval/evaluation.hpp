@@ -23,7 +23,35 @@
 
 namespace tactile::eval {
 
-enum class AlignMethod { None, Pairs, Icp, Auto };
+enum class AlignMethod {
+  None,   // the compared data as given
+  Pairs,  // point pairs from EvaluationOptions::pairs_file
+  Icp,    // ICP from EvaluationOptions::initial_pose
+  Auto,   // coarse_alignment + ICP (auto_align), no start pose needed
+  // Both Auto and Icp (from initial_pose), the lower ICP RMS kept (Auto on a tie): the rule
+  // of the thesis experiments (Table 5.1), where a periodic surface such as 5 can trap the
+  // coarse stage a period away while a known start (the simulation's frame, or the
+  // thesis' manual point pairs) cannot.
+  Best,
+};
+
+// "none", "pairs", "icp", "auto", "best" <-> AlignMethod. parse_align_method throws
+// InputError(where, "unknown alignment method 'X' (valid: none, pairs, icp, auto, best)").
+AlignMethod parse_align_method(const std::string& name, const std::string& where = "--align");
+const char* to_string(AlignMethod method);
+std::vector<std::string> align_method_names();
+
+// The statistics an evaluation computes: unsigned and signed C2M, and C2C with its
+// per-axis components (|dx|, |dy|, |dz| of the nearest-neighbour vector).
+enum class Metric { C2M, C2MSigned, C2C, C2CX, C2CY, C2CZ };
+
+// "c2m", "c2m_signed", "c2c", "c2c_x", "c2c_y", "c2c_z" <-> Metric (the JSON keys and the
+// scalar-field names of distances_as_cloud). parse_metric throws InputError(where,
+// "unknown metric 'X' (valid: ...)").
+Metric parse_metric(const std::string& name, const std::string& where = "metric");
+const char* to_string(Metric metric);
+// Every metric, in the order above (the order of the thesis' tables).
+const std::vector<Metric>& all_metrics();
 
 struct EvaluationOptions {
   // Meshes become clouds by area-uniform sampling (seeded): the compared side when it is
@@ -34,8 +62,11 @@ struct EvaluationOptions {
   AlignMethod align = AlignMethod::None;
   std::string pairs_file;         // AlignMethod::Pairs: compared/reference point pairs
   bool pairs_with_scale = false;  // similarity instead of rigid
-  IcpOptions icp;                 // AlignMethod::Icp, and the fine stage of Auto
-  CoarseOptions coarse;           // AlignMethod::Auto
+  IcpOptions icp;                 // AlignMethod::Icp, and the fine stage of Auto and Best
+  CoarseOptions coarse;           // AlignMethod::Auto and Best
+  // Start of ICP (compared -> reference) for AlignMethod::Icp and Best's ICP arm: e.g. the
+  // pose a simulation or point pairs give. Identity: the data's own frame.
+  Eigen::Matrix4d initial_pose = Eigen::Matrix4d::Identity();
 
   bool c2m = true;  // needs a mesh reference (skipped with a note otherwise)
   bool c2c = true;
@@ -55,13 +86,22 @@ struct EvaluationResult {
   std::size_t reference_points = 0;              // points of the reference cloud used
   bool reference_is_mesh = false;
   DistanceField field;
-  // Statistics by metric name: c2m, c2m_signed, c2c, c2c_x, c2c_y, c2c_z (those computed).
-  std::vector<std::pair<std::string, DistanceStats>> stats;
+  // Statistics of the metrics computed, in all_metrics() order (C2M needs a mesh
+  // reference; options.c2m / options.c2c choose).
+  std::vector<std::pair<Metric, DistanceStats>> statistics;
   std::optional<HausdorffResult> hausdorff;
   std::optional<ThesisOctreeMetrics> octree;
   std::vector<std::string> warnings;  // e.g. a likely unit mismatch, skipped metrics
   std::vector<std::pair<std::string, double>> timings;  // step -> seconds
 
+  // The statistics of `metric`. Throws tactile::Error("evaluation", "metric 'c2m' was not
+  // computed (computed: c2c, ...)") when the options or the data left it out.
+  const DistanceStats& stats(Metric metric) const;
+  // The same, or nullptr when not computed.
+  const DistanceStats* find_stats(Metric metric) const;
+  bool has(Metric metric) const { return find_stats(metric) != nullptr; }
+  // By name (the CLI's and JSON's keys, parse_metric): nullptr when not computed; throws
+  // InputError("metric", ...) for a name that is no metric.
   const DistanceStats* find_stats(const std::string& name) const;
 };
 

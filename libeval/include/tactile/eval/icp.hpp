@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "tactile/eval/rigid_transform.hpp"
@@ -52,6 +53,15 @@ struct IcpOptions {
   // Pairs farther apart than this (mm) are dropped before trimming.
   double max_correspondence_mm = std::numeric_limits<double>::infinity();
 };
+
+// "point", "plane" <-> IcpOptions::Kind; "l2", "huber", "tukey" <-> IcpOptions::Loss. The
+// parsers throw InputError(where, "unknown ICP kind 'X' (valid: point, plane)") and the like.
+IcpOptions::Kind parse_icp_kind(const std::string& name, const std::string& where = "--icp-kind");
+const char* to_string(IcpOptions::Kind kind);
+std::vector<std::string> icp_kind_names();
+IcpOptions::Loss parse_icp_loss(const std::string& name, const std::string& where = "--icp-loss");
+const char* to_string(IcpOptions::Loss loss);
+std::vector<std::string> icp_loss_names();
 
 // Registers `compared` (mm) onto `reference`, starting from `initial` (compared ->
 // reference; a rigid or similarity matrix). Closest points come from a k-d tree built

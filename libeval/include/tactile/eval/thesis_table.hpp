@@ -23,6 +23,13 @@ enum class ThesisTableLayout {
   CloudOnly,  // Table 5.3: C/C, C/C (X), (Y), (Z)
 };
 
+// "full", "cloud" <-> ThesisTableLayout. The parser throws InputError(where, "unknown table
+// layout 'X' (valid: full, cloud)").
+ThesisTableLayout parse_thesis_table_layout(const std::string& name,
+                                            const std::string& where = "--layout");
+const char* to_string(ThesisTableLayout layout);
+std::vector<std::string> thesis_table_layout_names();
+
 // `first_column` heads the name column ("Surfaces", "Objects"); `decimals` digits after
 // the point in every cell.
 std::string thesis_table_markdown(const std::vector<ThesisTableRow>& rows, ThesisTableLayout layout,

@@ -28,9 +28,12 @@ namespace tactile::geom {
 
 enum class PatchMethod { Thesis, Coons, Hermite };
 
-// "thesis", "coons", "hermite"; throws InputError for anything else.
-PatchMethod parse_patch_method(const std::string& name);
+// "hermite", "thesis", "coons" <-> PatchMethod. parse_patch_method throws
+// InputError(where, "unknown patch method 'X' (valid: hermite, thesis, coons)").
+PatchMethod parse_patch_method(const std::string& name, const std::string& where = "--method");
 const char* to_string(PatchMethod method);
+// The names parse_patch_method accepts, default (Hermite) first.
+std::vector<std::string> patch_method_names();
 
 struct PatchGridOptions {
   PatchMethod method = PatchMethod::Hermite;
