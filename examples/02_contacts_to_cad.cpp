@@ -9,6 +9,7 @@
 
 #include "tactile/geom/cad_export.hpp"
 #include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/error.hpp"
 #include "tactile/geom/patch_grid.hpp"
 #include "tactile/geom/stl_io.hpp"
 #include "tactile/geom/tessellate.hpp"

@@ -6,10 +6,12 @@
 // RECORDING: t,ax,ay,az,gx,gy,gz[,mx,my,mz,...] (s, m/s^2, rad/s, uT; doc/formats.md) or a
 // ROS 1 bag. With a magnetometer the filter runs the MARG update (heading from the field),
 // without one the IMU update (heading drifts with the gyroscope).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
+#include "tactile/geom/error.hpp"
 #include "tactile/sense/orientation.hpp"
 #include "tactile/sense/recording_io.hpp"
 

@@ -13,6 +13,7 @@
 
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/evaluation.hpp"
+#include "tactile/geom/error.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/sense/kinect_simulator.hpp"
 

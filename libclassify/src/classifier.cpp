@@ -694,6 +694,15 @@ TextureClassifier TextureClassifier::load(const std::string& dir) {
 
 const char* to_string(Head head) { return head == Head::Plain ? "plain" : "encoder"; }
 
+Head parse_head(const std::string& name, const std::string& where) {
+  for (const Head h : {Head::Plain, Head::Encoder}) {
+    if (name == to_string(h)) return h;
+  }
+  throw InputError(where, "unknown head '" + name + "' (valid: plain, encoder)");
+}
+
+std::vector<std::string> head_names() { return {"plain", "encoder"}; }
+
 // ---------------------------------------------------------------------------------------
 
 struct StreamingClassifier::Impl {

@@ -135,14 +135,15 @@ TEST(EvaluationNames, UnknownNamesListTheAcceptedOnesAndTheirOption) {
 
 TEST(EvaluationAlignment, IcpStartsFromTheInitialPose) {
   const geom::Mesh mesh = surface3();
-  // The compared copy is shifted 30 mm along x, half a period of nothing in particular:
-  // from identity ICP may stall, from the true inverse it starts at the answer.
+  // The compared copy is shifted 30 mm along x; ICP starts from the true inverse.
   geom::Mesh moved = mesh;
   for (Eigen::Vector3d& v : moved.vertices) v.x() += 30.0;
   EvaluationOptions o = quick_options(AlignMethod::Icp);
   o.initial_pose.block<3, 1>(0, 3) = Eigen::Vector3d(-30.0, 0.0, 0.0);
   const EvaluationResult r = evaluate(Geometry(mesh), Geometry(moved), o);
-  EXPECT_LT(r.alignment.rms_mm, 1.0);
+  // Point-to-point RMS between two independent samplings (2000 vs 4000 points on about
+  // 8000 mm^2): about the sampling spacing, not 0.
+  EXPECT_LT(r.alignment.rms_mm, 2.0);
   EXPECT_NEAR(r.alignment.matrix(0, 3), -30.0, 0.5);
   EXPECT_LT(r.stats(Metric::C2M).mean, 0.2);
 }

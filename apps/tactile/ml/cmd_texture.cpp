@@ -60,8 +60,6 @@ void add_filter_flags(CLI::App* app, FilterFlags& f) {
   app->add_option("--min-joint-speed", f.min_joint_speed, "motion filter threshold (rad/s)");
 }
 
-Head parse_head(const std::string& s) { return s == "encoder" ? Head::Encoder : Head::Plain; }
-
 // ---- import ---------------------------------------------------------------------------
 
 struct ImportFlags {
@@ -385,8 +383,7 @@ Command add_eval(CLI::App& texture) {
   app->add_option("--data", f->data, "data-set folder")->required()->check(CLI::ExistingDirectory);
   app->add_option("--split", f->split, "train, val or test")
       ->check(CLI::IsMember({"train", "val", "test"}));
-  app->add_option("--head", f->head, "plain or encoder")
-      ->check(CLI::IsMember({"plain", "encoder"}));
+  app->add_option("--head", f->head, "plain or encoder")->check(CLI::IsMember(head_names()));
   app->add_option("--stride", f->stride, "frames between windows (default: the window length)");
   app->add_option("--confusion", f->confusion, "write the confusion matrix as PNG");
   app->add_option("--json", f->json, "write the figures as JSON");
@@ -527,8 +524,7 @@ Command add_classify(CLI::App& texture) {
   app->add_option("--recording", f->recording, "recording CSV")->check(CLI::ExistingFile);
   app->add_option("--format", f->format, "sensor-recording-csv (default) or series-csv")
       ->check(CLI::IsMember({"sensor-recording-csv", "series-csv"}));
-  app->add_option("--head", f->head, "plain or encoder")
-      ->check(CLI::IsMember({"plain", "encoder"}));
+  app->add_option("--head", f->head, "plain or encoder")->check(CLI::IsMember(head_names()));
   app->add_option("--stride", f->stride, "frames between window ends (default: the window length)");
   app->add_flag("--stdin", f->stream_stdin,
                 "stream CSV frames from stdin (header first), one line per window");

@@ -95,6 +95,10 @@ struct EncoderHistory {
 
 enum class Head { Plain, Encoder };
 const char* to_string(Head head);
+// "plain", "encoder" -> Head; throws InputError(where, "unknown head 'X' (valid: plain,
+// encoder)").
+Head parse_head(const std::string& name, const std::string& where = "--head");
+std::vector<std::string> head_names();
 
 struct StreamResult {
   std::int64_t end_frame = 0;     // index of the window's last frame (0-based)
