@@ -23,6 +23,13 @@
 namespace tactile::cli {
 namespace {
 
+// The patch methods of libgeom, and the Gaussian-process implicit surface.
+std::vector<std::string> reconstruction_method_names() {
+  std::vector<std::string> methods = geom::patch_method_names();
+  methods.push_back("gpis");
+  return methods;
+}
+
 struct ReconstructOptions {
   std::string contacts;
   ProbingSource probing;     // --recording + --grid instead of --contacts
@@ -190,7 +197,7 @@ Command add_reconstruct_command(CLI::App& parent) {
                   "patch method: hermite (C1 bicubic, default), thesis (exactly the thesis: "
                   "biquadratic, averaged centre), coons (biquadratic, Coons centre), gpis "
                   "(Gaussian-process implicit surface: mesh with a sigma field, NURBS fit)")
-      ->check(CLI::IsMember({"hermite", "thesis", "coons", "gpis"}));
+      ->check(CLI::IsMember(reconstruction_method_names()));
   add_gpis_options(*app, options->gpis);
   app->add_option("--fill", options->fill,
                   "patch methods: none (default: a grid with holes is refused) or gpis (each "

@@ -65,16 +65,25 @@ AlignmentResult align(const geom::PointCloud& compared, const geom::PointCloud& 
       return align_point_pairs(from, to, options.pairs_with_scale);
     }
     case AlignMethod::Icp:
-      return icp(compared.points, reference, Eigen::Matrix4d::Identity(), options.icp);
+      return icp(compared.points, reference, options.initial_pose, options.icp);
     case AlignMethod::Auto:
       return auto_align(compared, reference, options.coarse, options.icp);
+    case AlignMethod::Best: {
+      // Automatic alignment first; ICP from the given start replaces it only when its RMS
+      // is strictly lower (the rule of the Table 5.1 experiments).
+      AlignmentResult best = auto_align(compared, reference, options.coarse, options.icp);
+      AlignmentResult from_start =
+          icp(compared.points, reference, options.initial_pose, options.icp);
+      if (from_start.rms_mm < best.rms_mm) best = std::move(from_start);
+      return best;
+    }
   }
   throw Error("evaluation", "unknown alignment method");
 }
 
-void add_stats(EvaluationResult& result, const std::string& name, const std::vector<double>& v,
+void add_stats(EvaluationResult& result, Metric metric, const std::vector<double>& v,
                const std::vector<std::uint8_t>& valid) {
-  result.stats.emplace_back(name, compute_stats(v, valid));
+  result.statistics.emplace_back(metric, compute_stats(v, valid));
 }
 
 // The horizontal length sqrt(dx^2 + dy^2) of each C2C delta (CloudCompare's -SPLIT_XY_Z).
@@ -87,12 +96,12 @@ std::vector<double> c2c_horizontal(const DistanceField& f) {
 void c2c_component_stats(EvaluationResult& result, C2CSplit split) {
   const DistanceField& f = result.field;
   if (split == C2CSplit::XY_Z) {
-    add_stats(result, "c2c_xy", c2c_horizontal(f), f.c2c_valid);
-    add_stats(result, "c2c_z", c2c_component(f, 2), f.c2c_valid);
+    add_stats(result, Metric::C2CXY, c2c_horizontal(f), f.c2c_valid);
+    add_stats(result, Metric::C2CZ, c2c_component(f, 2), f.c2c_valid);
     return;
   }
-  const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
-  for (int k = 0; k < 3; ++k) add_stats(result, names[k], c2c_component(f, k), f.c2c_valid);
+  const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
+  for (int k = 0; k < 3; ++k) add_stats(result, metrics[k], c2c_component(f, k), f.c2c_valid);
 }
 
 // CloudCompare's -MAX_DIST: points beyond max_distance (flagged invalid by the kernels)
@@ -127,11 +136,29 @@ const DistributionFits* EvaluationResult::find_fits(const std::string& name) con
   return nullptr;
 }
 
-const DistanceStats* EvaluationResult::find_stats(const std::string& name) const {
-  for (const auto& [n, s] : stats) {
-    if (n == name) return &s;
+const DistanceStats* EvaluationResult::find_stats(Metric metric) const {
+  for (const auto& [m, s] : statistics) {
+    if (m == metric) return &s;
   }
   return nullptr;
+}
+
+const DistanceStats& EvaluationResult::stats(Metric metric) const {
+  if (const DistanceStats* s = find_stats(metric)) return *s;
+  std::string computed;
+  for (const auto& entry : statistics) {
+    computed += (computed.empty() ? "" : ", ") + std::string(to_string(entry.first));
+  }
+  std::string reason = std::string("metric '") + to_string(metric) + "' was not computed (" +
+                       (computed.empty() ? std::string("none was") : "computed: " + computed) + ")";
+  if ((metric == Metric::C2M || metric == Metric::C2MSigned) && !reference_is_mesh) {
+    reason += "; C2M needs a mesh reference";
+  }
+  throw Error("evaluation", reason);
+}
+
+const DistanceStats* EvaluationResult::find_stats(const std::string& name) const {
+  return find_stats(parse_metric(name));
 }
 
 EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
@@ -179,12 +206,12 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
       clamp_beyond(result.field.c2m_signed, valid, options.max_distance);
       clamp_beyond(result.field.c2m, result.field.c2m_valid, options.max_distance);
     }
-    add_stats(result, "c2m", result.field.c2m, result.field.c2m_valid);
+    add_stats(result, Metric::C2M, result.field.c2m, result.field.c2m_valid);
     if (options.c2m_unsigned_only) {
       result.field.c2m_signed.clear();
       result.field.c2m_signed.shrink_to_fit();
     } else {
-      add_stats(result, "c2m_signed", result.field.c2m_signed, result.field.c2m_valid);
+      add_stats(result, Metric::C2MSigned, result.field.c2m_signed, result.field.c2m_valid);
     }
     timer.done("c2m");
   } else if (options.c2m) {
@@ -203,7 +230,7 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
     if (options.max_distance_mode == MaxDistanceMode::Clamp) {
       clamp_beyond(result.field.c2c, result.field.c2c_valid, options.max_distance);
     }
-    add_stats(result, "c2c", result.field.c2c, result.field.c2c_valid);
+    add_stats(result, Metric::C2C, result.field.c2c, result.field.c2c_valid);
     c2c_component_stats(result, options.c2c_split);
     timer.done("c2c");
   }
@@ -229,8 +256,9 @@ EvaluationResult evaluate(const Geometry& reference, const Geometry& compared,
     timer.done("thesis_octree");
   }
   if (options.fit_distributions) {
-    for (const auto& [name, stats] : result.stats) {
+    for (const auto& [metric, stats] : result.statistics) {
       if (stats.count < 2) continue;
+      const std::string name = to_string(metric);
       const std::vector<std::uint8_t>& valid =
           name.rfind("c2m", 0) == 0 ? result.field.c2m_valid : result.field.c2c_valid;
       result.fits.emplace_back(name, fit_distributions(metric_values(result, name), valid));
@@ -258,13 +286,13 @@ geom::PointCloud distances_as_cloud(const EvaluationResult& result) {
   }
   if (!f.c2c.empty()) {
     cloud.scalars["c2c"] = masked(f.c2c, f.c2c_valid);
-    if (result.find_stats("c2c_xy")) {
-      cloud.scalars["c2c_xy"] = masked(c2c_horizontal(f), f.c2c_valid);
-      cloud.scalars["c2c_z"] = masked(c2c_component(f, 2), f.c2c_valid);
+    if (result.has(Metric::C2CXY)) {
+      cloud.scalars[to_string(Metric::C2CXY)] = masked(c2c_horizontal(f), f.c2c_valid);
+      cloud.scalars[to_string(Metric::C2CZ)] = masked(c2c_component(f, 2), f.c2c_valid);
     } else {
-      const char* names[] = {"c2c_x", "c2c_y", "c2c_z"};
+      const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
       for (int k = 0; k < 3; ++k) {
-        cloud.scalars[names[k]] = masked(c2c_component(f, k), f.c2c_valid);
+        cloud.scalars[to_string(metrics[k])] = masked(c2c_component(f, k), f.c2c_valid);
       }
     }
   }

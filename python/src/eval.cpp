@@ -7,11 +7,9 @@
 #include "tactile/eval/c2c.hpp"
 #include "tactile/eval/c2m.hpp"
 #include "tactile/eval/evaluation.hpp"
-#include "tactile/eval/geometry_from.hpp"
 #include "tactile/eval/hausdorff.hpp"
 #include "tactile/eval/icp.hpp"
 #include "tactile/eval/mesh_sampling.hpp"
-#include "tactile/eval/option_names.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace tactile::python {
@@ -275,7 +273,9 @@ the GIL. doc/alignment.md.)");
           "stats",
           [](const Evaluation& e) {
             py::dict d;
-            for (const auto& [name, stats] : e.result.stats) d[py::str(name)] = stats;
+            for (const auto& [metric, stats] : e.result.statistics) {
+              d[py::str(eval::to_string(metric))] = stats;
+            }
             return d;
           },
           "dict metric -> Stats, for the metrics computed: c2m, c2m_signed, c2c, c2c_x,\n"
@@ -338,12 +338,12 @@ the GIL. doc/alignment.md.)");
          const std::string& icp_kind, int icp_iterations, double icp_overlap, int threads) {
         eval::Geometry ref =
             is_mesh(reference)
-                ? eval::geometry_from_mesh(reference.cast<const PyMesh&>().mesh())
-                : eval::geometry_from_cloud({to_points(reference, "reference"), {}, {}});
+                ? eval::Geometry(reference.cast<const PyMesh&>().mesh())
+                : eval::Geometry(geom::PointCloud{to_points(reference, "reference"), {}, {}});
         eval::Geometry cmp =
             is_mesh(compared)
-                ? eval::geometry_from_mesh(compared.cast<const PyMesh&>().mesh())
-                : eval::geometry_from_cloud({to_points(compared, "compared"), {}, {}});
+                ? eval::Geometry(compared.cast<const PyMesh&>().mesh())
+                : eval::Geometry(geom::PointCloud{to_points(compared, "compared"), {}, {}});
         eval::EvaluationOptions o;
         if (samples == 0) throw InputError("samples", "must be > 0");
         if (reference_samples == 0) throw InputError("reference_samples", "must be > 0");
