@@ -5,6 +5,7 @@
 // a command must; file I/O is not included.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>

@@ -12,6 +12,7 @@
 //    averaged (one-sided at borders).
 // The Bezier net of cell (r, c) follows from the Hermite data at its four corners;
 // neighbouring cells use the same data at common contacts, hence C1 continuity.
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "patch_nets.hpp"

@@ -1,5 +1,6 @@
 #include "tactile/sense/madgwick.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "tactile/geom/error.hpp"

@@ -1,5 +1,6 @@
 #include "tactile/sense/probing_contacts.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 

@@ -65,16 +65,23 @@ TEST(EvaluationGeometry, MeshWithoutPerVertexNormalsGivesACloudWithoutNormals) {
   EXPECT_TRUE(g.cloud.normals.empty());
 }
 
+// The metrics of a default evaluation against a mesh: every one but C2CXY, which replaces
+// C2CX and C2CY with C2CSplit::XY_Z.
+std::vector<Metric> default_metrics() {
+  return {Metric::C2M, Metric::C2MSigned, Metric::C2C, Metric::C2CX, Metric::C2CY, Metric::C2CZ};
+}
+
 TEST(EvaluationStats, TypedLookupMatchesNamedLookup) {
   const geom::Mesh mesh = surface3();
   const EvaluationResult r =
       evaluate(Geometry(mesh), Geometry(mesh), quick_options(AlignMethod::None));
-  for (const Metric m : all_metrics()) {
+  for (const Metric m : default_metrics()) {
     ASSERT_TRUE(r.has(m)) << to_string(m);
     EXPECT_EQ(&r.stats(m), r.find_stats(to_string(m))) << to_string(m);
     EXPECT_EQ(&r.stats(m), r.find_stats(m));
   }
-  EXPECT_EQ(r.statistics.size(), all_metrics().size());
+  EXPECT_EQ(r.statistics.size(), default_metrics().size());
+  EXPECT_FALSE(r.has(Metric::C2CXY));
   EXPECT_LT(r.stats(Metric::C2M).mean, 0.1);
 }
 
@@ -99,7 +106,7 @@ TEST(EvaluationStats, UnknownMetricNameIsAnInputErrorNotANullPointer) {
   EXPECT_THROW((void)r.find_stats("c2m_sign"), InputError);
   EXPECT_NE(message_of([&] { (void)r.find_stats("c2m_sign"); })
                 .find("unknown metric 'c2m_sign' (valid: c2m, c2m_signed, c2c, c2c_x, c2c_y, "
-                      "c2c_z)"),
+                      "c2c_xy, c2c_z)"),
             std::string::npos);
 }
 
@@ -165,7 +172,7 @@ TEST(EvaluationAlignment, BestKeepsTheLowerRmsOfAutoAndIcpWithTheSameStatistics)
   EXPECT_EQ(best.alignment.rms_mm, expected.alignment.rms_mm);
   EXPECT_EQ(best.alignment.method, expected.alignment.method);
   EXPECT_TRUE(best.alignment.matrix == expected.alignment.matrix);
-  for (const Metric m : all_metrics()) {
+  for (const Metric m : default_metrics()) {
     EXPECT_EQ(best.stats(m).mean, expected.stats(m).mean) << to_string(m);
     EXPECT_EQ(best.stats(m).std, expected.stats(m).std) << to_string(m);
   }

@@ -7,6 +7,9 @@
 # system's dpkg database and /usr are never written. --force-depends is needed because the
 # private database knows no other package; the Depends are checked against the system's
 # database instead (every package named must be installed here, as the build needed them).
+# The packages' only maintainer script is CPack's `ldconfig` call for packages holding
+# shared objects; it runs on the host (--force-script-chrootless: the private root has no
+# shell to chroot into), where it only rebuilds the system's own library cache.
 #   package.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -44,7 +47,7 @@ mkdir -p "$root" "$admin/info" "$admin/updates"
 : >"$admin/status"
 : >"$admin/available"
 dpkg --admindir="$admin" --instdir="$root" --force-depends --force-not-root \
-  --log=/dev/null -i "$core" $cad >"$work/dpkg.log" 2>&1 ||
+  --force-script-chrootless --log=/dev/null -i "$core" $cad >"$work/dpkg.log" 2>&1 ||
   { cat "$work/dpkg.log"; echo "FAIL: dpkg -i"; exit 1; }
 
 tactile=$root/usr/bin/tactile

@@ -1,5 +1,6 @@
 #include "report_html.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
