@@ -13,6 +13,7 @@ function(tactile_add_example name)
   add_executable(example_${name} ${name}.cpp)
   tactile_warnings(example_${name})
   target_link_libraries(example_${name} PRIVATE ${ARG_LIBS})
+  tactile_uses_parts(example_${name})
   add_test(NAME example.${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checks/${name}.sh
                    $<TARGET_FILE:example_${name}> ${TACTILE_EXAMPLE_CLI}
@@ -22,7 +23,9 @@ function(tactile_add_example name)
 endfunction()
 
 tactile_add_example(01_evaluate_reconstruction LIBS tactile::eval)
-tactile_add_example(02_contacts_to_cad LIBS tactile::geom)
+if(TACTILE_WITH_CAD)  # writes STEP: the CAD part
+  tactile_add_example(02_contacts_to_cad LIBS tactile::geom)
+endif()
 tactile_add_example(03_orientation LIBS tactile::sense)
 if(TARGET tactile::sense)
   tactile_add_example(04_kinect_vs_mesh LIBS tactile::sense tactile::eval)

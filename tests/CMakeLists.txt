@@ -100,7 +100,7 @@ if(TACTILE_BUILD_TESTS)
   set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_defaults rl_pressure section55 texture
                            trajectory)
   set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare salvage)
-  set(TACTILE_CLI_NEEDS_PCL kinect)
+  set(TACTILE_CLI_NEEDS_PCL experiment kinect)  # Tables 5.2-5.3: the Kinect ROI
   set(TACTILE_CLI_NEEDS_FREENECT kinect)
   set(TACTILE_CLI_NEEDS_CAD reconstruct reconstruct_gpis)
   foreach(script ${TACTILE_CLI_TESTS})

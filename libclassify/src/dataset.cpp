@@ -239,7 +239,10 @@ DatasetManifest assign_splits(const DatasetManifest& manifest, double val_fracti
   }
   std::mt19937_64 rng(seed);
   std::map<std::string, Split> split_of;
-  for (auto& [label, executions] : executions_of_class) {
+  for (auto& entry : executions_of_class) {
+    // A named reference, not a structured binding: C++17 lambdas cannot capture those
+    // (clang, which builds the fuzzers, refuses it).
+    std::vector<std::string>& executions = entry.second;
     std::shuffle(executions.begin(), executions.end(), rng);
     const auto count = [&](double fraction) {
       auto k =

@@ -97,7 +97,7 @@ tactile_add_fuzzer(fuzz_mesh_assimp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_mesh_assimp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/mesh_assimp)
 
 # libsense's ROS 1 bag readers and --salvage, instrumented (the bag sources only).
-if(TARGET tactile_sense)
+if(TACTILE_WITH_ROS)
   set(_bag_sources bag_file.cpp bag_recording.cpp bag_point_cloud.cpp bag_salvage.cpp
                    stream_alignment.cpp)
   list(TRANSFORM _bag_sources PREPEND ${CMAKE_SOURCE_DIR}/libsense/src/)
@@ -121,10 +121,13 @@ endif()
 # The pipeline's YAML/JSON configuration (apps/tactile/pipeline/pipeline_config.cpp).
 find_package(yaml-cpp QUIET)  # as apps/tactile/CMakeLists.txt
 if(TARGET yaml-cpp)
+  # enum_names.cpp: the option names it checks (libeval's parsers; header-only otherwise).
   add_library(tactile_pipeline_config_fuzz STATIC EXCLUDE_FROM_ALL
-              ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline/pipeline_config.cpp)
+              ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline/pipeline_config.cpp
+              ${CMAKE_SOURCE_DIR}/libeval/src/enum_names.cpp)
   target_include_directories(tactile_pipeline_config_fuzz PUBLIC
-                             ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline)
+                             ${CMAKE_SOURCE_DIR}/apps/tactile/pipeline
+                             ${CMAKE_SOURCE_DIR}/libeval/include)
   target_link_libraries(tactile_pipeline_config_fuzz PUBLIC tactile_geom_fuzz yaml-cpp
                         nlohmann_json::nlohmann_json)
   target_compile_options(tactile_pipeline_config_fuzz PRIVATE
