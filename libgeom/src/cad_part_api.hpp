@@ -13,8 +13,8 @@ struct CadPartApi {
   void (*write_iges)(const std::string& path, const std::vector<NurbsSurface>& patches);
   void (*write_step)(const std::string& path, const std::vector<NurbsSurface>& patches);
   std::vector<NurbsSurface> (*read_cad_surfaces)(const std::string& path);
-  std::vector<Eigen::Vector3d> (*evaluate_with_opencascade)(
-      const NurbsSurface& patch, const std::vector<Eigen::Vector2d>& uv);
+  std::vector<Eigen::Vector3d> (*evaluate_with_opencascade)(const NurbsSurface& patch,
+                                                            const std::vector<Eigen::Vector2d>& uv);
 };
 
 }  // namespace tactile::geom::detail

@@ -79,8 +79,7 @@ std::vector<std::string> search_folders() {
 
 LoadedPart open_part(const std::string& name) {
   if (!part_built(name)) {
-    return {nullptr, "is not in this build (configure with -DTACTILE_WITH_" + upper(name) +
-                         "=ON)"};
+    return {nullptr, "is not in this build (configure with -DTACTILE_WITH_" + upper(name) + "=ON)"};
   }
   const std::string file = "libtactile_part_" + name + ".so";
   std::string last_error = "module " + file + " not found";

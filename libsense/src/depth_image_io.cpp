@@ -140,8 +140,9 @@ DepthImage read_tiff_depth(const std::string& path, double mm_per_unit) {
 #else
 // A build without libtiff (the core alone) reads PNG and PGM depth images only.
 DepthImage read_tiff_depth(const std::string& path, double) {
-  throw InputError(path, "TIFF depth images need libtiff, which is not in this build "
-                         "(install libtiff-dev and configure again)");
+  throw InputError(path,
+                   "TIFF depth images need libtiff, which is not in this build "
+                   "(install libtiff-dev and configure again)");
 }
 #endif
 

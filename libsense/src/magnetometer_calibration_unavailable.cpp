@@ -19,8 +19,7 @@ MagnetometerFitReport fit_magnetometer_calibration(const std::vector<Eigen::Vect
   unavailable();
 }
 
-MagnetometerFitReport fit_magnetometer_calibration(const Recording&,
-                                                   const MagnetometerFitOptions&,
+MagnetometerFitReport fit_magnetometer_calibration(const Recording&, const MagnetometerFitOptions&,
                                                    const std::string&) {
   unavailable();
 }

@@ -31,8 +31,7 @@ struct PclPartApi {
   geom::PointCloud (*crop_box)(const geom::PointCloud& cloud, const CropBox& box);
   PlaneRemovalResult (*remove_dominant_plane)(const geom::PointCloud& cloud,
                                               const PlaneRemovalOptions& options);
-  geom::PointCloud (*extract_cluster)(const geom::PointCloud& cloud,
-                                      const ClusterOptions& options);
+  geom::PointCloud (*extract_cluster)(const geom::PointCloud& cloud, const ClusterOptions& options);
   geom::PointCloud (*remove_statistical_outliers)(const geom::PointCloud& cloud,
                                                   const OutlierRemovalOptions& options);
   RoiResult (*isolate_roi)(const geom::PointCloud& cloud, const RoiOptions& options);

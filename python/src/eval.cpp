@@ -354,8 +354,9 @@ the GIL. doc/alignment.md.)");
         o.align = eval::parse_align_method(align, "align");
         // Point pairs come from a file: not a NumPy workflow (use icp, auto or best).
         if (o.align == eval::AlignMethod::Pairs) {
-          throw InputError("align", "'pairs' needs a point-pairs file: use the CLI "
-                                    "(tactile eval --align pairs:FILE), or none, icp, auto, best");
+          throw InputError("align",
+                           "'pairs' needs a point-pairs file: use the CLI "
+                           "(tactile eval --align pairs:FILE), or none, icp, auto, best");
         }
         o.icp.kind = eval::parse_icp_kind(icp_kind, "icp_kind");
         o.icp.max_iterations = icp_iterations;
