@@ -258,7 +258,18 @@ json load_config(const std::string& path, bool quick) {
   json overrides = json::object();
   if (!root.IsNull()) {
     if (!root.IsMap()) throw InputError(path, "the configuration must be a map of keys");
-    flatten(root, "", overrides, path);
+    try {
+      flatten(root, "", overrides, path);
+    } catch (const YAML::Exception& e) {  // e.g. a key that is no scalar (fuzz_pipeline_yaml)
+      throw InputError(path, "not a valid configuration: " + std::string(e.what()));
+    }
+  }
+  // Text that is not UTF-8 cannot be written back (JSON, the run's config.yaml): refuse it
+  // here with the file's name, not later as an internal error (found by fuzz_pipeline_yaml).
+  try {
+    (void)overrides.dump();
+  } catch (const json::type_error&) {
+    throw InputError(path, "a value is not valid UTF-8 text");
   }
   validate_config(overrides, path);
   json config = default_config(quick);
