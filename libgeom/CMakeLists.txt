@@ -29,3 +29,10 @@ if(TACTILE_WITH_CAD)
          TKXSBase TKIGES TKSTEP TKSTEPBase TKShHealing
     INCLUDES ${OpenCASCADE_INCLUDE_DIR})
 endif()
+
+# AGG's scan converter shifts negative coordinates left (agg_rasterizer_scanline_aa.h), which
+# UBSan reports; it is third-party header code, instantiated in raster_draw.cpp only.
+if(TACTILE_SANITIZE)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/raster_draw.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize=shift)
+endif()
