@@ -23,7 +23,7 @@ int run_as_ml(char** argv) {
                "-DTACTILE_WITH_ML=ON)\n",
                argv[1]);
   return 2;
-#endif
+#else
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   std::string dir = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : std::string(argv[0]);
@@ -32,6 +32,7 @@ int run_as_ml(char** argv) {
   execv(ml.c_str(), argv);
   std::fprintf(stderr, "tactile: '%s' needs %s: %s\n", argv[1], ml.c_str(), std::strerror(errno));
   return 1;
+#endif
 }
 #endif
 
