@@ -49,11 +49,14 @@ asan: deps
 	  UBSAN_OPTIONS=print_stacktrace=1 build-asan/bin/geom_tests
 
 # Every test gets ASAN/LSAN/UBSAN_OPTIONS (cmake/lsan.supp) from its ctest properties
-# (TACTILE_SANITIZER_TEST_ENV in cmake/TactileSanitizers.cmake).
+# (TACTILE_SANITIZER_TEST_ENV in cmake/TactileSanitizers.cmake). Left out: the learning
+# tests (their CPU budgets are for optimised code: 15 min of PPO under ASan proves nothing
+# the unit tests of librl do not) and the install tests (a consumer built without
+# -fsanitize cannot link an instrumented libtactile; they check packaging, not memory).
 asan-all: deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
-	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE fuzz
+	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE "fuzz|learning|install"
 
 bench: build
 	build/bin/tactile_bench

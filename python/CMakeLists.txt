@@ -41,6 +41,13 @@ install(FILES ${TACTILE_PYTHON_FILES} DESTINATION ${TACTILE_PYTHON_INSTALL_DIR}/
 
 # tests/python/test_*.py, one ctest each (python.<file>), through Debian's interpreter with
 # the build tree on PYTHONPATH. Exit code 77 (no pytest or NumPy) is a skip.
+# Under TACTILE_SANITIZE the uninstrumented interpreter needs the ASan runtime preloaded.
+function(tactile_python_sanitizer_env test)
+  if(TACTILE_SANITIZER_PYTHON_ENV)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT ${TACTILE_SANITIZER_PYTHON_ENV})
+  endif()
+endfunction()
+
 if(TACTILE_BUILD_TESTS)
   enable_testing()
   file(GLOB TACTILE_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/python/test_*.py)
@@ -51,6 +58,7 @@ if(TACTILE_BUILD_TESTS)
     set_tests_properties(python.${name} PROPERTIES
       LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TACTILE_PART_PATH=${TACTILE_PART_OUTPUT_DIR};TACTILE_CLI=$<TARGET_FILE:tactile>;TACTILE_TESTDATA=${CMAKE_SOURCE_DIR}/testdata")
+    tactile_python_sanitizer_env(python.${name})
   endforeach()
   # examples/python/NN_*.py run as they are documented (doc/python.md).
   file(GLOB TACTILE_PYTHON_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/python/*.py)
@@ -60,5 +68,6 @@ if(TACTILE_BUILD_TESTS)
     set_tests_properties(example.python.${name} PROPERTIES
       LABELS "python;example" TIMEOUT 120
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TACTILE_PART_PATH=${TACTILE_PART_OUTPUT_DIR}")
+    tactile_python_sanitizer_env(example.python.${name})
   endforeach()
 endif()
