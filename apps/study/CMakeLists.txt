@@ -11,6 +11,13 @@ if(TARGET tactile_classify)
                                                           nlohmann_json::nlohmann_json)
   target_compile_definitions(tactile_fabricslide_pitch PRIVATE
                              TACTILE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+  # Model selection on validation on the board and 7-fabric tasks (issue 16).
+  add_executable(tactile_texture_selection texture_selection.cpp)
+  tactile_warnings(tactile_texture_selection)
+  target_link_libraries(tactile_texture_selection PRIVATE tactile::classify CLI11::CLI11
+                                                          nlohmann_json::nlohmann_json)
+  target_compile_definitions(tactile_texture_selection PRIVATE
+                             TACTILE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 endif()
 
 # GPIS against the patch methods on the same contacts (run: build/bin/tactile_gpis_study).

@@ -51,21 +51,46 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// LSTM feature extractor and the plain output layer (Section 4.3.5).
+int feature_size(const ClassifierArchitecture& a) {
+  if (a.type == NetworkType::Cnn) return a.cnn_channels;
+  return a.hidden * (a.bidirectional ? 2 : 1);
+}
+
+// Feature extractor and the plain output layer: the LSTM of Section 4.3.5, or the 1-D
+// CNN (doc/texture.md): `cnn_layers` convolutions of `cnn_channels` filters of width
+// `kernel`, dilations 1, 2, 4, ... ("same" padding, ReLU), then the mean over time.
 struct NetworkImpl : torch::nn::Module {
   NetworkImpl(int inputs, int classes, const ClassifierArchitecture& a)
-      : bidirectional(a.bidirectional),
-        lstm(register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(inputs, a.hidden)
+      : bidirectional(a.bidirectional), cnn(a.type == NetworkType::Cnn) {
+    if (cnn) {
+      convs = register_module("convs", torch::nn::ModuleList());
+      int in = inputs;
+      for (int l = 0; l < a.cnn_layers; ++l) {
+        const int dilation = 1 << std::min(l, 10);
+        convs->push_back(torch::nn::Conv1d(torch::nn::Conv1dOptions(in, a.cnn_channels, a.kernel)
+                                               .dilation(dilation)
+                                               .padding(dilation * (a.kernel - 1) / 2)));
+        in = a.cnn_channels;
+      }
+    } else {
+      lstm = register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(inputs, a.hidden)
                                                          .num_layers(a.layers)
                                                          .batch_first(true)
-                                                         .bidirectional(a.bidirectional)))),
-        dropout(register_module("dropout", torch::nn::Dropout(a.dropout))),
-        dense(register_module("dense",
-                              torch::nn::Linear(a.hidden * (a.bidirectional ? 2 : 1), classes))) {}
+                                                         .bidirectional(a.bidirectional)));
+    }
+    dropout = register_module("dropout", torch::nn::Dropout(a.dropout));
+    dense = register_module("dense", torch::nn::Linear(feature_size(a), classes));
+  }
 
-  // The last layer's final hidden state (both directions' when bidirectional): what the
-  // Keras model's second LSTM (return_sequences = False) outputs. x: batch x frames x inputs.
+  // LSTM: the last layer's final hidden state (both directions' when bidirectional), what
+  // the Keras model's second LSTM (return_sequences = False) outputs. CNN: the time mean
+  // of the last convolution. x: batch x frames x inputs.
   torch::Tensor features(const torch::Tensor& x) {
+    if (cnn) {
+      torch::Tensor h = x.transpose(1, 2);  // batch x inputs x frames
+      for (const auto& conv : *convs) h = torch::relu(conv->as<torch::nn::Conv1d>()->forward(h));
+      return h.mean(2);
+    }
     const auto state = std::get<1>(lstm->forward(x));
     const torch::Tensor& h = std::get<0>(state);  // (layers * directions) x batch x hidden
     const std::int64_t last = h.size(0) - 1;
@@ -73,11 +98,16 @@ struct NetworkImpl : torch::nn::Module {
     return torch::cat({h[last - 1], h[last]}, 1);
   }
   torch::Tensor logits_from_features(const torch::Tensor& f) { return dense(dropout(f)); }
+  std::vector<torch::Tensor> extractor_parameters() const {
+    return cnn ? convs->parameters() : lstm->parameters();
+  }
 
   bool bidirectional;
-  torch::nn::LSTM lstm;
-  torch::nn::Dropout dropout;
-  torch::nn::Linear dense;
+  bool cnn;
+  torch::nn::LSTM lstm{nullptr};
+  torch::nn::ModuleList convs{nullptr};
+  torch::nn::Dropout dropout{nullptr};
+  torch::nn::Linear dense{nullptr};
 };
 TORCH_MODULE(Network);
 
@@ -146,7 +176,7 @@ struct ModelImpl : torch::nn::Module {
     if (encoder) add_encoder(a, classes, *encoder);
   }
   void add_encoder(const ClassifierArchitecture& a, int classes, const EncoderShape& e) {
-    const int features = a.hidden * (a.bidirectional ? 2 : 1);
+    const int features = feature_size(a);
     vae = register_module("vae", Vae(features, e.hidden, e.latent));
     head = register_module("encoder_head", EncoderHead(e.latent, classes, a.dropout));
   }
@@ -358,8 +388,7 @@ struct TextureClassifier::Impl {
     for (std::int64_t b = 0; b < x.size(0); b += kInferenceBatch)
       parts.push_back(
           model->network->features(x.slice(0, b, std::min(x.size(0), b + kInferenceBatch))));
-    if (parts.empty())
-      return torch::zeros({0, architecture.hidden * (architecture.bidirectional ? 2 : 1)});
+    if (parts.empty()) return torch::zeros({0, feature_size(architecture)});
     return torch::cat(parts, 0);
   }
 };
@@ -384,6 +413,9 @@ TextureClassifier::TextureClassifier(std::vector<std::string> channels,
       !(arch.dropout >= 0.0 && arch.dropout < 1.0))
     throw InputError("model",
                      "window length, hidden units and layers must be positive, dropout in [0, 1)");
+  if (arch.type == NetworkType::Cnn &&
+      (arch.cnn_channels < 1 || arch.cnn_layers < 1 || arch.kernel < 1 || arch.kernel % 2 == 0))
+    throw InputError("model", "CNN filters and layers must be positive, the kernel odd");
   Impl& m = *impl_;
   m.channels = std::move(channels);
   m.classes = std::move(classes);
@@ -414,7 +446,7 @@ std::int64_t TextureClassifier::parameter_count(Head head) const {
   const Model& model = impl_->model;
   if (head == Head::Plain) return count(model->network->parameters());
   // The inference path: LSTM layers, the encoder's hidden and mean layers, the new layer.
-  return count(model->network->lstm->parameters()) +
+  return count(model->network->extractor_parameters()) +
          count(model->vae->encoder_hidden->parameters()) +
          count(model->vae->encoder_mean->parameters()) + count(model->head->parameters());
 }
@@ -618,10 +650,14 @@ void TextureClassifier::save(const std::string& dir) const {
             {"window_length", m.window_length},
             {"zscore", stats_to_json(m.stats)},
             {"architecture",
-             {{"hidden", m.architecture.hidden},
+             {{"type", to_string(m.architecture.type)},
+              {"hidden", m.architecture.hidden},
               {"layers", m.architecture.layers},
               {"dropout", m.architecture.dropout},
-              {"bidirectional", m.architecture.bidirectional}}},
+              {"bidirectional", m.architecture.bidirectional},
+              {"cnn_channels", m.architecture.cnn_channels},
+              {"cnn_layers", m.architecture.cnn_layers},
+              {"kernel", m.architecture.kernel}}},
             {"trained", m.trained},
             {"weights", "weights.pt"}};
   j["parameters"]["plain"] = parameter_count(Head::Plain);
@@ -656,6 +692,11 @@ TextureClassifier TextureClassifier::load(const std::string& dir) {
     impl->architecture.layers = a.at("layers").get<int>();
     impl->architecture.dropout = a.at("dropout").get<double>();
     impl->architecture.bidirectional = a.at("bidirectional").get<bool>();
+    // Folders written before the CNN have no type: LSTM.
+    impl->architecture.type = parse_network_type(a.value("type", std::string("lstm")), path);
+    impl->architecture.cnn_channels = a.value("cnn_channels", impl->architecture.cnn_channels);
+    impl->architecture.cnn_layers = a.value("cnn_layers", impl->architecture.cnn_layers);
+    impl->architecture.kernel = a.value("kernel", impl->architecture.kernel);
     impl->trained = j.at("trained").get<bool>();
     if (!j.at("encoder").is_null()) {
       const json& e = j.at("encoder");
@@ -690,6 +731,14 @@ TextureClassifier TextureClassifier::load(const std::string& dir) {
       impl->stats.stddev.data(), impl->stats.stddev.data() + impl->stats.stddev.size()));
   impl->model->eval();
   return TextureClassifier(std::move(impl));
+}
+
+const char* to_string(NetworkType type) { return type == NetworkType::Cnn ? "cnn" : "lstm"; }
+
+NetworkType parse_network_type(const std::string& name, const std::string& where) {
+  if (name == "lstm") return NetworkType::Lstm;
+  if (name == "cnn") return NetworkType::Cnn;
+  throw InputError(where, "unknown network type '" + name + "' (valid: lstm, cnn)");
 }
 
 const char* to_string(Head head) { return head == Head::Plain ? "plain" : "encoder"; }
@@ -733,6 +782,8 @@ StreamingClassifier::~StreamingClassifier() = default;
 StreamingClassifier TextureClassifier::streaming(int stride, Head head) const {
   const Impl& m = *impl_;
   m.require_head(head);
+  if (m.architecture.type != NetworkType::Lstm)
+    throw InputError("stream", "only an LSTM model classifies frame by frame (this one is a CNN)");
   if (m.architecture.bidirectional)
     throw InputError("stream", "a bidirectional model cannot classify frame by frame");
   if (stride < 1 || stride > m.window_length || m.window_length % stride != 0) {

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
@@ -257,6 +259,98 @@ DatasetManifest assign_splits(const DatasetManifest& manifest, double val_fracti
           i < val ? Split::Val : (i < val + test ? Split::Test : Split::Train);
   }
   for (DatasetEntry& e : out.recordings) e.split = split_of.at(execution_of(e));
+  return out;
+}
+
+SplitWithin parse_split_within(const std::string& text, const std::string& where) {
+  const std::string prefix = "time:";
+  if (text.rfind(prefix, 0) != 0)
+    throw InputError(where, "'" + text + "' is not time:TRAIN,VAL,TEST[,gap=N]");
+  std::vector<std::string> items;
+  std::stringstream stream(text.substr(prefix.size()));
+  for (std::string item; std::getline(stream, item, ',');) items.push_back(item);
+  SplitWithin o;
+  if (items.size() == 4 && items[3].rfind("gap=", 0) == 0) {
+    const std::string g = items[3].substr(4);
+    char* end = nullptr;
+    const long v = std::strtol(g.c_str(), &end, 10);
+    if (g.empty() || end != g.c_str() + g.size() || v < 0 || v > 1000000)
+      throw InputError(where, "gap '" + g + "' is not a number of frames >= 0");
+    o.gap = static_cast<int>(v);
+    items.pop_back();
+  }
+  if (items.size() != 3)
+    throw InputError(where, "'" + text + "' is not time:TRAIN,VAL,TEST[,gap=N]");
+  double f[3];
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    f[i] = std::strtod(items[static_cast<std::size_t>(i)].c_str(), &end);
+    if (items[static_cast<std::size_t>(i)].empty() ||
+        end != items[static_cast<std::size_t>(i)].c_str() +
+                   items[static_cast<std::size_t>(i)].size() ||
+        !(f[i] >= 0.0 && f[i] <= 1.0))
+      throw InputError(
+          where, "fraction '" + items[static_cast<std::size_t>(i)] + "' is not a number in [0, 1]");
+  }
+  if (!(f[0] > 0.0) || std::abs(f[0] + f[1] + f[2] - 1.0) > 1e-6)
+    throw InputError(where, "the fractions must sum to 1, with a positive training share");
+  o.train = f[0];
+  o.val = f[1];
+  o.test = f[2];
+  return o;
+}
+
+Dataset split_within(const Dataset& d, const SplitWithin& o) {
+  if (d.manifest.recording_format != "series-csv")
+    throw InputError("split within", "needs a series-csv data set");
+  if (!(o.train > 0.0) || !(o.val >= 0.0) || !(o.test >= 0.0) || o.gap < 0 ||
+      std::abs(o.train + o.val + o.test - 1.0) > 1e-6)
+    throw InputError("split within", "fractions must be >= 0, sum to 1, train > 0; gap >= 0");
+  std::vector<std::pair<Split, double>> blocks = {{Split::Train, o.train}};
+  if (o.val > 0.0) blocks.emplace_back(Split::Val, o.val);
+  if (o.test > 0.0) blocks.emplace_back(Split::Test, o.test);
+  Dataset out;
+  out.manifest = d.manifest;
+  out.manifest.recordings.clear();
+  for (std::size_t r = 0; r < d.recordings.size(); ++r) {
+    const DatasetEntry& e = d.manifest.recordings[r];
+    const Series& s = d.recordings[r];
+    const Eigen::Index n = s.frames();
+    const Eigen::Index gaps = static_cast<Eigen::Index>(blocks.size() - 1) * o.gap;
+    const Eigen::Index usable = n - gaps;
+    const std::string stem = fs::path(e.file).replace_extension().string();
+    double cumulative = 0.0;
+    Eigen::Index begin = 0;  // first frame of the block, counted without the gaps
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      cumulative += blocks[b].second;
+      const Eigen::Index end =
+          b + 1 == blocks.size()
+              ? usable
+              : static_cast<Eigen::Index>(std::floor(cumulative * static_cast<double>(usable)));
+      if (end - begin < 2)
+        throw InputError(s.name, std::to_string(n) + " frames are too few for blocks of " +
+                                     "these fractions with a gap of " + std::to_string(o.gap));
+      const Eigen::Index first = begin + static_cast<Eigen::Index>(b) * o.gap;
+      const Eigen::Index count = end - begin;
+      DatasetEntry block = e;
+      block.split = blocks[b].first;
+      block.file = stem + "." + to_string(blocks[b].first) + ".csv";
+      block.execution = execution_of(e) + "#" + to_string(blocks[b].first);
+      block.tags["source"] = e.file;
+      block.tags["frames"] = std::to_string(first) + "-" + std::to_string(first + count - 1);
+      Series part;
+      part.name = s.name + " [" + block.tags["frames"] + "]";
+      part.channels = s.channels;
+      part.t = s.t.segment(first, count);
+      part.values = s.values.middleRows(first, count);
+      out.manifest.recordings.push_back(block);
+      out.recordings.push_back(std::move(part));
+      begin = end;
+    }
+  }
+  out.manifest.source += " | split within: time:" + std::to_string(o.train) + "," +
+                         std::to_string(o.val) + "," + std::to_string(o.test) +
+                         ",gap=" + std::to_string(o.gap);
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "tactile/geom/error.hpp"
 
@@ -9,6 +10,7 @@ namespace tactile::classify {
 namespace {
 
 constexpr double kMinStddev = 1e-12;
+constexpr double kPi = 3.14159265358979323846;
 
 // Fastest joint speed (rad/s) at each frame, central differences (one-sided at the ends).
 Eigen::VectorXd joint_speed(const Series& s, const int joint_columns[4]) {
@@ -47,26 +49,44 @@ void check_preprocess_options(const PreprocessOptions& o) {
   if (o.decimation < 1) throw InputError("decimation", "the factor must be at least 1");
 }
 
-// The usable values of a series, decimated as the options ask (frames x channels).
+// Per-column z-score of a block in place (std < kMinStddev: no scaling).
+void zscore_columns(Eigen::MatrixXd& values) {
+  if (values.rows() == 0) return;
+  const Eigen::RowVectorXd mean = values.colwise().mean();
+  values.rowwise() -= mean;
+  for (Eigen::Index c = 0; c < values.cols(); ++c) {
+    const double sd = std::sqrt(values.col(c).squaredNorm() / static_cast<double>(values.rows()));
+    if (sd >= kMinStddev) values.col(c) /= sd;
+  }
+}
+
+// The usable values of a series, decimated (and z-scored per recording) as the options ask
+// (frames x channels).
 Eigen::MatrixXd window_input(const Series& s, const std::vector<std::string>& channels,
                              const PreprocessOptions& o) {
-  return decimate(usable_values(s, channels, o.filter), o.decimation);
+  Eigen::MatrixXd values = decimate(usable_values(s, channels, o.filter), o.decimation);
+  if (o.window.normalization == Normalization::Recording) zscore_columns(values);
+  return values;
 }
 
 // Appends the windows of one block of usable values (frames x channels); with `center`
 // each window's own channel means are subtracted.
 void append_windows(WindowSet& out, const Eigen::MatrixXd& values, int label,
-                    const std::string& execution, int recording, int stride, bool center) {
+                    const std::string& execution, int recording, int stride, bool center,
+                    bool per_window) {
   const std::size_t count =
       window_count(static_cast<std::size_t>(values.rows()), out.length, stride);
   for (std::size_t w = 0; w < count; ++w) {
     const auto first = static_cast<Eigen::Index>(w * static_cast<std::size_t>(stride));
-    const auto frames = values.middleRows(first, out.length);
-    const Eigen::RowVectorXd level = center ? Eigen::RowVectorXd(frames.colwise().mean())
-                                            : Eigen::RowVectorXd::Zero(values.cols());
+    Eigen::MatrixXd frames = values.middleRows(first, out.length);
+    if (per_window) {
+      zscore_columns(frames);
+    } else if (center) {
+      frames.rowwise() -= Eigen::RowVectorXd(frames.colwise().mean());
+    }
     for (Eigen::Index f = 0; f < out.length; ++f)
       for (Eigen::Index c = 0; c < values.cols(); ++c)
-        out.values.push_back(static_cast<float>(frames(f, c) - level[c]));
+        out.values.push_back(static_cast<float>(frames(f, c)));
     out.labels.push_back(label);
     out.execution.push_back(execution);
     out.recording.push_back(recording);
@@ -74,6 +94,83 @@ void append_windows(WindowSet& out, const Eigen::MatrixXd& values, int label,
 }
 
 }  // namespace
+
+const char* to_string(Normalization n) {
+  switch (n) {
+    case Normalization::Global:
+      return "global";
+    case Normalization::Recording:
+      return "recording";
+    case Normalization::Window:
+      return "window";
+  }
+  return "global";
+}
+
+Normalization parse_normalization(const std::string& text, const std::string& where) {
+  for (const Normalization n :
+       {Normalization::Global, Normalization::Recording, Normalization::Window})
+    if (text == to_string(n)) return n;
+  throw InputError(where,
+                   "unknown normalisation '" + text + "' (valid: global, recording, window)");
+}
+
+int stored_stride_or_default(const PreprocessOptions& p, int window_length) {
+  if (p.window.stride > 0 && p.window.length > 0) return p.window.stride;
+  return std::max(1, window_length / 4);
+}
+
+WindowSet augment_windows(const WindowSet& w, const AugmentOptions& o) {
+  if (o.copies < 0) throw InputError("augmentation", "copies must be >= 0");
+  if (!(o.crop >= 0.0 && o.crop < 1.0) || !(o.warp >= 0.0 && o.warp < 1.0) || !(o.gain >= 0.0))
+    throw InputError("augmentation", "crop and warp must lie in [0, 1), gain must be >= 0");
+  WindowSet out = w;
+  if (o.copies == 0 || w.size() == 0) return out;
+  const int n = w.length;
+  const auto k = static_cast<int>(w.channel_count());
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> source(static_cast<std::size_t>(n));
+  std::vector<double> mean(static_cast<std::size_t>(k));
+  std::vector<double> gain(static_cast<std::size_t>(k));
+  for (int copy = 0; copy < o.copies; ++copy) {
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const float* v = w.window(i);
+      const double share = 1.0 - o.crop * unit(rng);
+      const double span = share * (n - 1);
+      const double offset = (n - 1 - span) * unit(rng);
+      const double a = o.warp * (2.0 * unit(rng) - 1.0);
+      for (int f = 0; f < n; ++f) {
+        const double u = n > 1 ? static_cast<double>(f) / (n - 1) : 0.0;
+        const double warped = u + a * std::sin(kPi * u) / kPi;
+        source[static_cast<std::size_t>(f)] = std::clamp(offset + span * warped, 0.0, n - 1.0);
+      }
+      for (int c = 0; c < k; ++c) {
+        double m = 0.0;
+        for (int f = 0; f < n; ++f) m += v[f * k + c];
+        mean[static_cast<std::size_t>(c)] = m / n;
+        gain[static_cast<std::size_t>(c)] = std::exp(o.gain * normal(rng));
+      }
+      for (int f = 0; f < n; ++f) {
+        const double x = source[static_cast<std::size_t>(f)];
+        const int lo = std::min(static_cast<int>(x), n - 1);
+        const int hi = std::min(lo + 1, n - 1);
+        const double t = x - lo;
+        for (int c = 0; c < k; ++c) {
+          const double value = (1.0 - t) * v[lo * k + c] + t * v[hi * k + c];
+          const double m = mean[static_cast<std::size_t>(c)];
+          out.values.push_back(
+              static_cast<float>(m + gain[static_cast<std::size_t>(c)] * (value - m)));
+        }
+      }
+      out.labels.push_back(w.labels[i]);
+      out.execution.push_back(w.execution[i]);
+      out.recording.push_back(w.recording[i]);
+    }
+  }
+  return out;
+}
 
 Eigen::MatrixXd decimate(const Eigen::MatrixXd& frames, int factor) {
   if (factor < 1) throw InputError("decimation", "the factor must be at least 1");
@@ -216,7 +313,8 @@ WindowSet make_windows(const Dataset& d, const std::vector<int>& recordings,
                                    std::to_string(o.window.length) + " of a window");
     }
     append_windows(out, values, class_index(out.classes, entry.label), execution_of(entry), r,
-                   o.window.stride, o.window.center);
+                   o.window.stride, o.window.center,
+                   o.window.normalization == Normalization::Window);
   }
   return out;
 }
@@ -236,7 +334,8 @@ WindowSet make_windows(const Series& s, const std::vector<std::string>& channels
     throw InputError(s.name, std::to_string(values.rows()) + " usable frames, fewer than the " +
                                  std::to_string(o.window.length) + " of a window");
   }
-  append_windows(out, values, -1, s.name, 0, o.window.stride, o.window.center);
+  append_windows(out, values, -1, s.name, 0, o.window.stride, o.window.center,
+                 o.window.normalization == Normalization::Window);
   return out;
 }
 

@@ -22,6 +22,8 @@ PreprocessOptions read_preprocess_file(const std::string& model_dir) {
   PreprocessOptions p;
   FrameFilterOptions& f = p.filter;
   const std::string path = preprocess_path(model_dir);
+  p.window.length = 0;  // not stored
+  p.window.stride = 0;
   std::ifstream in(path);
   if (!in) return p;
   try {
@@ -34,19 +36,27 @@ PreprocessOptions read_preprocess_file(const std::string& model_dir) {
     if (!j.at("baro_min").is_null()) f.baro_min = j.at("baro_min").get<double>();
     p.decimation = j.value("decimation", 1);
     p.window.center = j.value("center", false);
+    p.window.normalization =
+        parse_normalization(j.value("normalization", std::string("global")), path);
+    p.window.length = j.value("window", 0);
+    p.window.stride = j.value("stride", 0);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, std::string("malformed: ") + e.what());
   }
   if (p.decimation < 1) throw InputError(path, "decimation must be at least 1");
+  if (p.window.length < 0 || p.window.stride < 0)
+    throw InputError(path, "window and stride must be >= 0 (0: not stored)");
   return p;
 }
 
 void write_preprocess_file(const std::string& model_dir, const PreprocessOptions& p) {
   const FrameFilterOptions& f = p.filter;
-  nlohmann::json j = {{"motion_only", f.motion_only}, {"min_joint_speed", f.min_joint_speed},
-                      {"baro_range", f.baro_range},   {"baro_channel", f.baro_channel},
-                      {"baro_max", f.baro_max},       {"decimation", p.decimation},
-                      {"center", p.window.center}};
+  nlohmann::json j = {
+      {"motion_only", f.motion_only}, {"min_joint_speed", f.min_joint_speed},
+      {"baro_range", f.baro_range},   {"baro_channel", f.baro_channel},
+      {"baro_max", f.baro_max},       {"decimation", p.decimation},
+      {"center", p.window.center},    {"normalization", to_string(p.window.normalization)},
+      {"window", p.window.length},    {"stride", p.window.stride}};
   j["baro_min"] = std::isfinite(f.baro_min) ? nlohmann::json(f.baro_min) : nlohmann::json(nullptr);
   geom::write_file_atomically(preprocess_path(model_dir),
                               [&](std::ostream& out) { out << j.dump(2) << '\n'; });

@@ -156,6 +156,17 @@ Eigen::MatrixXd LogisticRegression::probabilities(const Eigen::MatrixXd& x) cons
   return p;
 }
 
+void LogisticRegression::set_state(const State& s) {
+  const Eigen::Index d = s.weights.rows();
+  if (s.mean.size() != d || s.scale.size() != d || s.bias.size() != s.weights.cols() ||
+      s.weights.cols() < 1)
+    throw InputError("logistic regression", "state sizes do not fit together");
+  mean_ = s.mean;
+  scale_ = s.scale;
+  weights_ = s.weights;
+  bias_ = s.bias;
+}
+
 std::vector<int> LogisticRegression::predict(const Eigen::MatrixXd& x) const {
   const Eigen::MatrixXd p = probabilities(x);
   std::vector<int> out(static_cast<std::size_t>(p.rows()));

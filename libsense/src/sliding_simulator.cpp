@@ -150,6 +150,47 @@ class FaceResonator {
   double y_ = 0.0, v_ = 0.0;
 };
 
+// The face dragged along the path by the arm's servos against Coulomb friction
+// (ArmDragOptions): position y along the path (mm), speed u (mm/s). step(X0, X1, N)
+// advances one frame while the commanded arc length moves from X0 to X1 (mm) under the
+// normal force N; returns y.
+class ArmDrag {
+ public:
+  ArmDrag(const ArmDragOptions& o, double dt) : o_(o), dt_(dt) {}
+  double step(double x0, double x1, double normal_N) {
+    const int sub = o_.substeps;
+    const double h = dt_ / sub;
+    const double stick_limit = o_.static_friction * normal_N;
+    const double kinetic = o_.kinetic_friction * normal_N;
+    for (int k = 1; k <= sub; ++k) {
+      const double x = x0 + (x1 - x0) * k / sub;
+      const double spring = o_.stiffness_N_per_mm * (x - y_);  // N
+      if (stuck_) {
+        if (std::abs(spring) <= stick_limit) continue;
+        stuck_ = false;
+      }
+      const double direction = u_ != 0.0 ? (u_ > 0.0 ? 1.0 : -1.0) : (spring > 0.0 ? 1.0 : -1.0);
+      const double net = spring - o_.damping_Ns_per_mm * u_ - kinetic * direction;  // N
+      const double u_next = u_ + h * 1000.0 * net / o_.moving_mass_kg;              // N/kg = m/s^2
+      if (u_next * direction <= 0.0 && std::abs(spring) <= stick_limit && normal_N > 0.0) {
+        stuck_ = true;  // the speed passed zero where friction can hold the face
+        u_ = 0.0;
+        continue;
+      }
+      u_ = u_next;
+      y_ += h * u_;
+    }
+    return y_;
+  }
+  bool stuck() const { return stuck_; }
+
+ private:
+  ArmDragOptions o_;
+  double dt_;
+  double y_ = 0.0, u_ = 0.0;
+  bool stuck_ = true;
+};
+
 // The leading edge's grip on the texture (doc/simulators.md "Sliding"): while the interlock
 // force rises the skin sticks and carries it (measured from the valley it started from);
 // once it has fallen release_fraction of that rise below its peak the skin snaps free and
@@ -188,16 +229,6 @@ class StickSlipSkin {
   bool initialised_ = false, stuck_ = true;
   double base_ = 0.0, peak_ = 0.0, released_ = 0.0;
 };
-
-// Level-dependent transmission: none without contact, fading below full contact,
-// decaying above the excessive level (the skin locks into the grooves).
-double transmission(bool touching, double counts, const StickSlipOptions& o) {
-  if (!touching || counts <= 0.0) return 0.0;
-  double g = std::min(1.0, counts / o.full_contact_counts);
-  if (counts > o.excessive_counts)
-    g *= std::exp(-(counts - o.excessive_counts) / o.excessive_decay_counts);
-  return g;
-}
 
 // Points of the rim's leading arc in the plate's own frame for sliding along +u: angles
 // within +-half_angle of the sliding direction (rotated per frame by the caller).
@@ -259,7 +290,12 @@ std::vector<Eigen::Vector4d> place_waypoints(const PlacedSurface& surface,
                                              std::normal_distribution<double>& normal01) {
   const PressureAdjustmentOptions& adj = options.adjustment;
   std::mt19937_64 recon_rng(options.reconstruction_seed * 0xD1B54A32D192ED03ULL + 3);
-  std::uniform_real_distribution<double> band(adj.band_min_counts, adj.band_max_counts);
+  if (adj.on && !(std::isfinite(adj.target_min_counts) && std::isfinite(adj.target_max_counts) &&
+                  adj.target_min_counts >= 0.0 && adj.target_max_counts >= adj.target_min_counts))
+    throw InputError("sliding",
+                     "an adjusted placement needs target levels 0 <= min <= max (counts)");
+  std::uniform_real_distribution<double> level(adj.on ? adj.target_min_counts : 0.0,
+                                               adj.on ? adj.target_max_counts : 1.0);
   const std::vector<FootprintSample> disk =
       disk_footprint(options.module.radius_mm, options.module.rings);
   std::vector<Eigen::Vector4d> q_way;
@@ -271,7 +307,7 @@ std::vector<Eigen::Vector4d> place_waypoints(const PlacedSurface& surface,
     const double recon_error = adj.reconstruction_error_std_mm * normal01(recon_rng);
     double depth = 0.0;
     if (adj.on) {
-      depth = indentation_for_counts(band(rng), options.module);
+      depth = indentation_for_counts(level(rng), options.module);
     } else {
       depth = indentation_for_counts(adj.nominal_counts, options.module) - recon_error;
     }
@@ -341,9 +377,6 @@ void StickSlipOptions::validate() const {
   };
   require(positive(moving_mass_kg) && positive(resonance_hz) && positive(rocking_lever_mm),
           "mass, resonance and lever must be positive");
-  require(positive(full_contact_counts) && positive(excessive_counts) &&
-              positive(excessive_decay_counts),
-          "levels and decay scale must be positive");
   require(positive(leading_arc_half_angle_deg) && leading_arc_half_angle_deg <= 90.0,
           "leading arc half angle must lie in (0, 90] degrees");
   require(leading_arc_samples >= 1, "leading arc needs at least one sample");
@@ -354,6 +387,20 @@ void StickSlipOptions::validate() const {
       "edge load fraction must lie in [0, 1]");
   require(positive(release_fraction) && release_fraction < 1.0,
           "release fraction must lie in (0, 1)");
+}
+
+void ArmDragOptions::validate() const {
+  auto require = [](bool ok, const char* reason) {
+    if (!ok) throw InputError("arm drag", reason);
+  };
+  require(std::isfinite(static_friction) && std::isfinite(kinetic_friction) &&
+              kinetic_friction >= 0.0 && static_friction >= kinetic_friction,
+          "friction coefficients must be finite with 0 <= mu_k <= mu_s");
+  require(positive(stiffness_N_per_mm) && positive(moving_mass_kg),
+          "stiffness and mass must be positive");
+  require(std::isfinite(damping_Ns_per_mm) && damping_Ns_per_mm >= 0.0,
+          "damping must be finite and non-negative");
+  require(substeps >= 1, "needs at least one substep");
 }
 
 CompliantModuleOptions SlidingSimulationOptions::dense_footprint() {
@@ -497,6 +544,33 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
       slide_dir[static_cast<std::size_t>(i)] = slide_dir[static_cast<std::size_t>(i) - 1];
   }
 
+  // Arm drag (ArmDragOptions): the face's lag behind the commanded path under the normal
+  // force of its settling; the lag moves the face (its acceleration reaches the MARG) and
+  // where the leading arc reads the texture. The settling stays that of the commanded pose
+  // (the lag is along the smooth base shape, a few mm).
+  std::vector<double> lag(q.size(), 0.0);
+  std::vector<bool> stuck(q.size(), false);
+  if (options.arm_drag.on) {
+    options.arm_drag.validate();
+    ArmDrag drag(options.arm_drag, dt);
+    double arc_length = 0.0, last_d = 0.0;
+    Eigen::Vector3d last = arm.forward(commanded(0.0)).position;
+    for (int i = 0; i < frames; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const Eigen::Vector3d now = arm.forward(commanded(i * dt)).position;
+      const double x0 = arc_length;
+      arc_length += (now - last).norm();
+      last = now;
+      const double d = settle[k].touching ? settle[k].indentation_mm : 0.0;
+      const double normal = contact_force_N(d, i == 0 ? 0.0 : (d - last_d) / dt, options.module);
+      last_d = d;
+      lag[k] = arc_length - drag.step(x0, arc_length, normal);
+      stuck[k] = drag.stuck() && arc_length > x0;  // held while the path moves
+      face[k] -= slide_dir[k] * lag[k];
+      poses[k].centre -= slide_dir[k] * lag[k];
+    }
+  }
+
   SlidingSimulation out;
   out.recording.channels.mag = true;
   out.recording.channels.baro = true;
@@ -515,10 +589,10 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
     const bool moving_now = i > 0 && (q[k] - q[k - 1]).norm() > 0.0 && t > m.still_before_s &&
                             t < m.still_before_s + slide_s;
     // Stick-slip: the interlock on the leading arc, carried by the skin until it slips.
-    const double interlock =
-        ss.edge_load_fraction * force *
-        leading_arc_slope(surface, poses[k], slide_dir[k], arc, options.module.radius_mm) *
-        transmission(s.touching, counts, ss);
+    const double interlock = s.touching ? ss.edge_load_fraction * force *
+                                              leading_arc_slope(surface, poses[k], slide_dir[k],
+                                                                arc, options.module.radius_mm)
+                                        : 0.0;
     const double carried = skin.step(interlock);
     const double tangential = face_mode.step(carried);
     out.vibration_mps2.push_back(tangential);
@@ -560,6 +634,8 @@ SlidingSimulation simulate_sliding(const std::string& surface_name,
     out.recording.frames.push_back(f);
     out.true_counts.push_back(counts);
     out.touching.push_back(s.touching);
+    out.lag_mm.push_back(lag[k]);
+    out.stuck.push_back(stuck[k]);
   }
   return out;
 }

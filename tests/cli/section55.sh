@@ -8,8 +8,9 @@ trap 'rm -rf "$tmp"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
 require_python "check the data set and the report"
 
-"$tactile" texture collect --adjust off --runs 1 --val-runs 1 --trajectories 1 -o "$tmp/ds" >/dev/null
-[ "$(ls "$tmp/ds"/*.csv | wc -l)" -eq 8 ] || { echo "expected 8 recordings"; ls "$tmp/ds"; exit 1; }
+"$tactile" texture collect --adjust off --runs 1 --val-runs 1 --test-runs 1 --trajectories 1 \
+  -o "$tmp/ds" >/dev/null
+[ "$(ls "$tmp/ds"/*.csv | wc -l)" -eq 12 ] || { echo "expected 12 recordings"; ls "$tmp/ds"; exit 1; }
 /usr/bin/python3 - "$tmp/ds/manifest.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
@@ -17,7 +18,8 @@ assert m["classes"] == ["3a", "3b", "3c", "3d"], m["classes"]
 assert len(m["channels"]) == 10, m["channels"]
 for e in m["recordings"]:
     assert e["adjustment"] in (False, "off") and e["trajectory"] == "t1" and "seed" in e, e
-    assert e["split"] in ("train", "val"), e
+    assert e["split"] in ("train", "val", "test"), e
+assert sorted({e["split"] for e in m["recordings"]}) == ["test", "train", "val"], m["recordings"]
 PY
 head -1 "$tmp/ds/3a_t1_train_01.csv" | grep -q 'baro' || { echo "no baro column"; exit 1; }
 
@@ -25,7 +27,8 @@ head -1 "$tmp/ds/3a_t1_train_01.csv" | grep -q 'baro' || { echo "no baro column"
 # every texture's waypoints were adjusted by the default controller, and the recordings
 # slide through the adjusted poses: the first frame's joints are the first pose (quantised
 # to encoder ticks, plus repeatability and jitter).
-"$tactile" texture collect --adjust on --runs 1 --val-runs 0 --trajectories 2 -o "$tmp/on" >/dev/null
+"$tactile" texture collect --adjust on --runs 2 --val-runs 0 --test-runs 0 --trajectories 2 \
+  -o "$tmp/on" >/dev/null
 /usr/bin/python3 - "$tmp/on" "$tmp/ds" <<'PY'
 import csv, json, os, sys
 on, off = sys.argv[1], sys.argv[2]
@@ -38,6 +41,9 @@ for t in w["trajectories"]:
     assert sorted(t["adjusted"]) == ["3a", "3b", "3c", "3d"], t["adjusted"].keys()
     ends = [a["end"] for log in t["adjusted"].values() for a in log]
     assert ends.count("settled") >= len(ends) - 2, ends
+# Every execution adjusts on its own: 2 executions x 4 textures x 2 trajectories x 3.
+assert w["executions_adjusted"] == 2 and sum(w["adjustment_ends"].values()) == 48, w
+assert w["adjustment_ends"].get("settled", 0) >= 40, w["adjustment_ends"]
 pose = w["trajectories"][0]["adjusted"]["3b"][0]["pose"]
 row = next(csv.DictReader(l for l in open(os.path.join(on, "3b_t1_train_01.csv")) if not l.startswith("#")))
 for j in range(4):
@@ -63,6 +69,17 @@ grep -q "no-such-policy" "$tmp/err" || { echo "error does not name the policy:";
 [ ! -e "$tmp/bad2/manifest.json" ] || { echo "a failed collect left a manifest"; exit 1; }
 
 "$tactile" experiment section-5.5 --quick -o "$tmp/run" >/dev/null
+# The two executions of one texture and trajectory start from their own contact: their
+# first frames' joints differ by more than the encoder's tick.
+/usr/bin/python3 - "$tmp/on" <<'PY'
+import csv, os, sys
+def first(name):
+    rows = csv.DictReader(l for l in open(os.path.join(sys.argv[1], name)) if not l.startswith("#"))
+    r = next(rows)
+    return [float(r["j%d" % (j + 1)]) for j in range(4)]
+a, b = first("3a_t1_train_01.csv"), first("3a_t1_train_02.csv")
+assert max(abs(x - y) for x, y in zip(a, b)) > 0.0015, (a, b)
+PY
 for f in section-5.5.json section-5.5.md confusion-adjusted-plain.png confusion-unadjusted-encoder.png \
          fig-5.7-baro-adjusted.png fig-5.8-baro-unadjusted.png fig-5.9-acc-x.png; do
   [ -s "$tmp/run/$f" ] || { echo "missing $f"; exit 1; }
@@ -70,9 +87,19 @@ done
 /usr/bin/python3 - "$tmp/run/section-5.5.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
+def unit(a):
+    return isinstance(a, float) and 0.0 <= a <= 1.0
 for cond in ("adjusted", "unadjusted"):
     for head in ("plain", "encoder"):
-        a = j[cond][head]
-        assert isinstance(a, float) and 0.0 <= a <= 1.0, (cond, head, a)
+        assert unit(j[cond][head]), (cond, head, j[cond][head])         # test
+        assert unit(j["validation"][cond][head]), (cond, head, j["validation"])
+    for control in ("baro_only", "no_baro"):
+        assert unit(j["controls"][control][cond]), (control, cond, j["controls"])
+    p = j["pressure"][cond]
+    bins = ("below_5", "5_150", "150_250", "250_350", "above_350")
+    assert all(unit(float(p[b])) for b in bins) and abs(sum(p[b] for b in bins) - 1) < 1e-9, p
+    assert j[cond]["test_windows"] > 0, j[cond]
+assert j["waypoints"] == "planned" and j["split"] == "test", j
+assert j["controls"]["chance"] == 0.25, j["controls"]
 PY
 echo "section-5.5 ok"

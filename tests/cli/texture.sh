@@ -23,7 +23,7 @@ rec short_low 3 30
 grep -q '"recording_format": "series-csv"' "$tmp/ds/manifest.json"
 grep -q '"split": "val"' "$tmp/ds/manifest.json"
 
-"$tactile" texture train --data "$tmp/ds" -o "$tmp/model" --window 40 --stride 10 --hidden 8 \
+"$tactile" texture train --model lstm --data "$tmp/ds" -o "$tmp/model" --window 40 --stride 10 --hidden 8 \
   --epochs 60 --patience 60 --lr 0.02 --batch 8 --encoder -q >"$tmp/train.txt"
 for f in model.json weights.pt preprocess.json training.json training.png; do
   [ -s "$tmp/model/$f" ] || { echo "missing model/$f"; exit 1; }
@@ -43,23 +43,25 @@ cut -d, -f1,2,4 "$tmp/windows.csv" | diff - <(cut -d, -f1,2,4 "$tmp/stream.csv")
 
 # Decimation and centring are stored with the model: eval and classify apply them, streaming
 # decimates as the windows do and refuses centred windows (they need the whole window).
-"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_d2" --window 20 --stride 5 --hidden 8 \
+"$tactile" texture train --model lstm --data "$tmp/ds" -o "$tmp/model_d2" --window 20 --stride 5 --hidden 8 \
   --decimation 2 --epochs 20 --patience 20 --lr 0.02 --batch 8 -q >/dev/null
 grep -q '"decimation": 2' "$tmp/model_d2/preprocess.json"
 "$tactile" texture eval --model "$tmp/model_d2" --data "$tmp/ds" --split train --json "$tmp/eval_d2.json" >/dev/null
-grep -q '"windows": 18' "$tmp/eval_d2.json"  # 6 training recordings x ((60 decimated - 20) / 20 + 1)
+# eval windows at the training stride stored in the model (5), not at the window length:
+grep -q '"windows": 54' "$tmp/eval_d2.json"  # 6 training recordings x ((60 decimated - 20) / 5 + 1)
+grep -q '"stride": 5' "$tmp/model_d2/preprocess.json"
 "$tactile" texture classify --model "$tmp/model_d2" --recording "$tmp/ds/low_1.csv" --format series-csv \
   --stride 10 -o "$tmp/windows_d2.csv" 2>/dev/null
 "$tactile" texture classify --model "$tmp/model_d2" --stdin --stride 10 <"$tmp/ds/low_1.csv" >"$tmp/stream_d2.csv"
 [ "$(wc -l <"$tmp/windows_d2.csv")" -eq 6 ]  # header + (60 - 20) / 10 + 1 windows
 head -2 "$tmp/windows_d2.csv" | tail -1 | grep -q '^0,39,'  # 20 decimated = usable frames 0..39
 cut -d, -f1,2,4 "$tmp/windows_d2.csv" | diff - <(cut -d, -f1,2,4 "$tmp/stream_d2.csv")
-"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_c" --window 40 --stride 10 --hidden 8 \
+"$tactile" texture train --model lstm --data "$tmp/ds" -o "$tmp/model_c" --window 40 --stride 10 --hidden 8 \
   --center --epochs 5 --batch 8 -q >/dev/null
 grep -q '"center": true' "$tmp/model_c/preprocess.json"
 "$tactile" texture classify --model "$tmp/model_c" --recording "$tmp/ds/low_1.csv" --format series-csv \
   -o "$tmp/windows_c.csv" 2>/dev/null
-[ "$(wc -l <"$tmp/windows_c.csv")" -eq 4 ]
+[ "$(wc -l <"$tmp/windows_c.csv")" -eq 10 ]  # header + (120 - 40) / 10 + 1: the stored stride
 expect_error "trained on centred windows" "$tmp/stream_c.csv" texture classify --model "$tmp/model_c" \
   --stdin <"$tmp/ds/low_1.csv"
 # Streaming writes its lines to stdout as windows complete: -o is refused, not ignored.
@@ -80,5 +82,83 @@ expect_error "trained for 2 channels, the data have 1" "$tmp/x.json" texture eva
   --data "$tmp/ds_a" --json "$tmp/x.json"
 "$tactile" texture import --columns 't=ms*0.001,*' "$tmp"/raw/low_*.csv -o "$tmp/ds_unlabelled" >/dev/null
 expect_error "unlabelled" "$tmp/m2" texture train --data "$tmp/ds_unlabelled" -o "$tmp/m2" --window 40 -q
+
+# The default model: spectral, 128-frame windows halved to 64 for these 120-frame recordings.
+"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_default" -q >/dev/null
+grep -q '"kind": "tactile-texture-spectral"' "$tmp/model_default/model.json"
+grep -q '"window": 64' "$tmp/model_default/preprocess.json"
+grep -q '"stride": 8' "$tmp/model_default/preprocess.json"
+
+# --model spectral and cnn: the same folder layout, eval and classify; no streaming.
+"$tactile" texture train --model spectral --data "$tmp/ds" -o "$tmp/model_s" --window 40 --stride 10 -q >/dev/null
+grep -q '"kind": "tactile-texture-spectral"' "$tmp/model_s/model.json"
+"$tactile" texture eval --model "$tmp/model_s" --data "$tmp/ds" --split train --json "$tmp/eval_s.json" >/dev/null
+grep -q '"accuracy": 1.0' "$tmp/eval_s.json"
+grep -q '"windows": 54' "$tmp/eval_s.json"  # 6 x ((120 - 40) / 10 + 1), the stored stride
+"$tactile" texture classify --model "$tmp/model_s" --recording "$tmp/ds/low_1.csv" --format series-csv \
+  -o "$tmp/windows_s.csv" 2>/dev/null
+[ "$(tail -n +2 "$tmp/windows_s.csv" | cut -d, -f4 | sort -u)" = low ]
+expect_error "streams through an LSTM" "$tmp/stream_s.csv" texture classify --model "$tmp/model_s" \
+  --stdin <"$tmp/ds/low_1.csv"
+"$tactile" texture train --model cnn --data "$tmp/ds" -o "$tmp/model_cnn" --window 40 --stride 10 \
+  --cnn-channels 8 --epochs 40 --patience 40 --lr 0.01 --batch 8 --augment 1 -q >/dev/null
+grep -q '"type": "cnn"' "$tmp/model_cnn/model.json"
+"$tactile" texture eval --model "$tmp/model_cnn" --data "$tmp/ds" --split train --json "$tmp/eval_cnn.json" >/dev/null
+grep -q '"accuracy": 1.0' "$tmp/eval_cnn.json" || { cat "$tmp/eval_cnn.json"; exit 1; }
+expect_error "odd" "$tmp/model_k" texture train --model cnn --data "$tmp/ds" -o "$tmp/model_k" --kernel 4 \
+  --window 40 -q
+
+# --model auto: every candidate's validation score in selection.json, the kept one's
+# windowing in preprocess.json. 120-frame recordings leave the 64-frame spans only.
+"$tactile" texture train --model auto --data "$tmp/ds" -o "$tmp/model_auto" --hidden 8 --cnn-channels 8 --epochs 5 \
+  --batch 8 -q >"$tmp/auto.txt"
+python3 - "$tmp/model_auto" <<'PY'
+import json, sys
+sel = json.load(open(sys.argv[1] + "/selection.json"))
+pre = json.load(open(sys.argv[1] + "/preprocess.json"))
+c = sel["candidates"]
+kinds = {x["model"] for x in c}
+assert kinds == {"spectral", "cnn", "lstm"}, kinds
+assert all(x["val_accuracy"] is not None for x in c)
+best = max(x["val_accuracy"] for x in c)
+kept = c[sel["kept"]]
+assert kept["val_accuracy"] == best, (kept, best)
+assert pre["window"] == kept["window"] and pre["stride"] == kept["stride"], (pre, kept)
+assert pre["decimation"] == kept["decimation"] and pre["normalization"] == kept["normalization"]
+PY
+"$tactile" texture eval --model "$tmp/model_auto" --data "$tmp/ds" --split val >/dev/null
+# A folder written before windows were stored (no window / stride keys): eval still works,
+# at a quarter of the window length.
+python3 - "$tmp/model_d2/preprocess.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+for k in ("window", "stride", "normalization"):
+    p.pop(k)
+json.dump(p, open(sys.argv[1], "w"))
+PY
+"$tactile" texture eval --model "$tmp/model_d2" --data "$tmp/ds" --split train --json "$tmp/eval_old.json" >/dev/null
+grep -q '"stride": 5' "$tmp/eval_old.json"  # 20 / 4
+
+# --split-within: contiguous train / val / test blocks per recording, a gap between them.
+"$tactile" texture import --columns 't=ms*0.001,*' --label-from '^(low|high)_' \
+  --split-within time:0.6,0.2,0.2,gap=10 "$tmp"/raw/low_1.csv "$tmp"/raw/high_1.csv -o "$tmp/ds_w" >/dev/null
+python3 - "$tmp/ds_w/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+r = {(x["tags"]["source"], x["split"]): x for x in m["recordings"]}
+assert len(r) == 6, r.keys()
+low = lambda s: r[("low_1.csv", s)]
+assert low("train")["tags"]["frames"] == "0-59", low("train")
+assert low("val")["tags"]["frames"] == "70-89", low("val")
+assert low("test")["tags"]["frames"] == "100-119", low("test")
+assert low("val")["file"] == "low_1.val.csv" and low("val")["execution"] == "low_1.csv#val"
+PY
+[ "$(wc -l <"$tmp/ds_w/low_1.val.csv")" -eq 21 ]  # header + 20 frames
+expect_error "not both" "$tmp/ds_w2" texture import --columns 't=ms*0.001,*' --label-from '^(low|high)_' \
+  --split-within time:0.6,0.2,0.2 --val-fraction 0.25 "$tmp"/raw/low_1.csv -o "$tmp/ds_w2"
+expect_error "sum to 1" "$tmp/ds_w3" texture import --columns 't=ms*0.001,*' --split-within time:0.6,0.2,0.3 \
+  "$tmp"/raw/low_1.csv -o "$tmp/ds_w3"
+expect_error "too few" "$tmp/ds_w4" texture import --columns 't=ms*0.001,*' --split-within time:0.6,0.2,0.2 \
+  "$tmp"/raw/short_low.csv -o "$tmp/ds_w4"
 expect_error "no column 'c'" "$tmp/ds_bad" texture import --columns 't=ms,c' "$tmp/raw/low_1.csv" -o "$tmp/ds_bad"
 echo "texture CLI: ok"

@@ -11,9 +11,19 @@
 namespace tactile::sense {
 namespace {
 
-SlidingSimulation slide(const std::string& surface, bool adjust, std::uint64_t seed = 3) {
+// An idealised adjustment to 160-240 counts: a test input (the simulator knows no band).
+SlidingSimulationOptions targeted(double lo = 160.0, double hi = 240.0) {
   SlidingSimulationOptions o;
+  o.adjustment.target_min_counts = lo;
+  o.adjustment.target_max_counts = hi;
+  return o;
+}
+
+SlidingSimulation slide(const std::string& surface, bool adjust, std::uint64_t seed = 3,
+                        bool drag = true) {
+  SlidingSimulationOptions o = targeted();
   o.adjustment.on = adjust;
+  o.arm_drag.on = drag;
   o.seed = seed;
   o.reconstruction_seed = 5;
   return simulate_sliding(surface, thesis_trajectories(3)[1], o);
@@ -56,10 +66,11 @@ double vibration_rms(const SlidingSimulation& s) {
 }
 
 TEST(SlidingSimulator, SkinSlipsOncePerRidgeAtSpeedOverPitch) {
-  // 6 mm/s: 5 mm ridges slip 1.2 times a second, 2 mm ridges 3 times.
+  // 6 mm/s: 5 mm ridges slip 1.2 times a second, 2 mm ridges 3 times (the skin alone: the
+  // arm's drag, which stands the face still for part of the slide, off).
   for (const auto& [surface, pitch] :
        {std::pair<const char*, double>{"3a", 5.0}, {"3b", 3.0}, {"3c", 2.0}}) {
-    const SlidingSimulation s = slide(surface, true);
+    const SlidingSimulation s = slide(surface, true, 3, false);
     const double seconds = (s.slip_N.size() - 180.0) / 120.0;
     EXPECT_NEAR(slips_at_constant_speed(s) / seconds, 6.0 / pitch, 0.25 * 6.0 / pitch) << surface;
   }
@@ -72,19 +83,51 @@ TEST(SlidingSimulator, SlipsRingTheFaceAtTenthsOfAG) {
   EXPECT_LT(rms, 3.0);
 }
 
-TEST(SlidingSimulator, VibrationFallsUnderExcessivePressureAndWithoutContact) {
-  // The same slide pressed to 200 counts, to 400 (the skin locks into the ridges) and
-  // barely touching at 40 counts.
-  auto pressed = [](double counts) {
-    SlidingSimulationOptions o;
-    o.seed = 3;
-    o.adjustment.on = true;
-    o.adjustment.band_min_counts = o.adjustment.band_max_counts = counts;
-    return vibration_rms(simulate_sliding("3b", thesis_trajectories(3)[1], o));
+// The same slide pressed to a given level.
+SlidingSimulation pressed(double counts, bool drag = true) {
+  SlidingSimulationOptions o = targeted(counts, counts);
+  o.seed = 3;
+  o.arm_drag.on = drag;
+  return simulate_sliding("3b", thesis_trajectories(3)[1], o);
+}
+
+TEST(SlidingSimulator, VibrationFollowsTheNormalForceAndVanishesWithoutContact) {
+  // No level-dependent gain: without the arm's drag the slips' ringing grows with N.
+  const double light = vibration_rms(pressed(40.0, false));
+  const double moderate = vibration_rms(pressed(200.0, false));
+  EXPECT_LT(light, 0.5 * moderate);
+  EXPECT_GT(vibration_rms(pressed(400.0, false)), moderate);
+  // Frames without contact carry no interlock.
+  const SlidingSimulation s = slide("3b", false);
+  for (std::size_t i = 0; i < s.touching.size(); ++i)
+    if (!s.touching[i]) {
+      EXPECT_EQ(s.interlock_N[i], 0.0);
+    }
+}
+
+TEST(SlidingSimulator, HeavierPressureMakesTheArmLagAndStandLonger) {
+  // The lag while sliding is (mu_k N + c_a v) / k_a; the face stands after the start until
+  // k_a x = mu_s N: both grow with N (the "too heavy" failure, Section 5.4).
+  auto stuck_frames = [](const SlidingSimulation& s) {
+    return std::count(s.stuck.begin(), s.stuck.end(), true);
   };
-  const double moderate = pressed(200.0);
-  EXPECT_LT(pressed(400.0), 0.4 * moderate);
-  EXPECT_LT(pressed(40.0), 0.5 * moderate);
+  const SlidingSimulation moderate = pressed(200.0), heavy = pressed(450.0);
+  const double lag_moderate = *std::max_element(moderate.lag_mm.begin(), moderate.lag_mm.end());
+  const double lag_heavy = *std::max_element(heavy.lag_mm.begin(), heavy.lag_mm.end());
+  EXPECT_GT(lag_heavy, 1.3 * lag_moderate);
+  EXPECT_GT(stuck_frames(heavy), stuck_frames(moderate));
+  const SlidingSimulation off = pressed(200.0, false);
+  EXPECT_EQ(*std::max_element(off.lag_mm.begin(), off.lag_mm.end()), 0.0);
+}
+
+TEST(SlidingSimulator, AdjustedPlacementNeedsTargetLevels) {
+  SlidingSimulationOptions o;  // no target levels
+  EXPECT_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o), InputError);
+  o.adjustment.on = false;
+  EXPECT_NO_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o));
+  o = targeted();
+  o.arm_drag.kinetic_friction = 2.0;  // above mu_s
+  EXPECT_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o), InputError);
 }
 
 TEST(SlidingSimulator, SameSeedSameBitsOtherSeedOtherNoise) {
@@ -101,7 +144,7 @@ TEST(SlidingSimulator, SameSeedSameBitsOtherSeedOtherNoise) {
 TEST(SlidingSimulator, WithoutAdjustmentPressureVariesMore) {
   double spread_on = 0.0, spread_off = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    SlidingSimulationOptions o;
+    SlidingSimulationOptions o = targeted();
     o.seed = seed;
     o.reconstruction_seed = seed;
     for (bool on : {true, false}) {
@@ -116,7 +159,7 @@ TEST(SlidingSimulator, WithoutAdjustmentPressureVariesMore) {
 
 // Mean gyro x over the first standing phase (frames 5..25): the bias plus averaged noise.
 double standing_gyro_x(std::uint64_t seed, std::uint64_t device_seed) {
-  SlidingSimulationOptions o;
+  SlidingSimulationOptions o = targeted();
   o.seed = seed;
   o.device_seed = device_seed;
   const SlidingSimulation s = simulate_sliding("3a", thesis_trajectories(1)[0], o);
@@ -132,10 +175,10 @@ TEST(SlidingSimulator, ExecutionsOfOneDeviceShareTheirBiases) {
 }
 
 TEST(SlidingSimulator, RejectsInvalidStickSlipOptions) {
-  SlidingSimulationOptions o;
+  SlidingSimulationOptions o = targeted();
   o.stick_slip.moving_mass_kg = 0.0;
   EXPECT_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o), InputError);
-  o = {};
+  o = targeted();
   o.stick_slip.release_fraction = 1.0;
   EXPECT_THROW(simulate_sliding("3a", thesis_trajectories(1)[0], o), InputError);
 }
@@ -154,7 +197,7 @@ TEST(SlidingSimulator, JointPosesAreCommandedAsGiven) {
   SlidingTrajectory poses{"poses", {}, {}};
   poses.joint_waypoints = {placed.recording.frames.front().joints,
                            placed.recording.frames.back().joints};
-  SlidingSimulationOptions o;
+  SlidingSimulationOptions o = targeted();
   o.adjustment.repeatability_std_mm = 0.0;
   o.motion.jitter_std_ticks = 0.0;
   o.quantise_joints = false;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "tactile/classify/import.hpp"
 #include "tactile/classify/metrics.hpp"
 #include "tactile/classify/plots.hpp"
+#include "tactile/classify/texture_model.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/number_list.hpp"
@@ -71,6 +73,7 @@ struct ImportFlags {
   std::string delimiter = ",";
   double val_fraction = 0.0;
   double test_fraction = 0.0;
+  std::string split_within;
   std::uint64_t seed = 1;
 };
 
@@ -87,7 +90,14 @@ int run_import(const ImportFlags& f) {
     o.tag_regexes.emplace_back(t.substr(0, eq), t.substr(eq + 1));
   }
   o.source = "tactile texture import --columns " + f.columns;
+  if (!f.split_within.empty() && (f.val_fraction > 0.0 || f.test_fraction > 0.0))
+    throw InputError("--split-within",
+                     "splits either within recordings or by recording, not both "
+                     "(drop --val-fraction / --test-fraction)");
+  const SplitWithin within =
+      f.split_within.empty() ? SplitWithin{} : parse_split_within(f.split_within, "--split-within");
   Dataset d = import_recordings(f.files, o);
+  if (!f.split_within.empty()) d = split_within(d, within);
   if (f.val_fraction > 0.0 || f.test_fraction > 0.0)
     d.manifest = assign_splits(d.manifest, f.val_fraction, f.test_fraction, f.seed);
   write_dataset(f.output, d);
@@ -115,6 +125,10 @@ Command add_import(CLI::App& texture) {
       ->check(CLI::Range(0.0, 0.9));
   app->add_option("--test-fraction", f->test_fraction, "share of executions per class for test")
       ->check(CLI::Range(0.0, 0.9));
+  app->add_option("--split-within", f->split_within,
+                  "time:TRAIN,VAL,TEST[,gap=N]: cut each recording into contiguous train / val / "
+                  "test blocks in time, N frames (default 128) left out between blocks; each "
+                  "block becomes its own entry (doc/texture.md)");
   app->add_option("--seed", f->seed, "seed of the split assignment");
   return {app, [f] { return run_import(*f); }};
 }
@@ -165,23 +179,33 @@ Command add_collect(CLI::App& texture) {
 struct TrainFlags {
   std::string data;
   std::string output;
+  std::string model = "spectral";
   FilterFlags filter;
   int window = 200;
   int stride = 50;
   int decimation = 1;
   bool center = false;
+  std::string normalization = "global";
   int hidden = 200;
   int layers = 2;
+  int cnn_channels = 64;
+  int cnn_layers = 3;
+  int kernel = 5;
   double dropout = 0.2;
   int epochs = 200;
   int patience = 10;
+  double min_delta = 0.0;
   int batch = 32;
   double learning_rate = 1e-3;
   double clip = 0.0;
+  int augment = 1;
   int threads = 1;
   bool encoder = false;
   std::uint64_t seed = 1;
   bool quiet = false;
+  // Which of the windowing flags were given (with --model auto they pin the grid).
+  bool window_given = false, stride_given = false, decimation_given = false, center_given = false,
+       normalization_given = false;
 };
 
 nlohmann::json history_to_json(const TrainingHistory& h) {
@@ -199,6 +223,63 @@ nlohmann::json history_to_json(const TrainingHistory& h) {
           {"seconds", h.seconds}};
 }
 
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json recipe_to_json(const Recipe& r) {
+  const PreprocessOptions& p = r.preprocess;
+  nlohmann::json j = {
+      {"model", to_string(r.kind)}, {"decimation", p.decimation},
+      {"window", p.window.length},  {"stride", p.window.stride},
+      {"center", p.window.center},  {"normalization", to_string(p.window.normalization)},
+      {"description", describe(r)}};
+  if (r.kind != ModelKind::Spectral) j["augment_copies"] = r.augment.copies;
+  return j;
+}
+
+nlohmann::json candidate_to_json(const TrainedModel& t) {
+  nlohmann::json j = recipe_to_json(t.recipe);
+  j["val_accuracy"] = number_or_null(t.val_accuracy);
+  j["val_loss"] = number_or_null(t.val_loss);
+  j["windows"] = {{"train", t.train_windows}, {"val", t.val_windows}};
+  j["seconds"] = t.seconds;
+  return j;
+}
+
+Recipe base_recipe(const TrainFlags& f) {
+  Recipe r;
+  r.preprocess.filter = f.filter.options();
+  r.preprocess.window.length = f.window;
+  r.preprocess.window.stride = f.stride;
+  r.preprocess.window.center = f.center;
+  r.preprocess.window.normalization = parse_normalization(f.normalization, "--normalization");
+  r.preprocess.decimation = f.decimation;
+  r.architecture.hidden = f.hidden;
+  r.architecture.layers = f.layers;
+  r.architecture.dropout = f.dropout;
+  r.architecture.cnn_channels = f.cnn_channels;
+  r.architecture.cnn_layers = f.cnn_layers;
+  r.architecture.kernel = f.kernel;
+  r.train.max_epochs = f.epochs;
+  r.train.patience = f.patience;
+  r.train.min_delta = f.min_delta;
+  r.train.batch_size = f.batch;
+  r.train.learning_rate = f.learning_rate;
+  r.train.max_grad_norm = f.clip;
+  r.train.threads = f.threads;
+  r.train.seed = f.seed;
+  r.augment.copies = f.augment;
+  r.augment.seed = f.seed;
+  if (!f.quiet) {
+    r.train.on_epoch = [](const EpochRecord& e) {
+      std::fprintf(stderr, "epoch %d: train loss %.4f acc %.3f | val loss %.4f acc %.3f | %.1f s\n",
+                   e.epoch, e.train_loss, e.train_accuracy, e.val_loss, e.val_accuracy, e.seconds);
+    };
+  }
+  return r;
+}
+
 int run_train(const TrainFlags& f) {
   const Dataset d = read_dataset(f.data);
   for (const DatasetEntry& e : d.manifest.recordings) {
@@ -206,74 +287,101 @@ int run_train(const TrainFlags& f) {
       throw InputError(f.data,
                        e.file + ": an unlabelled recording cannot train or validate a classifier");
   }
-  PreprocessOptions p;
-  p.filter = f.filter.options();
-  p.window.length = f.window;
-  p.window.stride = f.stride;
-  p.window.center = f.center;
-  p.decimation = f.decimation;
-  const WindowSet train = make_windows(d, Split::Train, p);
-  const WindowSet val = make_windows(d, Split::Val, p);
-  // The z-score is fitted on what the network sees: the usable frames, or the training
-  // windows themselves once they are decimated or centred.
-  const ChannelStats stats = f.center || f.decimation > 1
-                                 ? fit_channel_stats(train)
-                                 : fit_channel_stats(d, Split::Train, p.filter);
-  ClassifierArchitecture arch;
-  arch.hidden = f.hidden;
-  arch.layers = f.layers;
-  arch.dropout = f.dropout;
-  TextureClassifier model(d.manifest.channels, d.manifest.classes, stats, f.window, arch, f.seed);
-  TrainOptions t;
-  t.max_epochs = f.epochs;
-  t.patience = f.patience;
-  t.batch_size = f.batch;
-  t.learning_rate = f.learning_rate;
-  t.max_grad_norm = f.clip;
-  t.threads = f.threads;
-  t.seed = f.seed;
-  if (!f.quiet) {
-    t.on_epoch = [](const EpochRecord& e) {
-      std::fprintf(stderr, "epoch %d: train loss %.4f acc %.3f | val loss %.4f acc %.3f | %.1f s\n",
-                   e.epoch, e.train_loss, e.train_accuracy, e.val_loss, e.val_accuracy, e.seconds);
-    };
+  const std::vector<int> train = recordings_in(d, Split::Train);
+  const std::vector<int> val = recordings_in(d, Split::Val);
+  if (train.empty()) throw InputError(f.data, "no recordings in split 'train'");
+  Recipe base = base_recipe(f);
+  nlohmann::json report = {{"data", f.data}};
+  std::optional<TrainedModel> kept;
+  if (f.model == "auto") {
+    if (f.encoder) throw InputError("--encoder", "train the encoder head with a single --model");
+    AutoGrid grid;
+    if (f.window_given) grid.window = f.window;
+    if (f.stride_given) grid.stride = f.stride;
+    if (f.decimation_given) grid.decimations = grid.lstm_decimations = {f.decimation};
+    if (f.center_given) grid.centring = {f.center};
+    if (f.normalization_given)
+      grid.spectral_normalizations =
+          grid.network_normalizations = {parse_normalization(f.normalization, "--normalization")};
+    std::vector<int> all(d.recordings.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    Recipe quiet_base = base;
+    quiet_base.train.on_epoch = nullptr;
+    const std::vector<Recipe> candidates = auto_candidates(d, all, grid, quiet_base);
+    std::printf("model selection on validation: %zu candidates\n", candidates.size());
+    std::fflush(stdout);
+    int index = 0;
+    const Selection sel =
+        select_texture_model(d, train, val, candidates, [&](const TrainedModel& t) {
+          std::printf("  [%d/%zu] val top-1 %.4f, loss %.4f (%zu / %zu windows, %.1f s): %s\n",
+                      ++index, candidates.size(), t.val_accuracy, t.val_loss, t.train_windows,
+                      t.val_windows, t.seconds, describe(t.recipe).c_str());
+          std::fflush(stdout);
+        });
+    nlohmann::json list = nlohmann::json::array();
+    for (const TrainedModel& t : sel.candidates) list.push_back(candidate_to_json(t));
+    report["selection"] = {{"criterion", "validation top-1, ties: lower validation loss"},
+                           {"candidates", list},
+                           {"kept", sel.kept_index}};
+    kept = sel.kept;
+  } else {
+    base.kind = parse_model_kind(f.model, "--model");
+    // Windowing not given: the thesis' 200 / 50 for the LSTM; 128 / 16 for the CNN and the
+    // spectral model, halved while the shortest usable recording is shorter (lengths only).
+    if (base.kind != ModelKind::Lstm && !f.window_given) {
+      Eigen::Index shortest = std::numeric_limits<Eigen::Index>::max();
+      for (const Series& r : d.recordings) {
+        const std::vector<bool> keep = usable_frames(r, base.preprocess.filter);
+        shortest = std::min<Eigen::Index>(
+            shortest, static_cast<Eigen::Index>(std::count(keep.begin(), keep.end(), true)) /
+                          base.preprocess.decimation);
+      }
+      int window = 128;
+      while (window > 16 && window > shortest) window /= 2;
+      base.preprocess.window.length = window;
+      if (!f.stride_given) base.preprocess.window.stride = std::max(1, window / 8);
+    }
+    std::printf("training %s\n", describe(base).c_str());
+    kept = train_texture_model(d, train, val, base);
   }
-  std::printf(
-      "training on %zu windows (%zu validation), %zu channels, %zu classes, %lld parameters\n",
-      train.size(), val.size(), d.manifest.channels.size(), d.manifest.classes.size(),
-      static_cast<long long>(model.parameter_count()));
-  const TrainingHistory h = model.train(train, val, t);
-  nlohmann::json report = {{"data", f.data},
-                           {"windows", {{"train", train.size()}, {"val", val.size()}}},
-                           {"plain", history_to_json(h)}};
-  report["parameters"]["plain"] = model.parameter_count();
+  TrainedModel& t = *kept;
+  report["model"] = recipe_to_json(t.recipe);
+  report["windows"] = {{"train", t.train_windows}, {"val", t.val_windows}};
+  report["val_accuracy"]["plain"] = number_or_null(t.val_accuracy);
+  if (t.model.kind() != ModelKind::Spectral) {
+    report["plain"] = history_to_json(t.history);
+    report["parameters"]["plain"] = t.model.network().parameter_count();
+  }
   if (f.encoder) {
+    if (t.model.kind() == ModelKind::Spectral)
+      throw InputError("--encoder", "the spectral model has no feature encoder");
+    PreprocessOptions p = t.recipe.preprocess;
+    p.window.skip_short = true;
+    const WindowSet train_w = make_windows(d, train, p);
+    const WindowSet val_w = make_windows(d, val, p);
     EncoderOptions e;
     e.seed = f.seed;
-    e.head = t;
+    e.head = base.train;
     e.batch_size = f.batch;
-    const EncoderHistory eh = model.train_encoder(train, val, e);
+    const EncoderHistory eh = t.model.network().train_encoder(train_w, val_w, e);
     report["encoder"] = history_to_json(eh.head);
     report["encoder"]["vae_epochs"] = eh.vae.size();
     report["encoder"]["vae_best_epoch"] = eh.vae_best_epoch;
-    report["parameters"]["encoder"] = model.parameter_count(Head::Encoder);
-  }
-  if (val.size() > 0) {
-    report["val_accuracy"]["plain"] =
-        confusion_matrix(val.labels, model.predict(val), val.classes).accuracy();
-    if (f.encoder)
+    report["parameters"]["encoder"] = t.model.network().parameter_count(Head::Encoder);
+    if (val_w.size() > 0)
       report["val_accuracy"]["encoder"] =
-          confusion_matrix(val.labels, model.predict(val, Head::Encoder), val.classes).accuracy();
+          confusion_matrix(val_w.labels, t.model.predict(val_w, Head::Encoder), val_w.classes)
+              .accuracy();
   }
-  model.save(f.output);
-  write_preprocess_file(f.output, p);  // MODEL/preprocess.json, for eval and classify
-  write_training_curves_png((fs::path(f.output) / "training.png").string(), h,
-                            "training: " + f.data);
+  t.model.save(f.output);  // model.json (+ weights.pt), preprocess.json
+  if (t.model.kind() != ModelKind::Spectral && !t.history.epochs.empty())
+    write_training_curves_png((fs::path(f.output) / "training.png").string(), t.history,
+                              "training: " + f.data);
   write_json((fs::path(f.output) / "training.json").string(), report);
-  std::printf("kept epoch %d of %zu; model -> %s\n", h.best_epoch, h.epochs.size(),
-              f.output.c_str());
-  if (report.contains("val_accuracy"))
-    std::printf("validation top-1: %s\n", report["val_accuracy"].dump().c_str());
+  if (report.contains("selection"))
+    write_json((fs::path(f.output) / "selection.json").string(), report["selection"]);
+  std::printf("kept: %s; model -> %s\n", describe(t.recipe).c_str(), f.output.c_str());
+  std::printf("validation top-1: %s\n", report["val_accuracy"].dump().c_str());
   return 0;
 }
 
@@ -281,44 +389,73 @@ Command add_train(CLI::App& texture) {
   auto f = std::make_shared<TrainFlags>();
   CLI::App* app = texture.add_subcommand(
       "train",
-      "Train the LSTM classifier (Section 4.3.5) on a data set. The defaults are the thesis' "
-      "protocol (200-frame windows, stride 50, the level kept), not the settings "
-      "doc/texture.md found necessary: on fabricslide's boards raw windows gave 0.947 and "
-      "--decimation 4 --window 40 --stride 2 --center 1.000; in simulation --center lifted "
-      "0.508 to 0.631 (doc/results.md). Pass --center where the level drifts");
+      "Train a texture classifier on a data set (doc/texture.md). The default, --model "
+      "spectral: band powers, mean and std per channel + logistic regression on 128-frame "
+      "windows, stride 16 (halved for short recordings). --model auto trains band powers, the "
+      "1-D CNN and the LSTM over a grid of windowings (decimation, window, centring, "
+      "normalisation) and keeps the best on the validation split (minutes; selection.json). "
+      "--model lstm|cnn trains one recipe (lstm: the thesis' 200-frame windows, stride 50)");
   app->add_option("--data", f->data, "data-set folder (manifest.json)")
       ->required()
       ->check(CLI::ExistingDirectory);
   app->add_option("-o,--output", f->output, "model folder to write")->required();
+  app->add_option("--model", f->model, "spectral (default), auto, lstm or cnn")
+      ->check(CLI::IsMember({"auto", "lstm", "cnn", "spectral"}));
   add_filter_flags(app, f->filter);
-  app->add_option("--window", f->window, "frames per window")->check(CLI::PositiveNumber);
-  app->add_option("--decimation", f->decimation,
-                  "average this many usable frames into one before windowing (window and stride "
-                  "then count decimated frames)")
-      ->check(CLI::PositiveNumber);
-  app->add_flag("--center", f->center,
-                "subtract each window's per-channel mean (level drifts with force or speed; "
-                "classify then needs whole windows: no --stdin)");
-  app->add_option("--stride", f->stride, "frames between window starts")
-      ->check(CLI::PositiveNumber);
+  auto* window = app->add_option("--window", f->window, "frames per window (decimated frames)")
+                     ->check(CLI::PositiveNumber);
+  auto* decimation =
+      app->add_option("--decimation", f->decimation,
+                      "average this many usable frames into one before windowing (window and "
+                      "stride then count decimated frames)")
+          ->check(CLI::PositiveNumber);
+  auto* center = app->add_flag("--center", f->center,
+                               "subtract each window's per-channel mean (level drifts with force "
+                               "or speed; classify then needs whole windows: no --stdin)");
+  auto* normalization =
+      app->add_option("--normalization", f->normalization,
+                      "global (the model's z-score only), recording (z-score each recording "
+                      "first) or window (z-score each window)")
+          ->check(CLI::IsMember({"global", "recording", "window"}));
+  auto* stride = app->add_option("--stride", f->stride, "frames between window starts")
+                     ->check(CLI::PositiveNumber);
   app->add_option("--hidden", f->hidden, "LSTM units per layer")->check(CLI::PositiveNumber);
   app->add_option("--layers", f->layers, "stacked LSTM layers")->check(CLI::PositiveNumber);
+  app->add_option("--cnn-channels", f->cnn_channels, "CNN filters per convolution")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--cnn-layers", f->cnn_layers, "CNN convolutions (dilations 1, 2, 4, ...)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--kernel", f->kernel, "CNN kernel width (odd)")->check(CLI::PositiveNumber);
   app->add_option("--dropout", f->dropout, "dropout before the output layer")
       ->check(CLI::Range(0.0, 0.95));
   app->add_option("--epochs", f->epochs, "maximum epochs")->check(CLI::PositiveNumber);
   app->add_option("--patience", f->patience, "early stopping patience (epochs)")
       ->check(CLI::PositiveNumber);
+  app->add_option("--min-delta", f->min_delta,
+                  "early stopping: smallest validation-loss gain that counts")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--batch", f->batch, "batch size")->check(CLI::PositiveNumber);
   app->add_option("--lr", f->learning_rate, "Adam learning rate")->check(CLI::PositiveNumber);
   app->add_option("--clip", f->clip,
                   "clip each step's gradient to this L2 norm (0: off, Keras' default; 1 steadies "
                   "long LSTM trainings)")
       ->check(CLI::NonNegativeNumber);
+  app->add_option("--augment", f->augment,
+                  "augmented copies of each training window for the networks (random crop, "
+                  "time-warp, gain jitter; 0: off)")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--threads", f->threads, "LibTorch threads")->check(CLI::PositiveNumber);
   app->add_flag("--encoder", f->encoder, "also train the VAE feature encoder head (Figure 4.24)");
-  app->add_option("--seed", f->seed, "seed of initialisation, shuffling and dropout");
+  app->add_option("--seed", f->seed, "seed of initialisation, shuffling, dropout, augmentation");
   app->add_flag("-q,--quiet", f->quiet, "no per-epoch progress");
-  return {app, [f] { return run_train(*f); }};
+  return {app, [f, window, stride, decimation, center, normalization] {
+            f->window_given = window->count() > 0;
+            f->stride_given = stride->count() > 0;
+            f->decimation_given = decimation->count() > 0;
+            f->center_given = center->count() > 0;
+            f->normalization_given = normalization->count() > 0;
+            return run_train(*f);
+          }};
 }
 
 // ---- eval -----------------------------------------------------------------------------
@@ -334,18 +471,20 @@ struct EvalFlags {
 };
 
 int run_eval(const EvalFlags& f) {
-  const TextureClassifier model = TextureClassifier::load(f.model);
+  const TextureModel model = TextureModel::load(f.model);
   const Dataset d = read_dataset(f.data);
   model.require_compatible(d.manifest.channels, d.manifest.classes, f.data);
-  PreprocessOptions p = read_preprocess_file(f.model);
-  p.window.length = model.window_length();
-  p.window.stride = f.stride > 0 ? f.stride : model.window_length();
+  PreprocessOptions p = model.preprocess();
+  if (f.stride > 0) p.window.stride = f.stride;
   const WindowSet w = make_windows(d, parse_split(f.split, "--split"), p);
   if (w.size() == 0) throw InputError(f.data, "no windows in split '" + f.split + "'");
   const Head head = parse_head(f.head);
   const ConfusionMatrix cm = confusion_matrix(w.labels, model.predict(w, head), w.classes);
-  std::printf("%s split, %zu windows, %s head: top-1 %.4f, loss %.4f\n", f.split.c_str(), w.size(),
-              to_string(head), cm.accuracy(), model.loss(w, head));
+  std::printf(
+      "%s split, %zu windows (window %d, stride %d), %s model, %s head: top-1 %.4f, "
+      "loss %.4f\n",
+      f.split.c_str(), w.size(), p.window.length, p.window.stride, to_string(model.kind()),
+      to_string(head), cm.accuracy(), model.loss(w, head));
   std::printf("| class | windows | precision | recall |\n| --- | --- | --- | --- |\n");
   nlohmann::json per_class = nlohmann::json::array();
   for (std::size_t k = 0; k < cm.classes.size(); ++k) {
@@ -370,7 +509,10 @@ int run_eval(const EvalFlags& f) {
     write_json(f.json, {{"model", f.model},
                         {"data", f.data},
                         {"split", f.split},
+                        {"kind", to_string(model.kind())},
                         {"head", to_string(head)},
+                        {"window", p.window.length},
+                        {"stride", p.window.stride},
                         {"windows", w.size()},
                         {"accuracy", cm.accuracy()},
                         {"classes", cm.classes},
@@ -389,7 +531,9 @@ Command add_eval(CLI::App& texture) {
   app->add_option("--split", f->split, "train, val or test")
       ->check(CLI::IsMember({"train", "val", "test"}));
   app->add_option("--head", f->head, "plain or encoder")->check(CLI::IsMember(head_names()));
-  app->add_option("--stride", f->stride, "frames between windows (default: the window length)");
+  app->add_option("--stride", f->stride,
+                  "frames between windows (default: the training stride stored in the model)")
+      ->check(CLI::PositiveNumber);
   app->add_option("--confusion", f->confusion, "write the confusion matrix as PNG");
   app->add_option("--json", f->json, "write the figures as JSON");
   return {app, [f] { return run_eval(*f); }};
@@ -425,13 +569,24 @@ std::string result_header(const std::vector<std::string>& classes) {
 
 // Streams a series CSV (header `t,<channels...>`) from stdin: each frame that passes the
 // barometer filter advances the classifier; one line per completed window on stdout.
-int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int stride) {
-  const PreprocessOptions p = read_preprocess_file(f.model);
+int run_stream(const ClassifyFlags& f, const TextureModel& texture_model, int stride) {
+  const PreprocessOptions& p = texture_model.preprocess();
   const FrameFilterOptions& filter = p.filter;
   if (p.window.center)
     throw InputError((fs::path(f.model) / "preprocess.json").string(),
                      "the model was trained on centred windows, which need the window's mean "
                      "before its first frame: classify a --recording instead of --stdin");
+  if (p.window.normalization != Normalization::Global)
+    throw InputError((fs::path(f.model) / "preprocess.json").string(),
+                     std::string("the model was trained with ") +
+                         to_string(p.window.normalization) +
+                         " normalisation, which needs the whole window or recording: classify "
+                         "a --recording instead of --stdin");
+  if (texture_model.kind() != ModelKind::Lstm)
+    throw InputError(f.model, std::string("--stdin streams through an LSTM; this model is ") +
+                                  to_string(texture_model.kind()) +
+                                  ": classify a --recording instead");
+  const TextureClassifier& model = texture_model.network();
   StreamingClassifier stream = model.streaming(stride, parse_head(f.head));
   std::string line;
   if (!std::getline(std::cin, line)) throw InputError("stdin", "no header line");
@@ -479,8 +634,9 @@ int run_stream(const ClassifyFlags& f, const TextureClassifier& model, int strid
 }
 
 int run_classify(const ClassifyFlags& f) {
-  const TextureClassifier model = TextureClassifier::load(f.model);
-  const int stride = f.stride > 0 ? f.stride : model.window_length();
+  const TextureModel model = TextureModel::load(f.model);
+  const int window_length = model.preprocess().window.length;
+  const int stride = f.stride > 0 ? f.stride : model.preprocess().window.stride;
   if (f.stream_stdin && !f.output.empty())
     throw InputError("-o",
                      "--stdin streams one line per window to stdout as it completes; "
@@ -488,8 +644,7 @@ int run_classify(const ClassifyFlags& f) {
   if (f.stream_stdin) return run_stream(f, model, stride);
   if (f.recording.empty()) throw InputError("--recording", "give a recording or --stdin");
   const Series s = read_series_file(f.recording, f.format);
-  PreprocessOptions p = read_preprocess_file(f.model);
-  p.window.length = model.window_length();
+  PreprocessOptions p = model.preprocess();
   p.window.stride = stride;
   const WindowSet w = make_windows(s, model.channels(), p);
   const Eigen::MatrixXf prob = model.probabilities(w, parse_head(f.head));
@@ -503,7 +658,7 @@ int run_classify(const ClassifyFlags& f) {
   for (Eigen::Index i = 0; i < prob.rows(); ++i) {
     // In usable (not decimated) frames: a decimated frame spans `decimation` of them.
     const std::int64_t first = i * stride * p.decimation;
-    const std::int64_t last = (i * stride + model.window_length()) * p.decimation - 1;
+    const std::int64_t last = (i * stride + window_length) * p.decimation - 1;
     text += result_line(first, last, usable_t[static_cast<std::size_t>(last)],
                         prob.row(i).transpose(), model.classes()) +
             "\n";
@@ -530,7 +685,10 @@ Command add_classify(CLI::App& texture) {
   app->add_option("--format", f->format, "sensor-recording-csv (default) or series-csv")
       ->check(CLI::IsMember({"sensor-recording-csv", "series-csv"}));
   app->add_option("--head", f->head, "plain or encoder")->check(CLI::IsMember(head_names()));
-  app->add_option("--stride", f->stride, "frames between window ends (default: the window length)");
+  app->add_option("--stride", f->stride,
+                  "frames between window ends (default: the training stride stored in the model; "
+                  "--stdin needs one that divides the window)")
+      ->check(CLI::PositiveNumber);
   app->add_flag("--stdin", f->stream_stdin,
                 "stream CSV frames from stdin (header first), one line per window");
   app->add_option("-o,--output", f->output,

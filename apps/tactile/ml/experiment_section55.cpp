@@ -15,10 +15,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "commands.hpp"
 #include "line_plot.hpp"
+#include "ml_experiments.hpp"
 #include "report_util.hpp"
 #include "tactile/classify/classifier.hpp"
 #include "tactile/classify/metrics.hpp"
@@ -36,32 +38,26 @@ namespace {
 namespace fs = std::filesystem;
 using namespace tactile::classify;
 
-struct Section55Flags {
-  std::string output;
-  bool quick = false;
-  CollectOptions collect;
-  // Measured in doc/results.md: centred windows and 64 units trained up to 60 epochs reach
-  // >= 95 % with adjustment; 32 units, 20 epochs, raw windows stayed at 0.6.
-  int hidden = 64;
-  int epochs = 60;
-  int patience = 10;
-  int stride = 50;
-  int threads = 1;  // measured: 2 threads cost 2.8x the CPU time of 1 on the shared machine
-  std::uint64_t seed = 1;
-  bool center = true;  // WindowOptions::center for the LSTM's windows
-  // Gradient clipping (TrainOptions::max_grad_norm): without it seed 5 diverged three times
-  // and stopped at 0.78 (doc/results.md).
-  double max_grad_norm = 1.0;
-};
-
 struct CellResult {
-  double plain = 0.0;
+  double plain = 0.0;  // test top-1 (the split early stopping never saw)
   double encoder = 0.0;
-  std::vector<std::pair<std::string, double>> spectral;  // band powers + logistic, per group
+  double val_plain = 0.0;  // validation top-1 (early stopping selected on it)
+  double val_encoder = 0.0;
+  // Band powers + logistic per channel group, test top-1: "baro" is the barometer-only
+  // control, "no_baro" the classifier without the barometer channel.
+  std::vector<std::pair<std::string, double>> spectral;
+  nlohmann::json pressure;  // PressureShares::to_json of the data set
   std::size_t train_windows = 0;
   std::size_t val_windows = 0;
+  std::size_t test_windows = 0;
   double seconds = 0.0;
 };
+
+double spectral_of(const CellResult& r, const std::string& group) {
+  for (const auto& [name, a] : r.spectral)
+    if (name == group) return a;
+  return 0.0;
+}
 
 // The windows' channels named in `keep`, in that order (for per-group baselines).
 WindowSet select_channels(const WindowSet& w, const std::vector<std::string>& keep) {
@@ -80,15 +76,17 @@ WindowSet select_channels(const WindowSet& w, const std::vector<std::string>& ke
 }
 
 // How separable the windows are without a network: log band powers (with window mean and
-// std) and a logistic regression per channel group, validation top-1.
+// std) and a logistic regression per channel group, fitted on train, test top-1. "baro"
+// and "no_baro" are the controls: a classifier that sees the barometer alone (its level
+// and spectrum) and one that sees every channel but the barometer.
 std::vector<std::pair<std::string, double>> spectral_separability(const WindowSet& train,
                                                                   const WindowSet& val) {
+  std::vector<std::string> no_baro;
+  for (const std::string& c : train.channels)
+    if (c != "baro") no_baro.push_back(c);
   const std::vector<std::pair<std::string, std::vector<std::string>>> groups = {
-      {"acc", {"ax", "ay", "az"}},
-      {"gyro", {"gx", "gy", "gz"}},
-      {"mag", {"mx", "my", "mz"}},
-      {"baro", {"baro"}},
-      {"all", train.channels}};
+      {"acc", {"ax", "ay", "az"}}, {"gyro", {"gx", "gy", "gz"}}, {"mag", {"mx", "my", "mz"}},
+      {"baro", {"baro"}},          {"no_baro", no_baro},         {"all", train.channels}};
   std::vector<std::pair<std::string, double>> out;
   for (const auto& [name, channels] : groups) {
     const WindowSet a = select_channels(train, channels), b = select_channels(val, channels);
@@ -102,13 +100,14 @@ std::vector<std::pair<std::string, double>> spectral_separability(const WindowSe
 }
 
 // One row of the comparison: collect, train the plain classifier, then the encoder head.
-CellResult run_condition(const Section55Flags& f, bool adjust, const std::string& name) {
+CellResult run_condition(const Section55Options& f, bool adjust, const std::string& name) {
   const auto start = std::chrono::steady_clock::now();
   CollectOptions c = f.collect;
   c.adjust = adjust;
   c.seed = f.seed;
   const std::string dir = (fs::path(f.output) / ("data-" + name)).string();
-  collect_texture_dataset(dir, c);
+  PressureShares shares;
+  collect_texture_dataset(dir, c, &shares);
   const Dataset d = read_dataset(dir);
   // The thesis' barometer filter (baro <= 350). Not its motion filter: the simulated joints
   // are encoder ticks, and at 6 mm/s a joint moves one tick every ~6 frames, so the
@@ -123,6 +122,9 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   p.window.center = f.center;
   const WindowSet train = make_windows(d, Split::Train, p);
   const WindowSet val = make_windows(d, Split::Val, p);
+  const WindowSet test = make_windows(d, Split::Test, p);
+  if (train.size() == 0 || val.size() == 0 || test.size() == 0)
+    throw InputError("section-5.5", name + ": train, validation and test need a window each");
   const ChannelStats stats =
       f.center ? fit_channel_stats(train) : fit_channel_stats(d, Split::Train, p.filter);
   ClassifierArchitecture arch;
@@ -149,19 +151,27 @@ CellResult run_condition(const Section55Flags& f, bool adjust, const std::string
   e.patience = f.patience;
   model.train_encoder(train, val, e);
   CellResult r;
-  r.spectral = spectral_separability(train, val);
+  r.spectral = spectral_separability(train, test);
+  r.pressure = shares.to_json();
   r.train_windows = train.size();
   r.val_windows = val.size();
+  r.test_windows = test.size();
   for (Head head : {Head::Plain, Head::Encoder}) {
-    const ConfusionMatrix cm = confusion_matrix(val.labels, model.predict(val, head), val.classes);
+    const ConfusionMatrix cm =
+        confusion_matrix(test.labels, model.predict(test, head), test.classes);
+    const ConfusionMatrix cv = confusion_matrix(val.labels, model.predict(val, head), val.classes);
     (head == Head::Plain ? r.plain : r.encoder) = cm.accuracy();
+    (head == Head::Plain ? r.val_plain : r.val_encoder) = cv.accuracy();
     const std::string h = to_string(head);
     write_confusion_png((fs::path(f.output) / ("confusion-" + name + "-" + h + ".png")).string(),
-                        cm, name + ", " + h + " head, validation");
+                        cm, name + ", " + h + " head, test");
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%s: plain %.3f, encoder %.3f (%zu train / %zu val windows, %.0f s); spectral:",
-              name.c_str(), r.plain, r.encoder, r.train_windows, r.val_windows, r.seconds);
+  std::printf(
+      "%s: test plain %.3f, encoder %.3f; val plain %.3f, encoder %.3f (%zu train / %zu val / "
+      "%zu test windows, %.0f s); spectral (test):",
+      name.c_str(), r.plain, r.encoder, r.val_plain, r.val_encoder, r.train_windows, r.val_windows,
+      r.test_windows, r.seconds);
   for (const auto& [group, a] : r.spectral) std::printf(" %s %.3f", group.c_str(), a);
   std::printf("\n");
   std::fflush(stdout);
@@ -174,8 +184,12 @@ nlohmann::json cell_to_json(const CellResult& r) {
   return {{"plain", r.plain},
           {"spectral_baseline", spectral},
           {"encoder", r.encoder},
+          {"val_plain", r.val_plain},
+          {"val_encoder", r.val_encoder},
+          {"pressure", r.pressure},
           {"train_windows", r.train_windows},
           {"val_windows", r.val_windows},
+          {"test_windows", r.test_windows},
           {"seconds", r.seconds}};
 }
 
@@ -186,7 +200,7 @@ struct ChildCondition {
   std::string result_path;
 };
 
-ChildCondition start_condition_in_child(const Section55Flags& f, bool adjust,
+ChildCondition start_condition_in_child(const Section55Options& f, bool adjust,
                                         const std::string& name) {
   ChildCondition c{-1, (fs::path(f.output) / ("." + name + "-result.json")).string()};
   std::fflush(stdout);
@@ -238,6 +252,10 @@ CellResult finish_condition(const ChildCondition& c) {
   CellResult r;
   r.plain = j.at("plain").get<double>();
   r.encoder = j.at("encoder").get<double>();
+  r.val_plain = j.at("val_plain").get<double>();
+  r.val_encoder = j.at("val_encoder").get<double>();
+  r.pressure = j.at("pressure");
+  r.test_windows = j.at("test_windows").get<std::size_t>();
   r.spectral = j.at("spectral_baseline").get<std::vector<std::pair<std::string, double>>>();
   r.train_windows = j.at("train_windows").get<std::size_t>();
   r.val_windows = j.at("val_windows").get<std::size_t>();
@@ -251,7 +269,7 @@ CellResult finish_condition(const ChildCondition& c) {
 // would share the dropout's generator and not be reproducible). The command alone forks
 // before LibTorch has run anything; the pipeline forks after its PPO stages, and the child
 // sets its own thread counts before it trains (tests/cli/pipeline.sh runs that path).
-std::pair<CellResult, CellResult> run_conditions(const Section55Flags& f) {
+std::pair<CellResult, CellResult> run_conditions(const Section55Options& f) {
   const ChildCondition adjusted = start_condition_in_child(f, true, "adjusted");
   CellResult off;
   try {
@@ -271,7 +289,7 @@ std::pair<CellResult, CellResult> run_conditions(const Section55Flags& f) {
 // Figures 5.7-5.9: the barometer during one execution per texture with and without
 // adjustment, and the MARG channels of one adjusted execution per texture: the first
 // training execution of trajectory t1 in each data set.
-void write_signal_figures(const Section55Flags& f) {
+void write_signal_figures(const Section55Options& f) {
   std::vector<PlotSeries> baro_on, baro_off, acc, gyro, mag;
   for (const std::string& texture : f.collect.textures) {
     for (bool adjust : {true, false}) {
@@ -316,10 +334,37 @@ void write_signal_figures(const Section55Flags& f) {
   plot("fig-5.9-mag-x.png", mag, "Magnetometer x while sliding (Fig 5.9)", "mag x (uT)");
 }
 
-int run_section55(Section55Flags f) {
+// What run_section55 wrote, for the caller's report.
+ExperimentFiles section55_files(const std::string& markdown) {
+  ExperimentFiles files;
+  files.tables.push_back(
+      {"Section 5.5 in simulation: texture recognition, with/without "
+       "adjustment x plain/encoder (thesis beside)",
+       "section-5.5.md", "section-5.5.json"});
+  files.figures = {
+      {"confusion-adjusted-plain.png", "Figure 5.10: confusion matrix, with adjustment, LSTM"},
+      {"confusion-adjusted-encoder.png",
+       "Figure 5.11: confusion matrix, with adjustment, LSTM + VAE encoder"},
+      {"confusion-unadjusted-plain.png", "Confusion matrix without adjustment, LSTM"},
+      {"confusion-unadjusted-encoder.png",
+       "Confusion matrix without adjustment, LSTM + VAE encoder"},
+      {"fig-5.7-baro-adjusted.png", "Figure 5.7: barometer while sliding, with adjustment"},
+      {"fig-5.8-baro-unadjusted.png", "Figure 5.8: barometer while sliding, without adjustment"},
+      {"fig-5.9-acc-x.png", "Figure 5.9: accelerometer x while sliding"},
+      {"fig-5.9-gyro-y.png", "Figure 5.9: gyroscope y while sliding"},
+      {"fig-5.9-mag-x.png", "Figure 5.9: magnetometer x while sliding"},
+  };
+  files.text = markdown;
+  return files;
+}
+
+}  // namespace
+
+ExperimentFiles run_section55(Section55Options f) {
   if (f.quick) {
     f.collect.runs = 3;
     f.collect.val_runs = 2;
+    f.collect.test_runs = 2;
     f.collect.trajectories = 1;
     f.hidden = 16;
     f.epochs = 6;
@@ -329,46 +374,78 @@ int run_section55(Section55Flags f) {
   fs::create_directories(f.output);
   const auto [on, off] = run_conditions(f);
   write_signal_figures(f);
-  const nlohmann::json j = {{"adjusted", cell_to_json(on)},
-                            {"unadjusted", cell_to_json(off)},
-                            {"thesis",
-                             {{"adjusted", {{"plain", 0.87}, {"encoder", 0.91}}},
-                              {"unadjusted", {{"plain", 0.57}, {"encoder", 0.63}}}}},
-                            {"settings",
-                             {{"quick", f.quick},
-                              {"runs", f.collect.runs},
-                              {"val_runs", f.collect.val_runs},
-                              {"trajectories", f.collect.trajectories},
-                              {"waypoints", f.collect.waypoints},
-                              {"hidden", f.hidden},
-                              {"epochs", f.epochs},
-                              {"patience", f.patience},
-                              {"stride", f.stride},
-                              {"center", f.center},
-                              {"max_grad_norm", f.max_grad_norm},
-                              {"seed", f.seed}}}};
+  // Top level: the four test accuracies, their validation counterparts, the controls, the
+  // pressure distributions and the waypoints (doc/formats.md "section-5.5.json").
+  nlohmann::json j = {
+      {"adjusted", cell_to_json(on)},
+      {"unadjusted", cell_to_json(off)},
+      {"split", "test"},
+      {"waypoints", f.collect.waypoints},
+      {"validation",
+       {{"adjusted", {{"plain", on.val_plain}, {"encoder", on.val_encoder}}},
+        {"unadjusted", {{"plain", off.val_plain}, {"encoder", off.val_encoder}}}}},
+      {"controls",
+       {{"baro_only",
+         {{"adjusted", spectral_of(on, "baro")}, {"unadjusted", spectral_of(off, "baro")}}},
+        {"no_baro",
+         {{"adjusted", spectral_of(on, "no_baro")}, {"unadjusted", spectral_of(off, "no_baro")}}},
+        {"all_channels",
+         {{"adjusted", spectral_of(on, "all")}, {"unadjusted", spectral_of(off, "all")}}},
+        {"chance", 1.0 / static_cast<double>(f.collect.textures.size())},
+        {"model", "band powers + mean/std per channel, logistic regression"}}},
+      {"pressure", {{"adjusted", on.pressure}, {"unadjusted", off.pressure}}},
+      {"thesis",
+       {{"adjusted", {{"plain", 0.87}, {"encoder", 0.91}}},
+        {"unadjusted", {{"plain", 0.57}, {"encoder", 0.63}}}}},
+      {"settings",
+       {{"quick", f.quick},
+        {"runs", f.collect.runs},
+        {"val_runs", f.collect.val_runs},
+        {"test_runs", f.collect.test_runs},
+        {"trajectories", f.collect.trajectories},
+        {"waypoints", f.collect.waypoints},
+        {"arm_drag", f.collect.simulation.arm_drag.on},
+        {"hidden", f.hidden},
+        {"epochs", f.epochs},
+        {"patience", f.patience},
+        {"stride", f.stride},
+        {"center", f.center},
+        {"max_grad_norm", f.max_grad_norm},
+        {"seed", f.seed}}}};
   write_json((fs::path(f.output) / "section-5.5.json").string(), j);
   std::ostringstream md;
   md.precision(3);
-  md << "# Section 5.5: validation top-1 (simulation, seed " << f.seed << ")\n\n"
-     << "| pressure adjustment | plain LSTM | VAE encoder | band powers + logistic | thesis plain "
-        "| "
-        "thesis encoder |\n"
-     << "| --- | --- | --- | --- | --- | --- |\n"
-     << "| with | " << on.plain << " | " << on.encoder << " | " << on.spectral.back().second
-     << " | 0.87 | 0.91 |\n"
-     << "| without | " << off.plain << " | " << off.encoder << " | " << off.spectral.back().second
-     << " | 0.57 | 0.63 |\n";
+  auto share = [](const nlohmann::json& p, const char* key) { return p.at(key).get<double>(); };
+  md << "# Section 5.5: test top-1 (simulation, seed " << f.seed << ", " << f.collect.waypoints
+     << " waypoints)\n\n"
+     << "| pressure adjustment | plain LSTM | VAE encoder | val plain | val encoder | band powers "
+        "+ logistic | barometer only | without barometer | thesis plain | thesis encoder |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& [label, r, tp, te] :
+       {std::tuple<const char*, const CellResult*, double, double>{"with", &on, 0.87, 0.91},
+        {"without", &off, 0.57, 0.63}}) {
+    md << "| " << label << " | " << r->plain << " | " << r->encoder << " | " << r->val_plain
+       << " | " << r->val_encoder << " | " << spectral_of(*r, "all") << " | "
+       << spectral_of(*r, "baro") << " | " << spectral_of(*r, "no_baro") << " | " << tp << " | "
+       << te << " |\n";
+  }
+  md << "\nShare of frames by barometer level (counts):\n\n"
+     << "| pressure adjustment | < 5 | 5-150 | 150-250 | 250-350 | > 350 | arm standing |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& [label, r] :
+       {std::pair<const char*, const CellResult*>{"with", &on}, {"without", &off}}) {
+    md << "| " << label << " | " << share(r->pressure, "below_5") << " | "
+       << share(r->pressure, "5_150") << " | " << share(r->pressure, "150_250") << " | "
+       << share(r->pressure, "250_350") << " | " << share(r->pressure, "above_350") << " | "
+       << share(r->pressure, "stuck") << " |\n";
+  }
   geom::write_file_atomically((fs::path(f.output) / "section-5.5.md").string(),
                               [&](std::ostream& out) { out << md.str(); });
-  std::fputs(md.str().c_str(), stdout);
-  return 0;
+  return section55_files(md.str());
 }
 
-}  // namespace
-
 Command add_section55_command(CLI::App& experiment) {
-  auto f = std::make_shared<Section55Flags>();
+  auto f = std::make_shared<Section55Options>();
   CLI::App* app = experiment.add_subcommand(
       "section-5.5", "Texture recognition with/without pressure adjustment x plain/encoder");
   app->add_option("-o,--output", f->output, "run folder")->required();
@@ -377,6 +454,8 @@ Command add_section55_command(CLI::App& experiment) {
       ->check(CLI::PositiveNumber);
   app->add_option("--val-runs", f->collect.val_runs, "validation executions per trajectory")
       ->check(CLI::PositiveNumber);
+  app->add_flag("--arm-drag,!--no-arm-drag", f->collect.simulation.arm_drag.on,
+                "the arm's friction drag on the pressed module (doc/simulators.md \"Sliding\")");
   app->add_option("--trajectories", f->collect.trajectories, "trajectories per texture")
       ->check(CLI::PositiveNumber);
   add_waypoint_options(*app, f->collect);
@@ -393,7 +472,7 @@ Command add_section55_command(CLI::App& experiment) {
   app->add_flag("--center,!--no-center", f->center,
                 "subtract each window's per-channel mean before the LSTM (the pose's gravity "
                 "and field; doc/texture.md)");
-  return {app, [f] { return run_section55(*f); }};
+  return {app, [f] { return print_experiment_result(run_section55(*f)); }};
 }
 
 }  // namespace tactile::cli

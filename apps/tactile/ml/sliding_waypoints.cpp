@@ -1,6 +1,8 @@
 #include "sliding_waypoints.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "report_util.hpp"
 #include "simulation_options.hpp"
@@ -57,36 +59,56 @@ PlannedPath plan_path(const geom::PatchGrid& estimate, const sense::SlidingTraje
   return path;
 }
 
-// The path's waypoints adjusted on `truth`: pose_i where the controller held each; a
-// waypoint the adjustment could not start from keeps its planned pose.
-sense::SlidingTrajectory adjust_path(const PlannedPath& path, const geom::Mesh& truth,
-                                     const ControllerSettings& settings, std::uint64_t seed,
-                                     nlohmann::json& log) {
+// The path's waypoints adjusted on `truth` once per execution: execution e starts from the
+// planned points moved along their normals by the arm's repeatability (its own draw) and
+// keeps pose_i where the controller held each; a waypoint the adjustment could not start
+// from keeps its planned pose. `log` gets execution 0's adjustment, `ends` every end.
+std::vector<sense::SlidingTrajectory> adjust_path(const PlannedPath& path, const geom::Mesh& truth,
+                                                  const PlannedSlidingOptions& o,
+                                                  std::uint64_t seed, nlohmann::json& log,
+                                                  std::map<std::string, int>& ends) {
+  const std::size_t n = path.joints.size();
+  const int executions = std::max(1, o.executions);
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ULL + 29);
+  std::normal_distribution<double> normal01(0.0, 1.0);
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int e = 0; e < executions; ++e) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d nrm = path.normals[i].normalized();
+      points.push_back(path.points[i] + nrm * (o.repeatability_std_mm * normal01(rng)));
+      normals.push_back(nrm);
+    }
+  }
   rl::PressureSurfaceOptions surface_options = rl::PressureSurfaceOptions::defaults();
   surface_options.require_whole_face = false;
   std::vector<int> kept;
   const auto surface =
-      rl::PressureSurface::from_waypoints(truth, path.points, path.normals, surface_options, &kept);
-  ControllerSettings chosen = settings;
+      rl::PressureSurface::from_waypoints(truth, points, normals, surface_options, &kept);
+  ControllerSettings chosen = o.controller;
   if (!chosen.policy.empty()) chosen.controller.clear();  // a policy replaces the baseline
   LoadedController controller = load_controller(chosen, surface);
   controller.adjustment.seed = seed;
   const std::vector<rl::AdjustedWaypoint> adjusted =
       rl::adjust_waypoints(surface, controller.act, controller.adjustment);
-  sense::SlidingTrajectory t{path.name, {}, path.joints};
+  std::vector<sense::SlidingTrajectory> out(static_cast<std::size_t>(executions),
+                                            sense::SlidingTrajectory{path.name, {}, path.joints});
   log = nlohmann::json::array();
-  for (std::size_t i = 0; i < path.joints.size(); ++i) log.push_back({{"end", "not adjusted"}});
+  for (std::size_t i = 0; i < n; ++i) log.push_back({{"end", "not adjusted"}});
+  ends["not adjusted"] += static_cast<int>(points.size() - adjusted.size());
   for (std::size_t j = 0; j < adjusted.size(); ++j) {
     const rl::AdjustedWaypoint& a = adjusted[j];
-    const std::size_t i = static_cast<std::size_t>(kept[j]);
-    if (a.joints.allFinite()) t.joint_waypoints[i] = a.joints;
-    log[i] = {{"end", rl::adjustment_end_name(a.end)},
-              {"steps", a.steps},
-              {"stance_offset_mm", a.stance_offset_mm},
-              {"true_baro", a.true_baro_counts},
-              {"pose", vector_json(a.joints)}};
+    const std::size_t flat = static_cast<std::size_t>(kept[j]);
+    const std::size_t e = flat / n, i = flat % n;
+    if (a.joints.allFinite()) out[e].joint_waypoints[i] = a.joints;
+    ends[rl::adjustment_end_name(a.end)] += 1;
+    if (e == 0)
+      log[i] = {{"end", rl::adjustment_end_name(a.end)},
+                {"steps", a.steps},
+                {"stance_offset_mm", a.stance_offset_mm},
+                {"true_baro", a.true_baro_counts},
+                {"pose", vector_json(a.joints)}};
   }
-  return t;
+  return out;
 }
 
 }  // namespace
@@ -129,16 +151,19 @@ PlannedSliding plan_sliding_trajectories(const std::vector<std::string>& texture
         {{"name", paths.back().name}, {"planned", paths.back().waypoints}});
   }
   if (!adjust) return out;
+  std::map<std::string, int> ends;
   for (const std::string& texture : textures) {
     const geom::Mesh truth = placed_reference(texture, o.probing.resolution);
     for (std::size_t k = 0; k < paths.size(); ++k) {
       nlohmann::json log;
-      out.adjusted[texture].push_back(
-          adjust_path(paths[k], truth, o.controller,
-                      execution_seed(o.probing.seed, texture, static_cast<int>(k), 5, 0), log));
+      out.adjusted[texture].push_back(adjust_path(
+          paths[k], truth, o, execution_seed(o.probing.seed, texture, static_cast<int>(k), 5, 0),
+          log, ends));
       out.summary["trajectories"][k]["adjusted"][texture] = log;
     }
   }
+  out.summary["adjustment_ends"] = ends;
+  out.summary["executions_adjusted"] = std::max(1, o.executions);
   out.summary["controller"] = o.controller.policy.empty()
                                   ? nlohmann::json(o.controller.controller)
                                   : nlohmann::json({{"policy", o.controller.policy}});

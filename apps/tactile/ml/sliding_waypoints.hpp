@@ -24,15 +24,22 @@ struct PlannedSlidingOptions {
   ControllerSettings controller = default_controller();
   int waypoints = 3;         // per trajectory
   double spacing_mm = 10.0;  // between waypoints, on the estimate
+  // With adjustment: executions per texture and trajectory, each adjusted on its own, and
+  // the arm's repeatability along the normal applied to the planned point before that.
+  int executions = 1;
+  double repeatability_std_mm = 0.2;
 
   static ControllerSettings default_controller();
 };
 
 struct PlannedSliding {
   std::vector<sense::SlidingTrajectory> unadjusted;  // per trajectory, the planned poses
-  // Per texture, per trajectory: the adjusted poses (filled only when asked for).
-  std::map<std::string, std::vector<sense::SlidingTrajectory>> adjusted;
-  nlohmann::json summary;  // the estimate, the waypoints, each adjustment's end (waypoints.json)
+  // Per texture, per trajectory, per execution: the adjusted poses (filled only when asked
+  // for).
+  std::map<std::string, std::vector<std::vector<sense::SlidingTrajectory>>> adjusted;
+  // The estimate, the waypoints, the first execution's adjustment per texture and
+  // trajectory, and how every adjustment ended (waypoints.json).
+  nlohmann::json summary;
 };
 
 // Plans `trajectories` trajectories on one reconstruction of surface 3; trajectory k starts

@@ -22,13 +22,25 @@
 
 namespace tactile::classify {
 
+// The feature extractor: the thesis' LSTM, or a small 1-D CNN (dilated convolutions and
+// a mean over time; doc/texture.md "Models"). Both feed the same dropout + dense head.
+enum class NetworkType { Lstm, Cnn };
+const char* to_string(NetworkType type);
+// "lstm" or "cnn"; throws InputError(where, ...) otherwise.
+NetworkType parse_network_type(const std::string& name, const std::string& where);
+
 struct ClassifierArchitecture {
+  NetworkType type = NetworkType::Lstm;
   int hidden = 200;      // units per LSTM layer
   int layers = 2;        // stacked LSTM layers; all but the last return sequences
   double dropout = 0.2;  // before the output layer
   // Not in the thesis' text; a bidirectional model gives its 1.3 M parameters
   // (doc/texture.md). Streaming needs a unidirectional model.
   bool bidirectional = false;
+  // CNN only: filters per convolution, convolutions (dilations 1, 2, 4, ...), odd width.
+  int cnn_channels = 64;
+  int cnn_layers = 3;
+  int kernel = 5;
 };
 
 struct EpochRecord {
@@ -149,7 +161,7 @@ class TextureClassifier {
   double loss(const WindowSet& windows, Head head = Head::Plain) const;
 
   // Streaming inference over frames (see StreamingClassifier); `stride` frames between
-  // window ends. Throws InputError for a bidirectional model, a stride < 1, a stride
+  // window ends. Throws InputError for a CNN or a bidirectional model, a stride < 1, a stride
   // longer than the window or one that does not divide it, or Head::Encoder untrained.
   StreamingClassifier streaming(int stride, Head head = Head::Plain) const;
 

@@ -76,4 +76,28 @@ void write_dataset(const std::string& dir, const Dataset& dataset);
 DatasetManifest assign_splits(const DatasetManifest& manifest, double val_fraction,
                               double test_fraction, std::uint64_t seed);
 
+// Splitting within recordings (doc/texture.md, "Splitting within recordings"): each
+// recording is cut into contiguous blocks in time, in the order train, val, test, with
+// `gap` frames left out between two blocks (so that windows of neighbouring blocks are at
+// least a gap apart; use at least the longest window, in frames). The fractions share
+// the frames left after the gaps (rounded down at each cumulative boundary); a split with
+// fraction 0 gets no block and no gap.
+struct SplitWithin {
+  double train = 0.6, val = 0.2, test = 0.2;
+  int gap = 128;  // frames (of the recording, before filtering and decimation)
+};
+
+// "time:TRAIN,VAL,TEST" or "time:TRAIN,VAL,TEST,gap=N" (fractions >= 0, sum 1 +- 1e-6,
+// train > 0). Throws InputError(where, ...) otherwise.
+SplitWithin parse_split_within(const std::string& text, const std::string& where);
+
+// Each recording (series-csv) becomes one entry per block: file `STEM.SPLIT.csv` (STEM:
+// the file without its extension), the block's split, execution `EXECUTION#SPLIT`, the
+// entry's label, trajectory and tags plus tags `source` (the original file) and `frames`
+// ("FIRST-LAST", 0-based row indices in the original recording, inclusive). Throws
+// InputError(recording name, ...) for a recording too short to give every block at
+// least 2 frames, and InputError("split within", ...) for a data set that is not
+// series-csv or bad fractions.
+Dataset split_within(const Dataset& dataset, const SplitWithin& options);
+
 }  // namespace tactile::classify

@@ -37,6 +37,16 @@ struct ChannelStats {
   Eigen::VectorXd stddev;  // population std; channels with std < 1e-12 get 1 (no scaling)
 };
 
+// How the values are scaled before the model's own z-score (doc/texture.md, "Model
+// selection"): Global = the model's z-score alone (Eq 4.27, statistics of the training
+// data); Recording = each recording (or split-within block) is z-scored with its own
+// usable frames' per-channel mean and std first; Window = each window is z-scored with its
+// own per-channel mean and std (level and amplitude gone, shape kept).
+enum class Normalization { Global, Recording, Window };
+const char* to_string(Normalization n);
+// "global", "recording", "window"; throws InputError(where, ...) otherwise.
+Normalization parse_normalization(const std::string& text, const std::string& where);
+
 struct WindowOptions {
   int length = 200;  // frames per window (thesis: 200 at 120 Hz)
   int stride = 50;   // frames between window starts
@@ -51,6 +61,7 @@ struct WindowOptions {
   // in the model's preprocess.json): windows given to a model must be made with the same
   // options (streaming inference does not centre).
   bool center = false;
+  Normalization normalization = Normalization::Global;
 };
 
 struct PreprocessOptions {
@@ -64,13 +75,19 @@ struct PreprocessOptions {
 };
 
 // MODEL_DIR/preprocess.json: what `tactile texture train` did to the recordings before the
-// network (frame filters, decimation, window centring), so that whoever classifies with
-// the model does the same. Window length and stride are the caller's (the model's window
-// length, a stride of choice). A folder without the file (a model saved by
-// TextureClassifier::save alone) gives the defaults; a file written before decimation and
-// centring were stored lacks those keys: off. Throws InputError(path, "malformed: ...")
-// for a file that is not the expected JSON, and for a decimation below 1.
+// model (frame filters, decimation, window length and stride, centring, normalisation),
+// so that whoever classifies with the model does the same. A folder without the file (a
+// model saved by TextureClassifier::save alone) gives the defaults; a file written before
+// decimation, centring, normalisation, window and stride were stored lacks those keys:
+// decimation 1, not centred, global normalisation, and window length / stride 0 (= not
+// stored: the caller uses the model's window length and stored_stride_or_default).
+// Throws InputError(path, "malformed: ...") for a file that is not the expected JSON, and
+// for a decimation below 1.
 PreprocessOptions read_preprocess_file(const std::string& model_dir);
+// The training stride stored in `p` (read_preprocess_file), or, for a folder written
+// before strides were stored, a quarter of the window length (the thesis' 200 / 50), at
+// least 1.
+int stored_stride_or_default(const PreprocessOptions& p, int window_length);
 // Writes MODEL_DIR/preprocess.json (atomically; the folder must exist). Throws
 // tactile::Error when the file cannot be written.
 void write_preprocess_file(const std::string& model_dir, const PreprocessOptions& options);
@@ -135,6 +152,24 @@ WindowSet make_windows(const Dataset& dataset, const std::vector<int>& recording
 // Windows of one series (labels -1); `channels` picks its inputs.
 WindowSet make_windows(const Series& series, const std::vector<std::string>& channels,
                        const PreprocessOptions& options);
+
+// Training-window augmentation (doc/texture.md, "Augmentation"): each copy of a window is
+// read from a random crop of it (a share in [1 - crop, 1] of its length at a random
+// offset), through a smooth time-warp u -> u + a sin(pi u) / pi with |a| <= warp, resampled
+// to the window length by linear interpolation, and scaled per channel by exp(g), g
+// normal with std `gain` (around the window's channel mean, so the level is kept).
+struct AugmentOptions {
+  int copies = 0;     // augmented copies per window added to the set (0: off)
+  double crop = 0.2;  // largest share of the window cut away
+  double warp = 0.2;  // largest warp amplitude a (< 1 keeps the warp monotone)
+  double gain = 0.1;  // std of the log gain per channel
+  std::uint64_t seed = 1;
+};
+
+// `windows` followed by `copies` augmented copies of each of its windows (labels,
+// executions and recordings copied). Throws InputError("augmentation", ...) for negative
+// copies or shares outside [0, 1).
+WindowSet augment_windows(const WindowSet& windows, const AugmentOptions& options);
 
 // Number of windows a run of `frames` usable frames gives: 0 when frames < length, else
 // (frames - length) / stride + 1.

@@ -38,6 +38,16 @@ class LogisticRegression {
   Eigen::MatrixXd probabilities(const Eigen::MatrixXd& x) const;  // samples x classes
   std::vector<int> predict(const Eigen::MatrixXd& x) const;
 
+  // The fitted state (for saving); set_state restores it. Throws InputError for sizes that
+  // do not fit together.
+  struct State {
+    Eigen::RowVectorXd mean, scale;  // feature standardisation
+    Eigen::MatrixXd weights;         // d x classes
+    Eigen::RowVectorXd bias;         // classes
+  };
+  State state() const { return {mean_, scale_, weights_, bias_}; }
+  void set_state(const State& state);
+
  private:
   Eigen::RowVectorXd mean_;
   Eigen::RowVectorXd scale_;

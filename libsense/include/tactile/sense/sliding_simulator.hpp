@@ -8,6 +8,7 @@
 // doc/simulators.md, "Sliding".
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,12 +45,14 @@ std::vector<SlidingTrajectory> thesis_trajectories(int count, int waypoints = 3,
 
 // How the waypoints are placed along the surface normal.
 struct PressureAdjustmentOptions {
-  // On: the waypoints are offset along the true normal so that the barometer sits in the
-  // band (the result of the pressure-control policy of Section 4.2, "with adjustment"):
-  // each waypoint's target level is drawn uniformly in [band_min, band_max] per execution.
+  // On: the waypoints are offset along the true normal so that the barometer reaches a
+  // target level (an idealised adjustment): each waypoint's target is drawn uniformly in
+  // [target_min, target_max] per execution. The simulator knows no band of its own: the
+  // caller passes its controller's (texture_collect.cpp passes librl's). NaN = not set,
+  // which an adjusted (x, y) placement rejects.
   bool on = true;
-  double band_min_counts = 160.0;
-  double band_max_counts = 240.0;
+  double target_min_counts = std::numeric_limits<double>::quiet_NaN();
+  double target_max_counts = std::numeric_limits<double>::quiet_NaN();
   // Off: the waypoints come from a reconstruction whose error along the normal is drawn per
   // waypoint with this standard deviation (fixed per trajectory: one reconstruction), and
   // the module is pressed by the indentation of `nominal_counts` below that surface.
@@ -61,14 +64,16 @@ struct PressureAdjustmentOptions {
 
 // Stick-slip and texture vibration (doc/simulators.md "Sliding"). The skin meets the texture
 // along the leading arc of the disk's rim; there the texture's facets resist the slide with
-// the interlock force F = f_e N s(t) (N the normal force, f_e the share of it on the leading
-// edge, s the mean uphill texture slope along the sliding direction over the arc). While F
-// rises the skin sticks and the body's shear carries F to the face; once F has fallen
-// `release_fraction` of its rise below its peak the skin snaps free and the carried force
-// drops to zero at once. Each drop rings the face (mass m on the body's shear spring,
-// resonance f0, damping zeta): the accelerometer sees the face's tangential acceleration,
-// the gyroscope its rocking about normal x sliding. The transmission fades without full
-// contact and decays under excessive pressure (the skin locks into the texture).
+// the interlock force F = f_e N s(t) (N = k d + c d' the compliant layer's normal force,
+// f_e the share of it on the leading edge, s the mean uphill texture slope along the
+// sliding direction over the arc, read where the face is, i.e. behind the commanded path by
+// the arm's lag). While F rises the skin sticks and the body's shear carries F to the face;
+// once F has fallen `release_fraction` of its rise below its peak the skin snaps free and
+// the carried force drops to zero at once. Each drop rings the face (mass m on the body's
+// shear spring, resonance f0, damping zeta): the accelerometer sees the face's tangential
+// acceleration, the gyroscope its rocking about normal x sliding. No level-dependent gain:
+// the signal follows N, so it vanishes without contact; excessive pressure acts through the
+// arm's friction drag (ArmDragOptions).
 struct StickSlipOptions {
   double leading_arc_half_angle_deg = 30.0;  // the arc of the rim, around the sliding direction
   int leading_arc_samples = 31;              // points along that arc
@@ -78,12 +83,29 @@ struct StickSlipOptions {
   double resonance_hz = 25.0;                // f0, the face on the body's shear (and the mount)
   double damping_ratio = 0.2;                // zeta
   double rocking_lever_mm = 20.0;            // face centre to the mount's pivot
-  double full_contact_counts = 150.0;        // below: the signal fades with the level
-  double excessive_counts = 250.0;           // above: the skin locks into the texture ...
-  double excessive_decay_counts = 80.0;      // ... and the vibration decays with this scale
-  // Throws InputError("stick-slip", ...) for a non-positive or non-finite mass, resonance,
-  // lever, level or decay scale, an arc outside (0, 90] degrees or with < 1 sample, or a
-  // damping ratio, load or release fraction outside their ranges ([0, 2], [0, 1], (0, 1)).
+  // Throws InputError("stick-slip", ...) for a non-positive or non-finite mass, resonance
+  // or lever, an arc outside (0, 90] degrees or with < 1 sample, or a damping ratio, load
+  // or release fraction outside their ranges ([0, 2], [0, 1], (0, 1)).
+  void validate() const;
+};
+
+// The arm dragging the pressed module (doc/simulators.md "Sliding", "Arm drag"): along the
+// sliding direction the face is a mass M on the arm's position servos (a spring k_a to the
+// commanded path and the motors' back-EMF damping c_a on its own speed), held by Coulomb
+// friction of the skin on the surface: it sticks while the spring force stays within
+// mu_s N and slides against mu_k N. So it lags the path by (mu_k N + c_a v) / k_a, stands
+// still after the start until k_a x reaches mu_s N, then jerks forward; the lag and the jerk
+// grow with N. Defaults: doc/simulators.md lists their sources.
+struct ArmDragOptions {
+  bool on = true;
+  double static_friction = 0.9;      // mu_s, polyurethane skin on printed PLA
+  double kinetic_friction = 0.75;    // mu_k
+  double stiffness_N_per_mm = 0.47;  // k_a: XM430 position P gain at a 0.2 m lever
+  double damping_Ns_per_mm = 0.021;  // c_a: XM430 stall torque / no-load speed, 0.2 m
+  double moving_mass_kg = 0.25;      // M: module, gripper and the wrist moving with it
+  int substeps = 16;                 // per frame (semi-implicit Euler)
+  // Throws InputError("arm drag", ...) for a non-finite or negative friction, mu_k > mu_s,
+  // a non-positive stiffness or mass, negative damping or substeps < 1.
   void validate() const;
 };
 
@@ -108,10 +130,11 @@ struct SlidingSimulationOptions {
   SlidingMotionOptions motion;
   PressureAdjustmentOptions adjustment;
   StickSlipOptions stick_slip;
+  ArmDragOptions arm_drag;
   bool quantise_joints = true;
   // Where the surface stands: its footprint centred on this point of the base frame.
   Eigen::Vector2d centre_xy_mm{150.0, 0.0};
-  std::uint64_t seed = 1;  // this execution: sensor noise, jitter, band targets
+  std::uint64_t seed = 1;  // this execution: sensor noise, jitter, target levels
   // The module's constants: MARG turn-on biases, hard and soft iron. They belong to the
   // device and the session, not to one execution: a data set recorded in one session shares
   // them (with a bias drawn per execution a classifier can learn the executions' offsets).
@@ -131,6 +154,8 @@ struct SlidingSimulation {
   std::vector<double> interlock_N;     // the texture's interlock force F per frame
   std::vector<double> slip_N;          // force released when the skin snapped free (else 0)
   std::vector<bool> touching;          // the face touches per frame
+  std::vector<double> lag_mm;          // the face behind the commanded path (arm drag)
+  std::vector<bool> stuck;             // the face stands while the path moves (arm drag)
 };
 
 // Slides over reference surface `surface` ("3a".."3d", or any height-field surface of
