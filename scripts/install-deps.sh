@@ -50,6 +50,8 @@ packages=(
   # ROS part: ROS 1 bags (rosbag storage, message headers; CMake runs ament_package)
   librosbag-storage-dev libroscpp-core-dev libsensor-msgs-dev libstd-msgs-dev
   python3-ament-package
+  # ROS part, live nodes (libros): roscpp, the common messages and Debian's rosmaster
+  ros-core-dev python3-rosmaster
   # libsense: --salvage decompresses the chunks of a cut bag itself (bz2, lz4)
   libbz2-dev libroslz4-dev
   # tactile pipeline: YAML configurations; three.js for the report (npm pack at configure

@@ -9,6 +9,9 @@
 file(GLOB TACTILE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM TACTILE_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
                                      ${CMAKE_CURRENT_SOURCE_DIR}/commands.cpp)
+if(NOT TACTILE_WITH_ROS)  # `tactile ros session` starts the libros nodes
+  list(REMOVE_ITEM TACTILE_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_ros.cpp)
+endif()
 
 add_library(tactile_cli_core OBJECT ${TACTILE_CLI_SOURCES})
 tactile_warnings(tactile_cli_core)
@@ -23,6 +26,9 @@ target_link_libraries(tactile PRIVATE tactile_cli_core)
 if(TACTILE_WITH_ML)
   target_compile_definitions(tactile PRIVATE TACTILE_ML_EXECUTABLE=1)
 endif()
+if(TACTILE_WITH_ROS)  # commands.cpp registers `tactile ros`
+  target_compile_definitions(tactile PRIVATE TACTILE_ROS=1)
+endif()
 tactile_uses_parts(tactile)
 install(TARGETS tactile RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT core)
 
@@ -36,6 +42,9 @@ if(TACTILE_WITH_ML)
                             ${TACTILE_PIPELINE_SOURCES} ${TACTILE_THREE_JS_CPP})
   tactile_warnings(tactile-ml)
   target_compile_definitions(tactile-ml PRIVATE TACTILE_ML=1)
+  if(TACTILE_WITH_ROS)
+    target_compile_definitions(tactile-ml PRIVATE TACTILE_ROS=1)
+  endif()
   target_link_libraries(tactile-ml PRIVATE tactile_cli_core tactile::rl tactile::classify
                                            yaml-cpp)
   tactile_uses_parts(tactile-ml)

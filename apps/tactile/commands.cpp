@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "tactile/geom/error.hpp"
+
 namespace tactile::cli {
 namespace {
 std::vector<Command>& registry() {
@@ -16,6 +18,17 @@ void register_commands(CLI::App& app) {
       add_contacts_command(app),     add_kinect_command(app),      add_orient_command(app),
       add_probe_command(app),        add_experiment_command(app),
   };
+#ifdef TACTILE_ROS
+  registry().push_back(add_ros_command(app));
+#else
+  CLI::App* ros = app.add_subcommand("ros", "Live sessions over ROS 1 (not in this build)");
+  ros->allow_extras();
+  registry().push_back({ros, []() -> int {
+                          throw InputError("ros",
+                                           "needs roscpp, which is not in this build "
+                                           "(configure with -DTACTILE_WITH_ROS=ON)");
+                        }});
+#endif
 #ifdef TACTILE_ML
   registry().push_back(add_rl_command(app));
   registry().push_back(add_texture_command(app));

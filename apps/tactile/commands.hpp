@@ -28,6 +28,7 @@ Command add_section55_command(CLI::App& experiment);
 Command add_table54_command(CLI::App& experiment);
 Command add_trajectory_command(CLI::App& parent);
 Command add_probe_command(CLI::App& parent);
+Command add_ros_command(CLI::App& parent);  // TACTILE_ROS: cmd_ros.cpp
 Command add_experiment_command(CLI::App& parent);
 Command add_pipeline_command(CLI::App& parent);
 

@@ -23,10 +23,13 @@ void add_recording_options(CLI::App& app, RecordingSource& source, bool required
   app.add_option("--mag-topic", source.topics.mag,
                  "Bag topic of sensor_msgs/MagneticField (empty: none)")
       ->capture_default_str();
-  app.add_option("--joints-topic", source.topics.joints,
-                 "Bag topic of sensor_msgs/JointState (empty: none)");
-  app.add_option("--baro-topic", source.topics.baro,
-                 "Bag topic of the barometer, std_msgs/Float32 or sensor_msgs/FluidPressure");
+  app.add_option(
+      "--joints-topic", source.topics.joints,
+      "Bag topic of sensor_msgs/JointState (empty: the bag's only JointState topic, if any)");
+  app.add_option(
+      "--baro-topic", source.topics.baro,
+      "Bag topic of the barometer, std_msgs/Float32 or sensor_msgs/FluidPressure (empty: the bag's "
+      "only FluidPressure topic, else its only Float32 topic named *baro*)");
   app.add_option("--bag-time", source.topics.time,
                  "Bag time stamps: header (the messages' own stamps) or record (when recorded)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, sense::BagTime>{

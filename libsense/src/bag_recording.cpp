@@ -43,6 +43,7 @@ class BagRecordingReader {
 
  private:
   void check_topics(const std::vector<rosbag::ConnectionInfo>& connections);
+  void detect_topics(const std::vector<rosbag::ConnectionInfo>& connections);
   void read_messages(rosbag::Bag& bag);
   void read_imu(const rosbag::MessageInstance& m);
   void read_mag(const rosbag::MessageInstance& m);
@@ -317,15 +318,42 @@ Recording BagRecordingReader::align() const {
   return rec;
 }
 
+// The one topic of `datatype` whose name contains `fragment`; empty when none or several.
+std::string only_topic_of(const std::vector<rosbag::ConnectionInfo>& connections,
+                          const std::string& datatype, const std::string& fragment = "") {
+  std::string found;
+  for (const rosbag::ConnectionInfo& c : connections) {
+    if (c.datatype != datatype || c.topic.find(fragment) == std::string::npos) continue;
+    if (!found.empty() && found != c.topic) return {};
+    found = c.topic;
+  }
+  return found;
+}
+
+void BagRecordingReader::detect_topics(const std::vector<rosbag::ConnectionInfo>& connections) {
+  using detail::datatype_of;
+  if (!topics_.detect_topics) return;
+  if (topics_.joints.empty()) {
+    topics_.joints = only_topic_of(connections, datatype_of<sensor_msgs::JointState>());
+  }
+  if (topics_.baro.empty()) {
+    topics_.baro = only_topic_of(connections, datatype_of<sensor_msgs::FluidPressure>());
+  }
+  if (topics_.baro.empty()) {
+    topics_.baro = only_topic_of(connections, datatype_of<std_msgs::Float32>(), "baro");
+  }
+}
+
 Recording BagRecordingReader::read() {
-  imu_.topic = topics_.imu;
-  mag_.topic = topics_.mag;
-  joints_.topic = topics_.joints;
-  baro_.topic = topics_.baro;
   rosbag::Bag bag;
   detail::open_bag(bag, path_);
   const std::vector<rosbag::ConnectionInfo> connections = detail::bag_connections(bag, path_);
   if (detail::bag_message_count(bag, path_) == 0) throw InputError(path_, "bag holds no messages");
+  detect_topics(connections);
+  imu_.topic = topics_.imu;
+  mag_.topic = topics_.mag;
+  joints_.topic = topics_.joints;
+  baro_.topic = topics_.baro;
   check_topics(connections);
   read_messages(bag);
   return align();

@@ -23,6 +23,11 @@ struct BagTopics {
   std::string mag = "/imu/mag";
   std::string joints;  // e.g. "/joint_states"
   std::string baro;    // e.g. "/barometer"
+  // With joints or baro empty: take the bag's topic of that type when it has exactly one
+  // (sensor_msgs/JointState; sensor_msgs/FluidPressure, else a std_msgs/Float32 topic whose
+  // name contains "baro"), so that a bag of `tactile ros session` or of the thesis' nodes
+  // reads without naming them. false: empty means not recorded.
+  bool detect_topics = true;
 
   // sensor_msgs/JointState names of the OpenMANIPULATOR-X joints 1..4, the frames' j1..j4
   // and e1..e4. Other joints in the message (the gripper) are ignored.

@@ -1,0 +1,21 @@
+# libros: live ROS 1 nodes (TACTILE_WITH_ROS; doc/ros.md). The simulated robot, the sensing
+# node, the probing node and a bag recorder, each a small program on the shared code in
+# src/. roscpp stays inside these programs: the libraries and `tactile` never link it
+# (`tactile ros session` starts the nodes as child processes).
+find_package(roscpp REQUIRED)
+add_library(tactile_ros STATIC src/ros_common.cpp)
+tactile_warnings(tactile_ros)
+target_include_directories(tactile_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(tactile_ros SYSTEM PUBLIC ${roscpp_INCLUDE_DIRS}
+                                                     ${rosbag_storage_INCLUDE_DIRS})
+target_link_libraries(tactile_ros PUBLIC tactile::sense tactile::geom ${roscpp_LIBRARIES}
+                                         ${rosbag_storage_LIBRARIES} CLI11::CLI11
+                                         nlohmann_json::nlohmann_json Threads::Threads)
+foreach(node sim_robot sensing_node probing_node bag_recorder)
+  set(target tactile_${node})
+  add_executable(${target} src/${node}.cpp)
+  tactile_warnings(${target})
+  target_link_libraries(${target} PRIVATE tactile_ros)
+  tactile_uses_parts(${target})
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
+endforeach()

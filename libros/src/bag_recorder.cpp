@@ -1,0 +1,36 @@
+// tactile_bag_recorder: writes the sensor topics of a session to a ROS 1 bag, each message
+// at its header stamp (so that a simulated session's bag is on the simulated clock).
+// Stops and closes the bag on SIGINT. doc/ros.md.
+#include <rosbag/bag.h>
+
+#include "ros_common.hpp"
+
+using namespace tactile::ros_nodes;
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tactile_bag_recorder");
+  return run_node("tactile_bag_recorder", [&] {
+    std::string out;
+    CLI::App app("tactile_bag_recorder");
+    app.add_option("-o,--output", out, "bag to write")->required();
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    rosbag::Bag bag(out, rosbag::bagmode::Write);
+    ros::NodeHandle nh;
+    const uint32_t queue = 1000000;
+    auto record = [&bag](const char* topic) {
+      return [&bag, topic](const auto& m) { bag.write(topic, m->header.stamp, *m); };
+    };
+    auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, queue, record(Topics::imu));
+    auto mag = nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, queue, record(Topics::mag));
+    auto joints =
+        nh.subscribe<sensor_msgs::JointState>(Topics::joints, queue, record(Topics::joints));
+    auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue, record(Topics::baro));
+    ros::spin();
+    bag.close();
+    return 0;
+  });
+}

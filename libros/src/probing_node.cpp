@@ -1,0 +1,196 @@
+// tactile_probing_node: drives the arm through a grid plan. For each point (serpentine
+// order, as sense::simulate_probing) it sends a trajectory_msgs/JointTrajectory goal (hover
+// above the point, then the deepest descent, tool straight down) and waits for the sensing
+// node's event of that motion; a point without a contact is tried again (--retries). At the
+// end it reconstructs the surface (Hermite patches, libgeom), writes surface.stl,
+// contacts.csv and probing.json into --output and publishes the mesh as a
+// visualization_msgs/Marker TRIANGLE_LIST (latched). doc/ros.md.
+#include <std_msgs/String.h>
+#include <trajectory_msgs/JointTrajectory.h>
+#include <visualization_msgs/Marker.h>
+
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "ros_common.hpp"
+#include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/error.hpp"
+#include "tactile/geom/mesh_io.hpp"
+#include "tactile/geom/patch_grid.hpp"
+#include "tactile/geom/tessellate.hpp"
+#include "tactile/sense/grid_plan.hpp"
+#include "tactile/sense/omx_kinematics.hpp"
+
+using namespace tactile;
+using namespace tactile::ros_nodes;
+
+namespace {
+
+struct Options {
+  std::string grid;
+  std::string output;
+  double hover_z = 60.0;    // mm, first trajectory point
+  double lowest_z = -10.0;  // mm, the descent's end (the arm stops on contact before)
+  int retries = 1;
+  double timeout_s = 120.0;  // per motion, wall
+  double duration_s = 2.0;   // time_from_start of the hover point
+};
+
+trajectory_msgs::JointTrajectoryPoint point(const Eigen::Vector4d& q, double t) {
+  trajectory_msgs::JointTrajectoryPoint p;
+  for (int i = 0; i < 4; ++i) p.positions.push_back(q[i]);
+  p.time_from_start = ros::Duration(t);
+  return p;
+}
+
+visualization_msgs::Marker marker(const geom::Mesh& mesh) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = kBaseFrame;
+  m.header.stamp = ros::Time::now();
+  m.ns = "tactile";
+  m.type = visualization_msgs::Marker::TRIANGLE_LIST;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = m.scale.y = m.scale.z = 1.0;
+  m.color.r = 0.2f;
+  m.color.g = 0.6f;
+  m.color.b = 0.9f;
+  m.color.a = 1.0f;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      geometry_msgs::Point p;
+      const Eigen::Vector3d& v = mesh.vertices[t[k]];
+      p.x = v.x() * 1e-3;
+      p.y = v.y() * 1e-3;
+      p.z = v.z() * 1e-3;
+      m.points.push_back(p);
+    }
+  }
+  return m;
+}
+
+int run(const Options& o) {
+  const sense::GridPlan plan = sense::read_grid_plan(o.grid);
+  sense::OmxGeometry geometry;
+  geometry.module_offset_mm = plan.module_offset;
+  const sense::OpenManipulatorX arm(geometry);
+  std::map<std::pair<int, int>, Eigen::Vector2d> where;
+  for (const auto& p : plan.points) where[{p.row, p.col}] = p.xy;
+
+  ros::NodeHandle nh;
+  ros::Publisher goal_pub = nh.advertise<trajectory_msgs::JointTrajectory>(Topics::goal, 10);
+  ros::Publisher marker_pub = nh.advertise<visualization_msgs::Marker>(Topics::marker, 1, true);
+  std::deque<nlohmann::json> events;
+  auto sub = nh.subscribe<std_msgs::String>(Topics::events, 1000, [&](const auto& m) {
+    events.push_back(nlohmann::json::parse(m->data));
+  });
+  if (!wait_for([&] { return goal_pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
+                o.timeout_s)) {
+    throw InputError("ROS", "no robot on " + std::string(Topics::goal) + " or no sensing node on " +
+                                Topics::events + " within " + std::to_string(o.timeout_s) + " s");
+  }
+
+  nlohmann::json last;  // the latest event
+  nlohmann::json visits = nlohmann::json::array();
+  std::vector<double> latencies;
+  std::vector<double> processing;
+  nlohmann::json failures = nlohmann::json::array();
+  int motions = 0;
+  const double start = wall_seconds();
+  for (int r = 0; r < plan.rows; ++r) {
+    for (int k = 0; k < plan.cols; ++k) {
+      const int c = r % 2 == 0 ? k : plan.cols - 1 - k;
+      const Eigen::Vector2d xy = where.at({r, c});
+      bool ok = false;
+      for (int attempt = 0; attempt <= o.retries && !ok && ros::ok(); ++attempt) {
+        const sense::IkResult hover = arm.inverse({xy.x(), xy.y(), o.hover_z}, M_PI_2);
+        const sense::IkResult low = arm.inverse({xy.x(), xy.y(), o.lowest_z}, M_PI_2);
+        trajectory_msgs::JointTrajectory goal;
+        goal.header.stamp = ros::Time::now();
+        goal.joint_names = {"joint1", "joint2", "joint3", "joint4"};
+        goal.points = {point(hover.joints, o.duration_s), point(low.joints, 2.0 * o.duration_s)};
+        const double sent = wall_seconds();
+        goal_pub.publish(goal);
+        ++motions;
+        if (!wait_for([&] { return !events.empty(); }, o.timeout_s)) {
+          throw InputError("ROS", "no contact event from the sensing node within " +
+                                      std::to_string(o.timeout_s) + " s of a goal");
+        }
+        last = events.front();
+        events.pop_front();
+        for (const auto& j : last.at("contacts")) {
+          if (j.at("row") == r && j.at("col") == c) ok = true;
+        }
+        for (const auto& l : last.at("contact_to_published_s"))
+          latencies.push_back(l.get<double>());
+        processing.push_back(last.at("processing_s").get<double>());
+        visits.push_back({{"row", r},
+                          {"col", c},
+                          {"attempt", attempt},
+                          {"contact", ok},
+                          {"motion_status", last.at("motion_status")},
+                          {"goal_to_event_s", wall_seconds() - sent}});
+      }
+      if (!ok) failures.push_back({r, c});
+    }
+  }
+  std::vector<geom::Contact> contacts;
+  if (!last.is_null()) {
+    for (const auto& j : last.at("contacts")) contacts.push_back(contact_from_json(j));
+  }
+  std::filesystem::create_directories(o.output);
+  const std::filesystem::path dir(o.output);
+  if (!contacts.empty()) geom::write_contact_list_csv((dir / "contacts.csv").string(), contacts);
+  nlohmann::json report = {{"grid", {{"rows", plan.rows}, {"cols", plan.cols}}},
+                           {"points", plan.points.size()},
+                           {"contacts", contacts.size()},
+                           {"motions", motions},
+                           {"failures", failures},
+                           {"visits", visits},
+                           {"contact_to_published_s", latencies},
+                           {"processing_s", processing},
+                           {"wall_s", wall_seconds() - start}};
+  const bool complete = contacts.size() == plan.points.size();
+  if (complete) {
+    const geom::ContactGrid grid = geom::assemble_contact_grid(contacts, "live contacts");
+    geom::PatchGridOptions options;
+    options.method = geom::PatchMethod::Hermite;
+    const geom::PatchGrid patches(grid, options);
+    const geom::Mesh mesh = geom::tessellate(patches, geom::TessellationOptions{});
+    geom::write_mesh((dir / "surface.stl").string(), mesh);
+    marker_pub.publish(marker(mesh));
+    report["mesh_triangles"] = mesh.triangles.size();
+  }
+  std::ofstream((dir / "probing.json").string()) << report.dump(2) << "\n";
+  if (!complete) {
+    throw InputError("probing", std::to_string(failures.size()) +
+                                    " grid points without a contact: no reconstruction");
+  }
+  ros::WallDuration(0.2).sleep();  // let the latched marker go out to present subscribers
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tactile_probing_node");
+  return run_node("tactile_probing_node", [&] {
+    Options o;
+    CLI::App app("tactile_probing_node: probe a grid plan over ROS and reconstruct");
+    app.add_option("--grid", o.grid, "grid plan JSON")->required();
+    app.add_option("-o,--output", o.output, "output folder")->required();
+    app.add_option("--hover-z", o.hover_z, "mm")->capture_default_str();
+    app.add_option("--lowest-z", o.lowest_z, "mm")->capture_default_str();
+    app.add_option("--retries", o.retries, "tries again per point without a contact")
+        ->capture_default_str();
+    app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    return run(o);
+  });
+}

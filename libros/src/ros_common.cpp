@@ -1,0 +1,155 @@
+#include "ros_common.hpp"
+
+#include <rosbag/bag.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+
+#include "tactile/geom/error.hpp"
+
+namespace tactile::ros_nodes {
+
+sense::BagTopics bag_topics() {
+  sense::BagTopics t;
+  t.imu = Topics::imu;
+  t.mag = Topics::mag;
+  t.joints = Topics::joints;
+  t.baro = Topics::baro;
+  return t;
+}
+
+namespace {
+geometry_msgs::Vector3 vector3(const Eigen::Vector3d& v) {
+  geometry_msgs::Vector3 out;
+  out.x = v.x();
+  out.y = v.y();
+  out.z = v.z();
+  return out;
+}
+std_msgs::Header header(const ros::Time& stamp, const char* frame) {
+  std_msgs::Header h;
+  h.stamp = stamp;
+  h.frame_id = frame;
+  return h;
+}
+}  // namespace
+
+sensor_msgs::Imu to_imu(const sense::SensorFrame& f, const ros::Time& stamp) {
+  sensor_msgs::Imu m;
+  m.header = header(stamp, kSensorFrame);
+  m.orientation_covariance[0] = -1.0;  // no orientation estimate (REP-145)
+  m.angular_velocity = vector3(f.gyro);
+  m.linear_acceleration = vector3(f.acc);
+  return m;
+}
+
+sensor_msgs::MagneticField to_mag(const sense::SensorFrame& f, const ros::Time& stamp) {
+  sensor_msgs::MagneticField m;
+  m.header = header(stamp, kSensorFrame);
+  m.magnetic_field = vector3(f.mag * 1e-6);  // µT -> T
+  return m;
+}
+
+sensor_msgs::JointState to_joints(const sense::SensorFrame& f, const ros::Time& stamp,
+                                  bool efforts) {
+  sensor_msgs::JointState m;
+  m.header = header(stamp, "");
+  m.name = {"joint1", "joint2", "joint3", "joint4"};
+  for (int i = 0; i < 4; ++i) {
+    m.position.push_back(f.joints[i]);
+    if (efforts) m.effort.push_back(f.efforts[i]);
+  }
+  return m;
+}
+
+sensor_msgs::FluidPressure to_baro(const sense::SensorFrame& f, const ros::Time& stamp) {
+  sensor_msgs::FluidPressure m;
+  m.header = header(stamp, kSensorFrame);
+  m.fluid_pressure = f.baro;  // counts above the unloaded level (doc/ros.md)
+  return m;
+}
+
+void MessageLog::write_bag(const std::string& path) const {
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  for (const auto& m : imu) bag.write(Topics::imu, m.header.stamp, m);
+  for (const auto& m : mag) bag.write(Topics::mag, m.header.stamp, m);
+  for (const auto& m : joints) bag.write(Topics::joints, m.header.stamp, m);
+  for (const auto& m : baro) bag.write(Topics::baro, m.header.stamp, m);
+  bag.close();
+}
+
+nlohmann::json contact_to_json(const geom::Contact& c) {
+  nlohmann::json j = {{"row", c.row},
+                      {"col", c.col},
+                      {"position_mm", {c.position.x(), c.position.y(), c.position.z()}},
+                      {"normal", {c.normal.x(), c.normal.y(), c.normal.z()}},
+                      {"flags", c.flags},
+                      {"orientation", nullptr}};
+  if (c.orientation) {
+    const auto& q = *c.orientation;
+    j["orientation"] = {q.w(), q.x(), q.y(), q.z()};
+  }
+  return j;
+}
+
+geom::Contact contact_from_json(const nlohmann::json& j) {
+  geom::Contact c;
+  c.row = j.at("row").get<int>();
+  c.col = j.at("col").get<int>();
+  const auto& p = j.at("position_mm");
+  const auto& n = j.at("normal");
+  c.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+  c.normal = {n[0].get<double>(), n[1].get<double>(), n[2].get<double>()};
+  c.flags = j.at("flags").get<std::uint32_t>();
+  const auto& q = j.at("orientation");
+  if (!q.is_null()) {
+    c.orientation = Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
+                                       q[3].get<double>());
+  }
+  return c;
+}
+
+geometry_msgs::PoseStamped contact_to_pose(const geom::Contact& c, const ros::Time& stamp) {
+  geometry_msgs::PoseStamped pose;
+  pose.header = header(stamp, kBaseFrame);
+  pose.pose.position.x = c.position.x() * 1e-3;  // mm -> m
+  pose.pose.position.y = c.position.y() * 1e-3;
+  pose.pose.position.z = c.position.z() * 1e-3;
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), c.normal.normalized());
+  pose.pose.orientation.w = q.w();
+  pose.pose.orientation.x = q.x();
+  pose.pose.orientation.y = q.y();
+  pose.pose.orientation.z = q.z();
+  return pose;
+}
+
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+int run_node(const char* name, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 1;
+  }
+}
+
+bool wait_for(const std::function<bool()>& ready, double timeout_s) {
+  const double end = wall_seconds() + timeout_s;
+  while (ros::ok() && wall_seconds() < end) {
+    ros::spinOnce();
+    if (ready()) return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return ready();
+}
+
+}  // namespace tactile::ros_nodes

@@ -1,0 +1,167 @@
+// tactile_sensing_node: the real-data contact detection, live. It keeps every IMU,
+// magnetometer, joint and barometer message; when the arm reports a motion done and every
+// stream has reached that motion's last stamp, it reads them exactly as `tactile
+// reconstruct --recording` reads a bag (sense::read_bag_recording, then
+// sense::extract_contacts with the OMX kinematics) and publishes each new or changed
+// contact as geometry_msgs/PoseStamped (metres, normal = z axis) and one JSON event with
+// all contacts on /tactile/contact_events; the contacts CSV is rewritten each time.
+#include <std_msgs/Header.h>
+#include <std_msgs/String.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+#include <map>
+
+#include "ros_common.hpp"
+#include "tactile/geom/contact_csv.hpp"
+#include "tactile/geom/error.hpp"
+#include "tactile/sense/grid_plan.hpp"
+#include "tactile/sense/omx_kinematics.hpp"
+#include "tactile/sense/probing_contacts.hpp"
+
+using namespace tactile;
+using namespace tactile::ros_nodes;
+
+namespace {
+
+struct Options {
+  std::string grid;
+  std::string contacts_out;
+  std::string work_dir = std::filesystem::temp_directory_path().string();
+};
+
+template <class M>
+bool reached(const std::vector<M>& v, const ros::Time& t) {
+  return !v.empty() && v.back().header.stamp >= t;
+}
+
+int run(const Options& o) {
+  const sense::GridPlan plan = sense::read_grid_plan(o.grid);
+  sense::OmxGeometry geometry;
+  geometry.module_offset_mm = plan.module_offset;
+  const sense::OpenManipulatorX arm(geometry);
+  const std::string bag = (std::filesystem::path(o.work_dir) /
+                           ("tactile-sensing-" + std::to_string(::getpid()) + ".bag"))
+                              .string();
+
+  MessageLog log;
+  std::vector<double> imu_wall;  // arrival of each IMU message
+  std::deque<std_msgs::Header> pending;
+  std::map<std::pair<int, int>, nlohmann::json> published;
+  std::uint64_t event_seq = 0;
+
+  ros::NodeHandle nh;
+  ros::Publisher contact_pub = nh.advertise<geometry_msgs::PoseStamped>(Topics::contact, 1000);
+  ros::Publisher events_pub = nh.advertise<std_msgs::String>(Topics::events, 1000, true);
+
+  auto process = [&](const std_msgs::Header& done) {
+    const double trigger_wall = wall_seconds();
+    sense::ProbingResult result;
+    bool any = false;
+    if (!log.imu.empty()) try {
+        log.write_bag(bag);
+        const sense::Recording rec = sense::read_bag_recording(bag, bag_topics());
+        result = sense::extract_contacts(
+            rec, plan, [&arm](const Eigen::Vector4d& q) { return arm.forward(q).position; });
+        any = true;
+      } catch (const InputError& e) {
+        ROS_INFO("tactile_sensing_node: no contacts yet (%s)", e.what());
+      }
+    std::filesystem::remove(bag);
+    const double t_first = log.imu.empty() ? 0.0 : log.imu.front().header.stamp.toSec();
+    nlohmann::json contacts = nlohmann::json::array();
+    nlohmann::json changed = nlohmann::json::array();
+    nlohmann::json latencies = nlohmann::json::array();
+    const ros::Time now(done.stamp);
+    for (const geom::Contact& c : result.contacts) {
+      nlohmann::json j = contact_to_json(c);
+      contacts.push_back(j);
+      auto& old = published[{c.row, c.col}];
+      if (old == j) continue;
+      old = j;
+      changed.push_back({c.row, c.col});
+      contact_pub.publish(contact_to_pose(c, now));
+      // Contact-to-published: from the arrival of the contact's first frame.
+      for (const sense::CycleReport& cy : result.cycles) {
+        if (cy.row != c.row || cy.col != c.col || cy.replaced) continue;
+        const double t_abs = t_first + cy.t_contact;
+        auto it = std::lower_bound(
+            log.imu.begin(), log.imu.end(), t_abs,
+            [](const sensor_msgs::Imu& m, double t) { return m.header.stamp.toSec() < t - 1e-9; });
+        if (it != log.imu.end())
+          latencies.push_back(wall_seconds() - imu_wall[it - log.imu.begin()]);
+      }
+    }
+    if (any && !o.contacts_out.empty())
+      geom::write_contact_list_csv(o.contacts_out, result.contacts);
+    nlohmann::json event = {{"seq", event_seq++},
+                            {"motion_seq", done.seq},
+                            {"motion_status", done.frame_id},
+                            {"stamp", done.stamp.toSec()},
+                            {"contacts", contacts},
+                            {"changed", changed},
+                            {"cycles", result.cycles.size()},
+                            {"processing_s", wall_seconds() - trigger_wall},
+                            {"contact_to_published_s", latencies}};
+    std_msgs::String msg;
+    msg.data = event.dump();
+    events_pub.publish(msg);
+  };
+  auto try_process = [&] {
+    while (!pending.empty()) {
+      const ros::Time t = pending.front().stamp;
+      const bool all = reached(log.imu, t) && reached(log.mag, t) && reached(log.joints, t) &&
+                       reached(log.baro, t);
+      if (!all && !(log.imu.empty() && t.toSec() <= kSimulatedEpoch)) return;
+      const std_msgs::Header h = pending.front();
+      pending.pop_front();
+      process(h);
+    }
+  };
+
+  const uint32_t queue = 1000000;
+  auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, queue, [&](const auto& m) {
+    log.imu.push_back(*m);
+    imu_wall.push_back(wall_seconds());
+    try_process();
+  });
+  auto mag = nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, queue, [&](const auto& m) {
+    log.mag.push_back(*m);
+    try_process();
+  });
+  auto joints = nh.subscribe<sensor_msgs::JointState>(Topics::joints, queue, [&](const auto& m) {
+    log.joints.push_back(*m);
+    try_process();
+  });
+  auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue, [&](const auto& m) {
+    log.baro.push_back(*m);
+    try_process();
+  });
+  auto done = nh.subscribe<std_msgs::Header>(Topics::motion_done, 1000, [&](const auto& m) {
+    pending.push_back(*m);
+    try_process();
+  });
+  ros::spin();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tactile_sensing_node");
+  return run_node("tactile_sensing_node", [&] {
+    Options o;
+    CLI::App app("tactile_sensing_node: live contact detection");
+    app.add_option("--grid", o.grid, "grid plan JSON")->required();
+    app.add_option("--contacts-out", o.contacts_out, "contacts CSV, rewritten on each change");
+    app.add_option("--work-dir", o.work_dir, "folder for the working bag")->capture_default_str();
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    return run(o);
+  });
+}

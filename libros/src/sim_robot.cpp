@@ -1,0 +1,182 @@
+// tactile_sim_robot: the probing simulator (sense::ProbingSession: the OMX arm, the
+// compliant module, the MARG and barometer models) behind the robot's topics. Each
+// JointTrajectory goal names a grid point (its last point's forward kinematics, x and y);
+// the simulated arm then moves there at hover height, descends, stops on the barometer
+// trigger after the controller's latency, holds and retreats, publishing every frame at the
+// simulator's rate (scaled by --speed), and finally a std_msgs/Header on motion_done whose
+// stamp is the motion's last frame and whose frame_id is "ok" or "error: ...". doc/ros.md.
+#include <std_msgs/Header.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "ros_common.hpp"
+#include "tactile/geom/error.hpp"
+#include "tactile/geom/mesh_io.hpp"
+#include "tactile/geom/reference_surfaces.hpp"
+#include "tactile/sense/omx_kinematics.hpp"
+#include "tactile/sense/probing_simulator.hpp"
+
+using namespace tactile;
+using namespace tactile::ros_nodes;
+
+namespace {
+
+struct Options {
+  std::string surface;
+  std::string mesh;
+  double at_x = 150.0, at_y = 0.0;
+  double module_offset = 0.0;
+  std::uint64_t seed = 1;
+  double speed = 1.0;  // simulated s per wall s; 0 = as fast as possible
+  int subscribers = 1;
+  double wait_s = 120.0;
+};
+
+Eigen::Vector4d goal_joints(const trajectory_msgs::JointTrajectory& goal) {
+  if (goal.points.empty()) throw InputError("joint goal", "a trajectory without points");
+  const auto& last = goal.points.back();
+  if (last.positions.size() != goal.joint_names.size()) {
+    throw InputError("joint goal", "positions and joint_names differ in size");
+  }
+  Eigen::Vector4d q;
+  for (int i = 0; i < 4; ++i) {
+    const std::string name = "joint" + std::to_string(i + 1);
+    bool found = false;
+    for (std::size_t k = 0; k < goal.joint_names.size(); ++k) {
+      if (goal.joint_names[k] == name) {
+        q[i] = last.positions[k];
+        found = true;
+      }
+    }
+    if (!found) throw InputError("joint goal", "no " + name);
+    if (!std::isfinite(q[i])) throw InputError("joint goal", name + " is not finite");
+  }
+  return q;
+}
+
+int run(const Options& o) {
+  geom::Mesh mesh;
+  if (o.mesh.empty() == o.surface.empty()) {
+    throw InputError("tactile_sim_robot", "give either --surface NAME or --mesh FILE");
+  }
+  mesh = o.mesh.empty() ? geom::make_reference_surface(o.surface) : geom::read_mesh(o.mesh);
+  sense::SurfacePlacement placement;
+  placement.centre_xy_mm = {o.at_x, o.at_y};
+  mesh = sense::place_on_table(mesh, placement);
+  sense::ProbingSimulationOptions sim;
+  sim.seed = o.seed;
+  sense::ProbingSession session(mesh, o.module_offset, sim);
+  sense::OmxGeometry geometry;
+  geometry.module_offset_mm = o.module_offset;
+  const sense::OpenManipulatorX arm(geometry);
+  const bool efforts = true;
+
+  ros::NodeHandle nh;
+  const uint32_t queue = 1000000;
+  ros::Publisher imu = nh.advertise<sensor_msgs::Imu>(Topics::imu, queue);
+  ros::Publisher mag = nh.advertise<sensor_msgs::MagneticField>(Topics::mag, queue);
+  ros::Publisher joints = nh.advertise<sensor_msgs::JointState>(Topics::joints, queue);
+  ros::Publisher baro = nh.advertise<sensor_msgs::FluidPressure>(Topics::baro, queue);
+  ros::Publisher done = nh.advertise<std_msgs::Header>(Topics::motion_done, 100);
+
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::deque<trajectory_msgs::JointTrajectory> goals;
+  auto sub = nh.subscribe<trajectory_msgs::JointTrajectory>(
+      Topics::goal, 100, [&](const trajectory_msgs::JointTrajectory::ConstPtr& g) {
+        std::lock_guard<std::mutex> lock(mutex);
+        goals.push_back(*g);
+        cv.notify_one();
+      });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+
+  std::size_t published = 0;
+  ros::Time last_stamp(kSimulatedEpoch);
+  std::uint32_t seq = 0;
+  while (ros::ok()) {
+    trajectory_msgs::JointTrajectory goal;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return !goals.empty(); });
+      if (goals.empty()) continue;
+      goal = goals.front();
+      goals.pop_front();
+    }
+    // Every sensor topic reaches all its subscribers before anything is published.
+    const double end = wall_seconds() + o.wait_s;
+    while (ros::ok() && wall_seconds() < end &&
+           (imu.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
+            mag.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
+            joints.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
+            baro.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
+            done.getNumSubscribers() < 1)) {
+      ros::WallDuration(0.01).sleep();
+    }
+    std::string status = "ok";
+    try {
+      const Eigen::Vector3d target = arm.forward(goal_joints(goal)).position;
+      session.probe(target.head<2>());
+    } catch (const InputError& e) {
+      status = std::string("error: ") + e.what();
+      ROS_WARN("tactile_sim_robot: %s", status.c_str());
+    }
+    const auto& frames = session.simulation().recording.frames;
+    const double wall0 = wall_seconds();
+    const double t0 = published < frames.size() ? frames[published].t : 0.0;
+    for (; published < frames.size() && ros::ok(); ++published) {
+      const sense::SensorFrame& f = frames[published];
+      if (o.speed > 0.0) {
+        const double due = wall0 + (f.t - t0) / o.speed;
+        const double wait = due - wall_seconds();
+        if (wait > 0.0) ros::WallDuration(wait).sleep();
+      }
+      const ros::Time stamp(kSimulatedEpoch + f.t);
+      imu.publish(to_imu(f, stamp));
+      mag.publish(to_mag(f, stamp));
+      joints.publish(to_joints(f, stamp, efforts));
+      baro.publish(to_baro(f, stamp));
+      last_stamp = stamp;
+    }
+    std_msgs::Header h;
+    h.seq = seq++;
+    h.stamp = last_stamp;
+    h.frame_id = status;
+    done.publish(h);
+  }
+  spinner.stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tactile_sim_robot");
+  return run_node("tactile_sim_robot", [&] {
+    Options o;
+    CLI::App app("tactile_sim_robot: the simulated OMX arm and tactile module over ROS");
+    app.add_option("--surface", o.surface, "reference surface (tactile make-surface --list)");
+    app.add_option("--mesh", o.mesh, "or a ground-truth mesh (mm)");
+    app.add_option("--at-x", o.at_x, "mm: the footprint's centre, base x")->capture_default_str();
+    app.add_option("--at-y", o.at_y, "mm: base y")->capture_default_str();
+    app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
+    app.add_option("--seed", o.seed, "seed of the sensor models")->capture_default_str();
+    app.add_option("--speed", o.speed, "simulated s per wall s (0: as fast as possible)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--subscribers", o.subscribers,
+                   "wait for this many subscribers on every sensor topic first")
+        ->capture_default_str();
+    app.add_option("--wait", o.wait_s, "s to wait for them")->capture_default_str();
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    return run(o);
+  });
+}

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# End-to-end over ROS 1 (doc/ros.md): `tactile ros session --simulated-robot` on surface 3
+# with a coarse grid starts its own rosmaster, runs the simulated robot, the sensing and the
+# probing node and the bag recorder, and writes the mesh, contacts, plan and summary; the
+# recorded bag read offline by `tactile reconstruct --recording` gives the same contacts
+# (grid indices, positions within 1e-6 mm). Skips when Debian's rosmaster is absent.
+set -euo pipefail
+tactile=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+require_python "check the session's files"
+command -v rosmaster >/dev/null || skip "rosmaster absent (apt-get install python3-rosmaster)"
+unset ROS_MASTER_URI  # the session starts its own master on a free port
+
+run="$tmp/run"
+timeout 300 "$tactile" ros session --simulated-robot --surface 3 --spacing 40 --speed 4 \
+  --record "$run/session.bag" -o "$run" >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { echo "session failed:"; cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$run"/logs/*.log; exit 1; }
+for f in surface.stl contacts.csv plan.json summary.json session.bag; do
+  [ -s "$run/$f" ] || { echo "missing $f"; ls -l "$run"; exit 1; }
+done
+/usr/bin/python3 - "$run" <<'PY'
+import json, sys
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+plan = json.load(open(run + "/plan.json"))
+n = s["grid"]["rows"] * s["grid"]["cols"]
+assert s["contacts"] == n, s
+assert s["failures"] == [], s
+assert s["truth"]["mean_unsigned_c2m_mm"] < 2.0, s["truth"]
+assert s["latency_s"]["contact_to_published"]["count"] >= n, s["latency_s"]
+PY
+# Nothing the session started is left running.
+if pgrep -af "tactile_(sensing_node|probing_node|bag_recorder)" | grep -F "$run" >/dev/null; then
+  echo "nodes left running"; exit 1
+fi
+
+# The offline path on the recorded bag: the same contacts, the joint and barometer topics
+# found by their types.
+"$tactile" reconstruct --recording "$run/session.bag" --grid "$run/plan.json" \
+  --contacts-out "$tmp/offline.csv" -o "$tmp/offline.stl" >/dev/null
+/usr/bin/python3 - "$run/contacts.csv" "$tmp/offline.csv" <<'PY'
+import csv, sys
+def rows(p):
+    with open(p) as f:
+        return [r for r in csv.DictReader(f)]
+live, off = rows(sys.argv[1]), rows(sys.argv[2])
+assert len(live) == len(off) and live, (len(live), len(off))
+for a, b in zip(live, off):
+    assert (a["row"], a["col"]) == (b["row"], b["col"]), (a, b)
+    for k in ("x", "y", "z"):
+        assert abs(float(a[k]) - float(b[k])) <= 1e-6, (k, a, b)
+print(f"{len(live)} contacts agree")
+PY
