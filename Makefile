@@ -52,11 +52,13 @@ asan: deps
 # (TACTILE_SANITIZER_TEST_ENV in cmake/TactileSanitizers.cmake). Left out: the learning
 # tests (their CPU budgets are for optimised code: 15 min of PPO under ASan proves nothing
 # the unit tests of librl do not) and the install tests (a consumer built without
-# -fsanitize cannot link an instrumented libtactile; they check packaging, not memory).
+# -fsanitize cannot link an instrumented libtactile; they check packaging, not memory) and
+# the live ROS session (roscpp keeps process-lifetime singletons that LeakSanitizer reports
+# from every node).
 asan-all: deps
 	cmake --preset asan
 	cmake --build --preset asan -j $(JOBS)
-	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE "fuzz|learning|install"
+	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE "fuzz|learning|install|ros"
 
 bench: build
 	build/bin/tactile_bench

@@ -16,11 +16,15 @@ if(TACTILE_SANITIZE)
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/lsan.supp"
       "UBSAN_OPTIONS=print_stacktrace=1")
   # Python itself is not instrumented: the ASan runtime has to be loaded before the
-  # interpreter, and CPython's deliberate exit-time leaks are not ours to report.
+  # interpreter, and with it libstdc++, which the interpreter does not link (else ASan's
+  # __cxa_throw interceptor finds no real __cxa_throw and aborts at the module's first C++
+  # exception). CPython's deliberate exit-time leaks are not ours to report.
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE TACTILE_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE TACTILE_CXX_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
   set(TACTILE_SANITIZER_PYTHON_ENV
-      "LD_PRELOAD=${TACTILE_ASAN_RUNTIME}"
+      "LD_PRELOAD=${TACTILE_ASAN_RUNTIME}:${TACTILE_CXX_RUNTIME}"
       "ASAN_OPTIONS=detect_leaks=0"
       "UBSAN_OPTIONS=print_stacktrace=1")
 endif()

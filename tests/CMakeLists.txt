@@ -97,9 +97,9 @@ if(TACTILE_BUILD_TESTS)
   # End-to-end tests of the `tactile` command (shell scripts, one ctest each).
   # The scripts of a part run when it is built (a core build runs the core's).
   file(GLOB TACTILE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
-  set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_defaults rl_pressure section55 texture
-                           trajectory)
-  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare salvage)
+  set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_defaults rl_pressure section55
+                           section55_learning texture texture_realdata trajectory)
+  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare ros_session salvage)
   set(TACTILE_CLI_NEEDS_PCL experiment kinect)  # Tables 5.2-5.3: the Kinect ROI
   set(TACTILE_CLI_NEEDS_FREENECT kinect)
   set(TACTILE_CLI_NEEDS_CAD reconstruct reconstruct_gpis)
@@ -124,6 +124,10 @@ if(TACTILE_BUILD_TESTS)
       set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${TACTILE_SANITIZER_TEST_ENV}")
     endif()
   endforeach()
+  # A live session over ROS (rosmaster, four nodes): headroom for a loaded CI machine.
+  if(TEST cli.ros_session)
+    set_tests_properties(cli.ros_session PROPERTIES LABELS "cli;ros" TIMEOUT 300)
+  endif()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
   if(TEST cli.pipeline)
     set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
@@ -131,6 +135,12 @@ if(TACTILE_BUILD_TESTS)
   # `rl train --env pressure` with its defaults, then `rl eval`: a learning test (~35 s CPU).
   if(TEST cli.rl_defaults)
     set_tests_properties(cli.rl_defaults PROPERTIES LABELS "cli;learning" TIMEOUT 600 COST 1000)
+  endif()
+  # A reduced Section 5.5 over 3 seeds: the adjusted test accuracy above the unadjusted one
+  # by more than the seeds' spread, the barometer-only control near chance (a few minutes).
+  if(TEST cli.section55_learning)
+    set_tests_properties(cli.section55_learning PROPERTIES LABELS "cli;learning" TIMEOUT 1200
+                                                           COST 1000)
   endif()
 
   # scripts/slurm/eval-array.sbatch on a single-node Slurm it starts on localhost (root,

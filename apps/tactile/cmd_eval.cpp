@@ -34,6 +34,8 @@ struct EvalOptions {
   std::size_t reference_sample = 0;
   std::uint64_t seed = 1;
   std::string align = "none";
+  double placement_sigma_mm = 3.0;
+  double placement_sigma_deg = 2.0;
   std::string icp_kind = "plane";
   int icp_iterations = 50;
   double icp_rms_decrease = 1e-6;
@@ -96,8 +98,11 @@ eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
   } else if (o.align == "pairs") {
     throw InputError("--align", "pairs needs a file: pairs:FILE");
   } else {
-    e.align = eval::parse_align_method(o.align);  // none, icp, auto, best
+    e.align = eval::parse_align_method(o.align);  // none, icp, auto, best, placement
   }
+  e.placement.sigma_mm = o.placement_sigma_mm;
+  e.placement.sigma_deg = o.placement_sigma_deg;
+  e.placement.seed = o.seed;
   e.icp.kind = eval::parse_icp_kind(o.icp_kind);
   e.icp.max_iterations = o.icp_iterations;
   e.icp.rms_decrease = o.icp_rms_decrease;
@@ -309,7 +314,16 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--seed", o->seed, "seed of all sampling (reproducible)");
   app->add_option("--align", o->align,
                   "none | pairs:FILE | icp | auto (coarse + ICP) | best (auto or icp, the lower "
-                  "ICP RMS)");
+                  "ICP RMS) | placement (ICP from the data's frame known within "
+                  "--placement-sigma-*, auto when that fails)");
+  app->add_option("--placement-sigma-mm", o->placement_sigma_mm,
+                  "placement: std of the position per axis (mm)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--placement-sigma-deg", o->placement_sigma_deg,
+                  "placement: std of the orientation (degrees)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app->add_option("--icp-kind", o->icp_kind, "point | plane")
       ->check(CLI::IsMember(eval::icp_kind_names()));
   app->add_option("--icp-iterations", o->icp_iterations, "maximum ICP iterations")

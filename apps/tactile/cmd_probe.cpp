@@ -1,5 +1,6 @@
 // tactile probe: a simulated probing session on a ground-truth mesh -> a real-format
 // recording (CSV) + its grid plan, for `tactile reconstruct --recording` (doc/simulators.md).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -7,10 +8,12 @@
 #include <optional>
 #include <string>
 
+#include "active_probing_cli.hpp"
 #include "commands.hpp"
 #include "report_util.hpp"
 #include "simulation_options.hpp"
 #include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
@@ -35,6 +38,9 @@ struct ProbeOptions {
   NoiseSettings noise;
   double resolution = 1.0;
   std::string output;
+  bool active = false;  // --active: the next best touch instead of the grid
+  int budget = 0;       // approaches in all (seed included); 0: the grid's count
+  ActiveProbingOptions probing;
 };
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -83,11 +89,76 @@ geom::Mesh probed_mesh(const ProbeOptions& o) {
   return sense::place_on_table(mesh, placement);
 }
 
+// --active: the seed and the next best touches over the grid's footprint; writes the
+// recording, the contacts (for `tactile reconstruct --method gpis --contacts`), the truth,
+// the approaches and active.json (the order, the planning times).
+int run_active_probe(const ProbeOptions& o, const geom::Mesh& mesh, const sense::GridPlan& plan) {
+  ProbingArea area;
+  area.lo = area.hi = plan.points.front().xy;
+  for (const sense::GridPoint& p : plan.points) {
+    area.lo = area.lo.cwiseMin(p.xy);
+    area.hi = area.hi.cwiseMax(p.xy);
+  }
+  const int budget = o.budget > 0 ? o.budget : static_cast<int>(plan.points.size());
+  ActiveProbingOptions probing = o.probing;
+  probing.order_seed = o.seed;
+  const ActiveProbingRun run = run_active_probing(mesh, area, plan.module_offset, budget,
+                                                  simulation_options(o.noise, o.seed), probing);
+  nlohmann::json chosen = nlohmann::json::array();
+  for (std::size_t i = 0; i < run.chosen.size(); ++i) {
+    const Eigen::Vector2d& xy = run.candidates[run.chosen[i]];
+    chosen.push_back({{"xy_mm", {xy.x(), xy.y()}}, {"plan_ms", 1000.0 * run.plan_seconds[i]}});
+  }
+  std::size_t reachable = 0;
+  for (bool r : run.reachable) reachable += r;
+  const nlohmann::json summary = {
+      {"order", probing.order},
+      {"budget", budget},
+      {"seed_grid", probing.seed_grid},
+      {"area_mm", {{"lo", {area.lo.x(), area.lo.y()}}, {"hi", {area.hi.x(), area.hi.y()}}}},
+      {"candidates", run.candidates.size()},
+      {"reachable_candidates", reachable},
+      {"chosen", chosen},
+      {"contacts", run.contacts.size()},
+      {"hyperparameters",
+       {{"length_scale_mm", run.hyper.length_scale}, {"signal_std_mm", run.hyper.signal_std}}},
+      {"refits", run.refits},
+      {"refit_s", run.refit_seconds}};
+  std::filesystem::create_directories(o.output);
+  const std::filesystem::path dir(o.output);
+  geom::StagedOutputs outputs;
+  outputs.stage((dir / "recording.csv").string(), [&](const std::string& tmp) {
+    sense::write_recording_csv(tmp, run.simulation.recording);
+  });
+  outputs.stage((dir / "contacts.csv").string(),
+                [&](const std::string& tmp) { geom::write_contact_list_csv(tmp, run.contacts); });
+  outputs.stage((dir / "truth.stl").string(),
+                [&](const std::string& tmp) { geom::write_mesh(tmp, mesh); });
+  outputs.stage((dir / "approaches.json").string(),
+                [&](const std::string& tmp) { write_json(tmp, approaches_json(run.simulation)); });
+  outputs.stage((dir / "active.json").string(),
+                [&](const std::string& tmp) { write_json(tmp, summary); });
+  outputs.commit();
+  double plan_max = 0.0;
+  for (double t : run.plan_seconds) plan_max = std::max(plan_max, t);
+  std::printf(
+      "%zu approaches (%d seed, %zu chosen of %zu reachable candidates), %zu contacts; "
+      "planning at most %.1f ms per touch\n",
+      run.simulation.approaches.size(),
+      static_cast<int>(run.simulation.approaches.size() - run.chosen.size()), run.chosen.size(),
+      reachable, run.contacts.size(), 1000.0 * plan_max);
+  std::printf("wrote %s/{recording.csv, contacts.csv, truth.stl, approaches.json, active.json}\n",
+              o.output.c_str());
+  return 0;
+}
+
 int run_probe(const ProbeOptions& o) {
   const geom::Mesh mesh = probed_mesh(o);
   sense::GridPlan plan = o.grid.empty() ? sense::centred_grid_plan(mesh, o.spacing, o.rows, o.cols)
                                         : sense::read_grid_plan(o.grid);
   if (o.module_offset) plan.module_offset = *o.module_offset;
+  if (o.active) return run_active_probe(o, mesh, plan);
+  if (o.budget > 0) throw InputError("--budget", "needs --active");
   const sense::ProbingSimulation simulation =
       sense::simulate_probing(mesh, plan, simulation_options(o.noise, o.seed));
 
@@ -155,6 +226,30 @@ Command add_probe_command(CLI::App& parent) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app->add_option("-o,--output", o->output, "output folder")->required();
+  app->add_flag("--active", o->active,
+                "active probing over the grid's footprint: a seed grid, then the next best "
+                "touch by GPIS posterior variance (writes contacts.csv and active.json, no plan)");
+  app->add_option("--budget", o->budget,
+                  "with --active: approaches in all, seed included (default: the grid's count)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--order", o->probing.order, "with --active: active or random")
+      ->check(CLI::IsMember({"active", "random"}))
+      ->capture_default_str();
+  app->add_option("--seed-grid", o->probing.seed_grid, "with --active: seed N x N")
+      ->check(CLI::Range(2, 10))
+      ->capture_default_str();
+  app->add_option("--candidate-step", o->probing.candidate_step_mm,
+                  "with --active: lattice step of the candidate approach points (mm)")
+      ->check(CLI::Range(1.0, 50.0))
+      ->capture_default_str();
+  app->add_flag("--strict-flags", o->probing.strict_flags,
+                "with --active: the GP drops every flagged contact (default: arm-touched-first "
+                "is ignored)");
+  app->add_option("--max-tilt", o->probing.max_tilt_deg,
+                  "with --active: reachable means the tool within this many degrees of "
+                  "straight down")
+      ->check(CLI::Range(0.0, 35.0))
+      ->capture_default_str();
   return {app, [o] { return run_probe(*o); }};
 }
 

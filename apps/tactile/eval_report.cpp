@@ -101,7 +101,10 @@ nlohmann::json evaluation_json(const eval::EvaluationResult& r, const std::strin
                     {"iterations", r.alignment.iterations},
                     {"converged", r.alignment.converged},
                     {"overlap", r.alignment.overlap},
-                    {"residuals_mm", r.alignment.residuals_mm}};
+                    {"residuals_mm", r.alignment.residuals_mm},
+                    {"tied_hypotheses", r.alignment.tied_hypotheses}};
+  if (r.alignment.tied_hypotheses > 0) j["alignment"]["tie_offset_mm"] = r.alignment.tie_offset_mm;
+  if (!r.alignment.fallback.empty()) j["alignment"]["fallback"] = r.alignment.fallback;
   j["metrics"] = nlohmann::json::object();
   for (const auto& [metric, stats] : r.statistics) {
     j["metrics"][eval::to_string(metric)] = stats_json(stats);
@@ -290,6 +293,15 @@ void write_text(const std::string& path, const std::string& text) {
 
 void print_evaluation(const eval::EvaluationResult& r) {
   std::printf("alignment: %s, rms %.4f mm\n", r.alignment.method.c_str(), r.alignment.rms_mm);
+  if (!r.alignment.fallback.empty()) {
+    std::printf("  placement rejected: %s\n", r.alignment.fallback.c_str());
+  }
+  if (r.alignment.tied_hypotheses > 0) {
+    std::printf(
+        "  ambiguous: %d other hypothesis(es) fit within 5 %% at a pose %.3g mm away (a periodic "
+        "or symmetric shape; give a start: --align placement or pairs:FILE)\n",
+        r.alignment.tied_hypotheses, r.alignment.tie_offset_mm);
+  }
   std::printf("%-11s %9s %9s %9s %9s %9s %9s\n", "metric (mm)", "mean", "std", "rms", "max", "p95",
               "count");
   for (const auto& [metric, s] : r.statistics) {

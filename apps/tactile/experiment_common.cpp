@@ -14,6 +14,19 @@
 #include "tactile/sense/omx_kinematics.hpp"
 
 namespace tactile::cli {
+namespace {
+
+nlohmann::json alignment_json(const eval::AlignmentResult& a) {
+  nlohmann::json j = {{"method", a.method},
+                      {"rms_mm", a.rms_mm},
+                      {"converged", a.converged},
+                      {"tied_hypotheses", a.tied_hypotheses}};
+  if (a.tied_hypotheses > 0) j["tie_offset_mm"] = a.tie_offset_mm;
+  if (!a.fallback.empty()) j["fallback"] = a.fallback;
+  return j;
+}
+
+}  // namespace
 
 void add_patch_method_option(CLI::App& app, std::string& method) {
   std::vector<std::string> methods = geom::patch_method_names();
@@ -24,8 +37,26 @@ void add_patch_method_option(CLI::App& app, std::string& method) {
       ->capture_default_str();
 }
 
+bool is_oracle_alignment(const std::string& align) { return align == "oracle" || align == "icp"; }
+
+nlohmann::json settings_json(const ExperimentSettings& s) {
+  return {{"seed", s.seed},
+          {"spacing_mm", s.spacing},
+          {"noise", s.noise.profile},
+          {"resolution_mm", s.resolution},
+          {"eval_samples", s.eval_samples},
+          {"align", s.align},
+          {"placement_sigma_mm", s.placement_sigma_mm},
+          {"placement_sigma_deg", s.placement_sigma_deg}};
+}
+
+std::uint64_t surface_seed(const ExperimentSettings& settings, std::size_t index) {
+  return settings.seed + 1000 * static_cast<std::uint64_t>(index);
+}
+
 std::vector<std::string> experiment_align_names() {
-  return {eval::to_string(eval::AlignMethod::Auto), eval::to_string(eval::AlignMethod::Icp),
+  // "icp" is the name "oracle" had before placement existed (ICP from the simulation's frame).
+  return {"placement", "oracle", "icp", eval::to_string(eval::AlignMethod::Auto),
           eval::to_string(eval::AlignMethod::Best)};
 }
 
@@ -50,9 +81,19 @@ void add_experiment_options(CLI::App& app, ExperimentSettings& s) {
       ->check(CLI::Range(std::size_t{100}, std::size_t{10000000}))
       ->capture_default_str();
   app.add_option("--align", s.align,
-                 "alignment before measuring: auto (coarse + ICP), icp (from the simulation "
-                 "frame), best (both, the lower RMS kept)")
+                 "alignment before measuring: placement (ICP from the nominal placement known "
+                 "within --placement-sigma, automatic when that fails), oracle (ICP from the "
+                 "simulation's exact frame), auto (coarse + ICP), best (auto and oracle, the "
+                 "lower RMS kept)")
       ->check(CLI::IsMember(experiment_align_names()))
+      ->capture_default_str();
+  app.add_option("--placement-sigma-mm", s.placement_sigma_mm,
+                 "placement uncertainty: std of the position per axis (mm)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--placement-sigma-deg", s.placement_sigma_deg,
+                 "placement uncertainty: std of the orientation (degrees)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--threads", s.threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
 }
@@ -166,14 +207,16 @@ SurfaceEvaluation reconstruct_and_evaluate(const geom::Mesh& truth,
     out.error = e.what();
     return out;
   }
-  out.evaluation =
-      evaluate_aligned(eval::Geometry(truth), eval::Geometry(*out.reconstruction), settings);
+  const eval::Geometry reference(truth), compared(*out.reconstruction);
+  out.evaluation = evaluate_aligned(reference, compared, settings);
+  if (!is_oracle_alignment(settings.align))
+    out.oracle = evaluate_oracle(reference, compared, settings);
   return out;
 }
 
-eval::EvaluationResult evaluate_aligned(const eval::Geometry& reference,
-                                        const eval::Geometry& compared,
-                                        const ExperimentSettings& settings) {
+namespace {
+
+eval::EvaluationOptions evaluation_options(const ExperimentSettings& settings) {
   eval::EvaluationOptions options;
   options.compared_sampling.count = settings.eval_samples;
   options.compared_sampling.seed = settings.seed;
@@ -186,9 +229,31 @@ eval::EvaluationResult evaluate_aligned(const eval::Geometry& reference,
   options.hausdorff = false;
   options.thesis_octree = false;
   options.threads = settings.threads;
-  // auto, icp (from the simulation's frame: identity) or best (libeval: both, the lower
-  // ICP RMS kept).
-  options.align = eval::parse_align_method(settings.align);
+  // The simulation's frame is the nominal placement (identity): oracle is ICP from it,
+  // placement ICP from a draw around it (one draw per run and seed).
+  options.align = is_oracle_alignment(settings.align) ? eval::AlignMethod::Icp
+                                                      : eval::parse_align_method(settings.align);
+  options.placement.sigma_mm = settings.placement_sigma_mm;
+  options.placement.sigma_deg = settings.placement_sigma_deg;
+  options.placement.seed = settings.seed;
+  return options;
+}
+
+}  // namespace
+
+eval::EvaluationResult evaluate_aligned(const eval::Geometry& reference,
+                                        const eval::Geometry& compared,
+                                        const ExperimentSettings& settings) {
+  return eval::evaluate(reference, compared, evaluation_options(settings));
+}
+
+eval::EvaluationResult evaluate_oracle(const eval::Geometry& reference,
+                                       const eval::Geometry& compared,
+                                       const ExperimentSettings& settings) {
+  ExperimentSettings oracle = settings;
+  oracle.align = "oracle";
+  eval::EvaluationOptions options = evaluation_options(oracle);
+  options.c2c = false;  // C2M only: the best-case column
   return eval::evaluate(reference, compared, options);
 }
 
@@ -203,9 +268,56 @@ nlohmann::json table_row_json(const std::string& name, const SurfaceEvaluation& 
       row[eval::to_string(metric)] = stats_json(*s);
     }
   }
-  row["alignment"] = {{"method", e.evaluation->alignment.method},
-                      {"rms_mm", e.evaluation->alignment.rms_mm}};
+  row["alignment"] = alignment_json(e.evaluation->alignment);
+  if (e.oracle) {
+    row["oracle"] = {{"alignment", alignment_json(e.oracle->alignment)}};
+    if (const eval::DistanceStats* c2m = e.oracle->find_stats(eval::Metric::C2M)) {
+      row["oracle"]["c2m"] = stats_json(*c2m);
+    }
+  }
   return row;
+}
+
+nlohmann::json alignment_summary(const nlohmann::json& rows, const ExperimentSettings& s) {
+  int aligned = 0, fallbacks = 0, tied = 0;
+  for (const nlohmann::json& row : rows) {
+    if (!row.contains("alignment")) continue;
+    ++aligned;
+    fallbacks += row["alignment"].contains("fallback");
+    tied += row["alignment"].value("tied_hypotheses", 0) > 0;
+  }
+  return {{"method", s.align},
+          {"placement_sigma_mm", s.placement_sigma_mm},
+          {"placement_sigma_deg", s.placement_sigma_deg},
+          {"rows", aligned},
+          {"fallbacks", fallbacks},
+          {"tied", tied}};
+}
+
+std::string alignment_markdown(const nlohmann::json& rows) {
+  std::ostringstream md;
+  md << "\n## Alignment\n\n"
+     << "The chosen alignment per row, and C/M after ICP from the simulation's exact frame "
+        "(oracle: a best case no user has).\n\n"
+     << "| row | alignment | ICP RMS (mm) | C/M (mm) | C/M, oracle (mm) |\n"
+     << "| --- | --- | --- | --- | --- |\n";
+  for (const nlohmann::json& row : rows) {
+    if (!row.contains("alignment")) continue;
+    const nlohmann::json& a = row["alignment"];
+    md << "| " << row.value("name", "") << " | " << a.value("method", "");
+    if (a.contains("fallback")) md << " (fallback: " << a["fallback"].get<std::string>() << ")";
+    if (a.value("tied_hypotheses", 0) > 0) {
+      md << " (tied hypotheses: " << a["tied_hypotheses"].get<int>() << ", nearest "
+         << format_number(a.value("tie_offset_mm", 0.0)) << " mm away)";
+    }
+    md << " | " << format_number(a.value("rms_mm", NAN)) << " | "
+       << (row.contains("c2m") ? format_number(row["c2m"].value("mean", NAN)) : "n/a") << " | "
+       << (row.contains("oracle") && row["oracle"].contains("c2m")
+               ? format_number(row["oracle"]["c2m"].value("mean", NAN))
+               : "n/a")
+       << " |\n";
+  }
+  return md.str();
 }
 
 std::string format_number(double v) {

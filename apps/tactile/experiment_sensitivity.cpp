@@ -20,14 +20,6 @@
 namespace tactile::cli {
 namespace {
 
-struct SensitivityOptions {
-  ExperimentSettings settings;
-  std::string method = "hermite";
-  std::string surfaces = "1,3,5";
-  std::string spacings = "10,15,20,25,30";
-  std::string tilts = "0,1,2,4";  // degrees
-};
-
 std::vector<double> parse_list(const std::string& text, const std::string& option, double min) {
   std::vector<double> out;
   std::stringstream list(text);
@@ -79,7 +71,9 @@ double mean_of(const SurfaceEvaluation& e, eval::Metric metric) {
   return s ? s->mean : NAN;
 }
 
-int run_sensitivity(const SensitivityOptions& o) {
+}  // namespace
+
+ExperimentFiles run_sensitivity(const SensitivityOptions& o) {
   const ExperimentSettings& base = o.settings;
   const std::vector<SurfaceCase> surfaces = pick(o.surfaces);
   const std::vector<double> spacings = parse_list(o.spacings, "--spacings", 1.0);
@@ -90,7 +84,7 @@ int run_sensitivity(const SensitivityOptions& o) {
   std::vector<PlotSeries> tilt_plot;
   std::ostringstream md;
   md << "# Sensitivity of the simulated tactile reconstruction\n\n"
-     << "Mean unsigned C2M (mm) after automatic alignment, " << o.method
+     << "Mean unsigned C2M (mm) after alignment (" << base.align << "), " << o.method
      << " patches, noise profile '" << base.noise.profile << "', seed " << base.seed << ".\n\n";
   std::ostringstream spacing_md;
   std::ostringstream tilt_md;
@@ -105,7 +99,7 @@ int run_sensitivity(const SensitivityOptions& o) {
   for (std::size_t i = 0; i < tilts.size(); ++i) tilt_md << "---|";
   tilt_md << "\n";
 
-  std::uint64_t index = 0;
+  std::size_t index = 0;
   for (const SurfaceCase& surface : surfaces) {
     PlotSeries sp{surface.name, {}, {}};
     spacing_md << "| " << surface.name << " |";
@@ -117,7 +111,7 @@ int run_sensitivity(const SensitivityOptions& o) {
       log_stage(surface.name + " at " + format_number(spacing) + " mm");
       SurfaceEvaluation e;
       try {
-        const ProbedSurface probed = probe_surface(surface, s, base.seed + 1000 * index);
+        const ProbedSurface probed = probe_surface(surface, s, surface_seed(base, index));
         e = reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s);
         if (spacing == base.spacing) {
           at_default = probed.contacts.contacts;
@@ -138,7 +132,7 @@ int run_sensitivity(const SensitivityOptions& o) {
 
     if (at_default.empty()) {
       ExperimentSettings s = base;
-      const ProbedSurface probed = probe_surface(surface, s, base.seed + 1000 * index);
+      const ProbedSurface probed = probe_surface(surface, s, surface_seed(base, index));
       at_default = probed.contacts.contacts;
       truth = probed.truth;
     }
@@ -166,35 +160,29 @@ int run_sensitivity(const SensitivityOptions& o) {
         "deviation about a random horizontal axis.\n\n"
      << tilt_md.str();
 
-  std::filesystem::create_directories(base.output);
-  const std::filesystem::path dir(base.output);
   const nlohmann::json json = {{"experiment", "sensitivity"},
                                {"method", o.method},
+                               {"settings", settings_json(base)},
                                {"spacing", by_spacing},
                                {"orientation_noise", by_tilt}};
-  geom::StagedOutputs outputs;
-  outputs.stage((dir / "sensitivity.json").string(),
-                [&](const std::string& tmp) { write_json(tmp, json); });
-  const std::string text = md.str();
-  outputs.stage((dir / "sensitivity.md").string(),
-                [&](const std::string& tmp) { write_text(tmp, text); });
-  outputs.stage((dir / "sensitivity_spacing.png").string(), [&](const std::string& tmp) {
-    write_line_plot_png(
-        tmp, spacing_plot,
-        {"Reconstruction error vs grid spacing", "grid spacing (mm)", "mean C2M (mm)", 900, 600});
-  });
-  outputs.stage((dir / "sensitivity_orientation.png").string(), [&](const std::string& tmp) {
-    write_line_plot_png(tmp, tilt_plot,
-                        {"Reconstruction error vs orientation noise", "normal noise (deg, std)",
-                         "mean C2M (mm)", 900, 600});
-  });
-  outputs.commit();
-  log_stage("done");
-  std::fputs(text.c_str(), stdout);
-  return 0;
+  ExperimentOutputs outputs(base.output);
+  outputs.table("Sensitivity: grid spacing and orientation noise", "sensitivity.json", json,
+                "sensitivity.md", md.str());
+  outputs.figure("sensitivity_spacing.png", "Mean C2M against the grid spacing",
+                 [&](const std::string& tmp) {
+                   write_line_plot_png(tmp, spacing_plot,
+                                       {"Reconstruction error vs grid spacing", "grid spacing (mm)",
+                                        "mean C2M (mm)", 900, 600});
+                 });
+  outputs.figure("sensitivity_orientation.png",
+                 "Mean C2M against the orientation noise of the normals",
+                 [&](const std::string& tmp) {
+                   write_line_plot_png(tmp, tilt_plot,
+                                       {"Reconstruction error vs orientation noise",
+                                        "normal noise (deg, std)", "mean C2M (mm)", 900, 600});
+                 });
+  return outputs.commit();
 }
-
-}  // namespace
 
 Command add_sensitivity_experiment(CLI::App& parent) {
   auto o = std::make_shared<SensitivityOptions>();
@@ -205,7 +193,7 @@ Command add_sensitivity_experiment(CLI::App& parent) {
   app->add_option("--surfaces", o->surfaces, "which surfaces, e.g. 1,3,5")->capture_default_str();
   app->add_option("--spacings", o->spacings, "grid spacings (mm)")->capture_default_str();
   app->add_option("--tilts", o->tilts, "normal noise levels (degrees, std)")->capture_default_str();
-  return {app, [o] { return run_sensitivity(*o); }};
+  return {app, [o] { return print_experiment_result(run_sensitivity(*o)); }};
 }
 
 }  // namespace tactile::cli

@@ -23,41 +23,14 @@
 namespace tactile::cli {
 namespace {
 
-struct Table51Options {
-  ExperimentSettings settings;
-  std::string method = "hermite";
-  std::string compare_method = "thesis";
-  std::string surfaces = "1,2,3,4,5";
-  double surface2_offset = 20.0;
-  bool keep_recordings = false;
-};
-
 // Table 5.1 of the thesis, mean and std (mm) per cell, in the table's column order.
-struct ThesisCell {
-  double mean;
-  double std;
-};
-const ThesisCell kThesisTable51[5][6] = {
+const std::vector<std::vector<ThesisValue>> kThesisTable51 = {
     {{0.75, 0.53}, {0.017, 0.93}, {0.75, 0.54}, {-0.009, 0.32}, {0.01, 0.38}, {0.005, 0.43}},
     {{0.70, 0.52}, {0.011, 0.90}, {0.69, 0.48}, {-0.005, 0.48}, {0.02, 0.42}, {0.009, 0.41}},
     {{0.53, 0.42}, {0.014, 0.95}, {0.49, 0.37}, {0.044, 0.36}, {0.004, 0.75}, {0.016, 0.12}},
     {{0.72, 0.57}, {0.012, 0.88}, {0.67, 0.60}, {0.003, 0.59}, {0.007, 0.72}, {-0.017, 0.14}},
     {{0.55, 0.42}, {0.003, 0.75}, {0.59, 0.44}, {0.012, 0.17}, {0.008, 0.25}, {0.009, 0.57}},
 };
-
-eval::DistanceStats thesis_stats(const ThesisCell& c) {
-  eval::DistanceStats s;
-  s.count = 1;
-  s.mean = c.mean;
-  s.std = c.std;
-  return s;
-}
-
-eval::ThesisTableRow thesis_row_of(int surface) {
-  const ThesisCell* c = kThesisTable51[surface - 1];
-  return {std::to_string(surface), thesis_stats(c[0]), thesis_stats(c[1]), thesis_stats(c[2]),
-          thesis_stats(c[3]),      thesis_stats(c[4]), thesis_stats(c[5])};
-}
 
 std::vector<SurfaceCase> selected_surfaces(const Table51Options& o) {
   std::vector<SurfaceCase> out = select_thesis_surfaces(o.surfaces);
@@ -94,7 +67,7 @@ std::string markdown(const std::vector<SurfaceResult>& results, const Table51Opt
   std::string failures;
   for (const SurfaceResult& r : results) {
     const int number = r.surface.reference[0] - '0';
-    thesis.push_back(thesis_row_of(number));
+    thesis.push_back(thesis_values_row(std::to_string(number), kThesisTable51[number - 1]));
     if (r.primary.evaluation) {
       ours.push_back(thesis_row(std::to_string(number), *r.primary.evaluation));
     } else {
@@ -127,30 +100,9 @@ std::string markdown(const std::vector<SurfaceResult>& results, const Table51Opt
   return out.str();
 }
 
-int run_table51(const Table51Options& o) {
-  const ExperimentSettings& s = o.settings;
-  const std::vector<SurfaceCase> surfaces = selected_surfaces(o);
-  std::vector<SurfaceResult> results;
-  std::uint64_t index = 0;
-  for (const SurfaceCase& surface : surfaces) {
-    SurfaceResult r;
-    r.surface = surface;
-    log_stage(surface.name + ": probing");
-    r.probed = probe_surface(surface, s, s.seed + 1000 * index++);
-    log_stage(surface.name + ": " + std::to_string(r.probed.contacts.contacts.size()) +
-              " contacts; reconstruct and evaluate (" + o.method + ")");
-    r.primary = reconstruct_and_evaluate(r.probed.truth, r.probed.contacts.contacts, o.method, s);
-    if (o.compare_method != "none") {
-      log_stage(surface.name + ": " + o.compare_method + " patches");
-      r.compared =
-          reconstruct_and_evaluate(r.probed.truth, r.probed.contacts.contacts, o.compare_method, s);
-    }
-    results.push_back(std::move(r));
-  }
-
+nlohmann::json table_json(const std::vector<SurfaceResult>& results, const Table51Options& o) {
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json compared_rows = nlohmann::json::array();
-  nlohmann::json probing = nlohmann::json::object();
   for (const SurfaceResult& r : results) {
     nlohmann::json row = table_row_json(r.surface.name, r.primary);
     row["probing"] = probing_json(r.probed);
@@ -160,52 +112,73 @@ int run_table51(const Table51Options& o) {
   nlohmann::json table = {{"rows", rows},
                           {"experiment", "table-5.1"},
                           {"method", o.method},
-                          {"settings",
-                           {{"seed", s.seed},
-                            {"spacing_mm", s.spacing},
-                            {"noise", s.noise.profile},
-                            {"resolution_mm", s.resolution},
-                            {"eval_samples", s.eval_samples},
-                            {"align", s.align}}}};
+                          {"settings", settings_json(o.settings)},
+                          {"alignment", alignment_summary(rows, o.settings)}};
   if (o.compare_method != "none") table["rows_" + o.compare_method] = compared_rows;
+  return table;
+}
 
-  std::filesystem::create_directories(s.output);
-  const std::filesystem::path dir(s.output);
-  geom::StagedOutputs outputs;
-  outputs.stage((dir / "table.json").string(),
-                [&](const std::string& tmp) { write_json(tmp, table); });
-  const std::string md = markdown(results, o);
-  outputs.stage((dir / "table-5.1.md").string(),
-                [&](const std::string& tmp) { write_text(tmp, md); });
-  for (const SurfaceResult& r : results) {
-    if (r.primary.evaluation) {
-      outputs.stage((dir / (r.surface.name + "_c2m.png")).string(), [&](const std::string& tmp) {
-        write_distance_heatmap(tmp, *r.primary.evaluation);
-      });
-      outputs.stage(
-          (dir / (r.surface.name + "_reconstruction.stl")).string(),
-          [&](const std::string& tmp) { geom::write_mesh(tmp, *r.primary.reconstruction); });
-    }
-    if (o.keep_recordings) {
-      const std::filesystem::path sub = dir / r.surface.name;
-      std::filesystem::create_directories(sub);
-      outputs.stage((sub / "recording.csv").string(), [&](const std::string& tmp) {
-        sense::write_recording_csv(tmp, r.probed.simulation.recording);
-      });
-      outputs.stage((sub / "plan.json").string(), [&](const std::string& tmp) {
-        sense::write_grid_plan(tmp, r.probed.simulation.plan);
-      });
-      outputs.stage((sub / "truth.stl").string(),
-                    [&](const std::string& tmp) { geom::write_mesh(tmp, r.probed.truth); });
-    }
+SurfaceResult run_surface(const SurfaceCase& surface, std::uint64_t seed, const Table51Options& o) {
+  const ExperimentSettings& s = o.settings;
+  SurfaceResult r;
+  r.surface = surface;
+  log_stage(surface.name + ": probing");
+  r.probed = probe_surface(surface, s, seed);
+  log_stage(surface.name + ": " + std::to_string(r.probed.contacts.contacts.size()) +
+            " contacts; reconstruct and evaluate (" + o.method + ")");
+  r.primary = reconstruct_and_evaluate(r.probed.truth, r.probed.contacts.contacts, o.method, s);
+  if (o.compare_method != "none") {
+    log_stage(surface.name + ": " + o.compare_method + " patches");
+    r.compared =
+        reconstruct_and_evaluate(r.probed.truth, r.probed.contacts.contacts, o.compare_method, s);
   }
-  outputs.commit();
-  log_stage("done");
-  std::fputs(md.c_str(), stdout);
-  return 0;
+  return r;
+}
+
+void stage_surface_files(ExperimentOutputs& outputs, const SurfaceResult& r,
+                         const Table51Options& o) {
+  const std::string& name = r.surface.name;
+  if (r.primary.evaluation) {
+    outputs.figure(
+        name + "_c2m.png",
+        "Surface " + r.surface.reference +
+            ": cloud-to-mesh distance of the reconstruction to the truth",
+        [&](const std::string& tmp) { write_distance_heatmap(tmp, *r.primary.evaluation); });
+    outputs.file(name + "_reconstruction.stl",
+                 [&](const std::string& tmp) { geom::write_mesh(tmp, *r.primary.reconstruction); });
+  }
+  if (o.keep_recordings) {
+    outputs.file(name + "/recording.csv", [&](const std::string& tmp) {
+      sense::write_recording_csv(tmp, r.probed.simulation.recording);
+    });
+  }
+  if (!o.keep_recordings && !o.keep_truth) return;
+  outputs.file(name + "/plan.json", [&](const std::string& tmp) {
+    sense::write_grid_plan(tmp, r.probed.simulation.plan);
+  });
+  outputs.file(name + "/truth.stl",
+               [&](const std::string& tmp) { geom::write_mesh(tmp, r.probed.truth); });
+  if (r.primary.evaluation) {
+    outputs.mesh_pair("Surface " + r.surface.reference, name + "_reconstruction.stl",
+                      name + "/truth.stl");
+  }
 }
 
 }  // namespace
+
+ExperimentFiles run_table51(const Table51Options& o) {
+  const std::vector<SurfaceCase> surfaces = selected_surfaces(o);
+  std::vector<SurfaceResult> results;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    results.push_back(run_surface(surfaces[i], surface_seed(o.settings, i), o));
+  }
+  ExperimentOutputs outputs(o.settings.output);
+  const nlohmann::json table = table_json(results, o);
+  outputs.table("Table 5.1 in simulation (thesis beside)", "table.json", table, "table-5.1.md",
+                markdown(results, o) + alignment_markdown(table["rows"]));
+  for (const SurfaceResult& r : results) stage_surface_files(outputs, r, o);
+  return outputs.commit();
+}
 
 Command add_table51_experiment(CLI::App& parent) {
   auto o = std::make_shared<Table51Options>();
@@ -225,7 +198,7 @@ Command add_table51_experiment(CLI::App& parent) {
       ->capture_default_str();
   app->add_flag("--keep-recordings", o->keep_recordings,
                 "also write RUN/surfaceN/{recording.csv, plan.json, truth.stl}");
-  return {app, [o] { return run_table51(*o); }};
+  return {app, [o] { return print_experiment_result(run_table51(*o)); }};
 }
 
 }  // namespace tactile::cli

@@ -26,15 +26,6 @@
 namespace tactile::cli {
 namespace {
 
-struct Table52Options {
-  ExperimentSettings settings;
-  KinectViewSettings kinect;
-  std::string method = "hermite";
-  std::string surfaces = "1,2,3,4,5";
-  std::string tactile_table;  // a table-5.1 table.json instead of probing here
-  bool no_tactile = false;
-};
-
 // Table 5.2 of the thesis (Kinect vs ground truth), mean and std (mm).
 const std::vector<std::vector<ThesisValue>> kThesisTable52 = {
     {{1.05, 0.92}, {0.12, 1.13}, {1.02, 0.94}, {0.01, 0.79}, {0.003, 0.85}, {0.001, 0.75}},
@@ -153,40 +144,37 @@ std::string markdown(const std::vector<SurfaceResult>& results, const Table52Opt
   return out.str();
 }
 
-int run_table52(const Table52Options& o) {
+SurfaceResult run_surface(const SurfaceCase& surface, std::uint64_t seed,
+                          const nlohmann::json& given, const Table52Options& o) {
   const ExperimentSettings& s = o.settings;
-  const std::vector<SurfaceCase> surfaces = select_thesis_surfaces(o.surfaces);
-  const nlohmann::json given =
-      o.tactile_table.empty() ? nlohmann::json() : read_tactile_rows(o.tactile_table);
-  std::vector<SurfaceResult> results;
-  std::uint64_t index = 0;
-  for (const SurfaceCase& surface : surfaces) {
-    SurfaceResult r;
-    r.surface = surface;
-    const std::uint64_t seed = s.seed + 1000 * index++;  // table-5.1's seed of this surface
-    geom::ReferenceSurfaceOptions mesh_options;
-    mesh_options.resolution_mm = s.resolution;
-    const geom::Mesh truth =
-        sense::place_on_table(geom::make_reference_surface(surface.reference, mesh_options));
-    log_stage(surface.name + ": Kinect");
-    r.view = simulate_kinect_view(truth, o.kinect, seed + 500);
-    log_stage(surface.name + ": " + std::to_string(r.view.roi.cloud.size()) +
-              " Kinect points; align and evaluate");
-    r.kinect.method = "kinect";
-    r.kinect.evaluation =
-        evaluate_aligned(eval::Geometry(truth), eval::Geometry(r.view.roi.cloud), s);
-    if (!o.tactile_table.empty()) {
-      r.tactile = given.contains(surface.name) ? given[surface.name] : nlohmann::json();
-    } else if (!o.no_tactile) {
-      log_stage(surface.name + ": probing (tactile side of Figure 5.1)");
-      const ProbedSurface probed = probe_surface(surface, s, seed);
-      r.tactile = table_row_json(
-          surface.name,
-          reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s));
-    }
-    results.push_back(std::move(r));
+  SurfaceResult r;
+  r.surface = surface;
+  geom::ReferenceSurfaceOptions mesh_options;
+  mesh_options.resolution_mm = s.resolution;
+  const geom::Mesh truth =
+      sense::place_on_table(geom::make_reference_surface(surface.reference, mesh_options));
+  log_stage(surface.name + ": Kinect");
+  r.view = simulate_kinect_view(truth, o.kinect, seed + 500);
+  log_stage(surface.name + ": " + std::to_string(r.view.roi.cloud.size()) +
+            " Kinect points; align and evaluate");
+  r.kinect.method = "kinect";
+  const eval::Geometry truth_geometry(truth), kinect_geometry(r.view.roi.cloud);
+  r.kinect.evaluation = evaluate_aligned(truth_geometry, kinect_geometry, s);
+  if (!is_oracle_alignment(s.align))
+    r.kinect.oracle = evaluate_oracle(truth_geometry, kinect_geometry, s);
+  if (!o.tactile_table.empty()) {
+    r.tactile = given.contains(surface.name) ? given[surface.name] : nlohmann::json();
+  } else if (!o.no_tactile) {
+    log_stage(surface.name + ": probing (tactile side of Figure 5.1)");
+    const ProbedSurface probed = probe_surface(surface, s, seed);
+    r.tactile = table_row_json(
+        surface.name,
+        reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s));
   }
+  return r;
+}
 
+nlohmann::json table_json(const std::vector<SurfaceResult>& results, const Table52Options& o) {
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json tactile_rows = nlohmann::json::array();
   for (const SurfaceResult& r : results) {
@@ -196,54 +184,52 @@ int run_table52(const Table52Options& o) {
     if (!r.tactile.is_null()) tactile_rows.push_back(r.tactile);
   }
   const KinectViewSettings& k = o.kinect;
-  nlohmann::json table = {
-      {"rows", rows},
-      {"rows_tactile", tactile_rows},
-      {"experiment", "table-5.2"},
-      {"settings",
-       {{"seed", s.seed},
-        {"spacing_mm", s.spacing},
-        {"noise", s.noise.profile},
-        {"resolution_mm", s.resolution},
-        {"eval_samples", s.eval_samples},
-        {"align", s.align},
-        {"method", o.method},
-        {"tactile_from", o.tactile_table.empty() ? "this run" : o.tactile_table},
-        {"kinect",
-         {{"distance_mm", k.distance_mm},
-          {"tilt_deg", k.tilt_deg},
-          {"noise", k.noise},
-          {"max_incidence_deg", k.max_incidence_deg},
-          {"table_clearance_mm", k.table_clearance_mm},
-          {"crop_margin_mm", k.crop_margin_mm},
-          {"remove_plane_mm", k.remove_plane_mm},
-          {"sor", {k.sor_k, k.sor_std}}}}}}};
-
-  std::filesystem::create_directories(s.output);
-  const std::filesystem::path dir(s.output);
-  geom::StagedOutputs outputs;
-  outputs.stage((dir / "table.json").string(),
-                [&](const std::string& tmp) { write_json(tmp, table); });
-  const std::string md = markdown(results, o);
-  outputs.stage((dir / "table-5.2.md").string(),
-                [&](const std::string& tmp) { write_text(tmp, md); });
-  outputs.stage((dir / "figure-5.1.png").string(),
-                [&](const std::string& tmp) { write_figure51(tmp, results); });
-  for (const SurfaceResult& r : results) {
-    outputs.stage(
-        (dir / (r.surface.name + "_kinect_c2m.png")).string(),
-        [&](const std::string& tmp) { write_distance_heatmap(tmp, *r.kinect.evaluation); });
-    outputs.stage((dir / (r.surface.name + "_kinect.ply")).string(), [&](const std::string& tmp) {
-      eval::write_cloud_ply(tmp, eval::distances_as_cloud(*r.kinect.evaluation));
-    });
-  }
-  outputs.commit();
-  log_stage("done");
-  std::fputs(md.c_str(), stdout);
-  return 0;
+  nlohmann::json settings = settings_json(o.settings);
+  settings["method"] = o.method;
+  settings["tactile_from"] = o.tactile_table.empty() ? "this run" : o.tactile_table;
+  settings["kinect"] = {{"distance_mm", k.distance_mm},
+                        {"tilt_deg", k.tilt_deg},
+                        {"noise", k.noise},
+                        {"max_incidence_deg", k.max_incidence_deg},
+                        {"table_clearance_mm", k.table_clearance_mm},
+                        {"crop_margin_mm", k.crop_margin_mm},
+                        {"remove_plane_mm", k.remove_plane_mm},
+                        {"sor", {k.sor_k, k.sor_std}}};
+  return {{"rows", rows},
+          {"rows_tactile", tactile_rows},
+          {"experiment", "table-5.2"},
+          {"settings", settings},
+          {"alignment", alignment_summary(rows, o.settings)}};
 }
 
 }  // namespace
+
+ExperimentFiles run_table52(const Table52Options& o) {
+  const std::vector<SurfaceCase> surfaces = select_thesis_surfaces(o.surfaces);
+  const nlohmann::json given =
+      o.tactile_table.empty() ? nlohmann::json() : read_tactile_rows(o.tactile_table);
+  std::vector<SurfaceResult> results;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    // table-5.1's seed of this surface
+    results.push_back(run_surface(surfaces[i], surface_seed(o.settings, i), given, o));
+  }
+  ExperimentOutputs outputs(o.settings.output);
+  const nlohmann::json table = table_json(results, o);
+  outputs.table("Table 5.2 in simulation: Kinect vs truth (thesis beside)", "table.json", table,
+                "table-5.2.md", markdown(results, o) + alignment_markdown(table["rows"]));
+  outputs.figure("figure-5.1.png", "Figure 5.1: tactile and Kinect mean distances",
+                 [&](const std::string& tmp) { write_figure51(tmp, results); });
+  for (const SurfaceResult& r : results) {
+    outputs.figure(
+        r.surface.name + "_kinect_c2m.png",
+        r.surface.name + ": cloud-to-mesh distance of the Kinect cloud",
+        [&](const std::string& tmp) { write_distance_heatmap(tmp, *r.kinect.evaluation); });
+    outputs.file(r.surface.name + "_kinect.ply", [&](const std::string& tmp) {
+      eval::write_cloud_ply(tmp, eval::distances_as_cloud(*r.kinect.evaluation));
+    });
+  }
+  return outputs.commit();
+}
 
 Command add_table52_experiment(CLI::App& parent) {
   auto o = std::make_shared<Table52Options>();
@@ -258,7 +244,7 @@ Command add_table52_experiment(CLI::App& parent) {
   app->add_option("--tactile", o->tactile_table,
                   "tactile side from a table-5.1 run's table.json instead of probing here");
   app->add_flag("--no-tactile", o->no_tactile, "Kinect only (Figure 5.1 without tactile bars)");
-  return {app, [o] { return run_table52(*o); }};
+  return {app, [o] { return print_experiment_result(run_table52(*o)); }};
 }
 
 }  // namespace tactile::cli

@@ -26,14 +26,6 @@
 namespace tactile::cli {
 namespace {
 
-struct Table53Options {
-  ExperimentSettings settings;
-  KinectViewSettings kinect;
-  std::string method = "hermite";
-  std::string objects = "mug,shampoo,comb,aerosol";
-  double probe_fraction = 0.5;  // of the short side probed (the top of a lying object)
-};
-
 struct ObjectCase {
   std::string name;      // geom reference name
   std::string title;     // the thesis' row name
@@ -159,6 +151,9 @@ ObjectResult run_object(const ObjectCase& object, const Table53Options& o, std::
   const eval::Geometry kinect_geometry(r.view.roi.cloud);
   r.kinect_truth.method = "kinect";
   r.kinect_truth.evaluation = evaluate_aligned(truth_geometry, kinect_geometry, s);
+  if (!is_oracle_alignment(s.align)) {
+    r.kinect_truth.oracle = evaluate_oracle(truth_geometry, kinect_geometry, s);
+  }
   r.tactile_kinect.method = o.method;
   if (r.tactile_truth.reconstruction) {
     log_stage(object.name + ": tactile vs Kinect");
@@ -170,18 +165,7 @@ ObjectResult run_object(const ObjectCase& object, const Table53Options& o, std::
   return r;
 }
 
-int run_table53(const Table53Options& o) {
-  const ExperimentSettings& s = o.settings;
-  if (!(o.probe_fraction > 0 && o.probe_fraction <= 1)) {
-    throw InputError("--probe-fraction", "must be in (0, 1]");
-  }
-  const std::vector<ObjectCase> objects = selected_objects(o.objects);
-  std::vector<ObjectResult> results;
-  std::uint64_t index = 0;
-  for (const ObjectCase& object : objects) {
-    results.push_back(run_object(object, o, s.seed + 1000 * index++));
-  }
-
+nlohmann::json table_json(const std::vector<ObjectResult>& results, const Table53Options& o) {
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json tactile_rows = nlohmann::json::array();
   nlohmann::json kinect_rows = nlohmann::json::array();
@@ -194,55 +178,60 @@ int run_table53(const Table53Options& o) {
     kinect["kinect"] = kinect_view_json(r.view);
     kinect_rows.push_back(kinect);
   }
-  nlohmann::json table = {{"rows", rows},
-                          {"rows_tactile_truth", tactile_rows},
-                          {"rows_kinect_truth", kinect_rows},
-                          {"experiment", "table-5.3"},
-                          {"rows_are", "tactile reconstruction vs Kinect cloud (C/C only)"},
-                          {"settings",
-                           {{"seed", s.seed},
-                            {"spacing_mm", s.spacing},
-                            {"noise", s.noise.profile},
-                            {"resolution_mm", s.resolution},
-                            {"eval_samples", s.eval_samples},
-                            {"align", s.align},
-                            {"method", o.method},
-                            {"probe_fraction", o.probe_fraction},
-                            {"kinect_distance_mm", o.kinect.distance_mm},
-                            {"kinect_tilt_deg", o.kinect.tilt_deg},
-                            {"kinect_noise", o.kinect.noise}}}};
+  nlohmann::json settings = settings_json(o.settings);
+  settings["method"] = o.method;
+  settings["probe_fraction"] = o.probe_fraction;
+  settings["kinect_distance_mm"] = o.kinect.distance_mm;
+  settings["kinect_tilt_deg"] = o.kinect.tilt_deg;
+  settings["kinect_noise"] = o.kinect.noise;
+  return {{"rows", rows},
+          {"rows_tactile_truth", tactile_rows},
+          {"rows_kinect_truth", kinect_rows},
+          {"experiment", "table-5.3"},
+          {"rows_are", "tactile reconstruction vs Kinect cloud (C/C only)"},
+          {"settings", settings},
+          {"alignment", alignment_summary(rows, o.settings)},
+          {"alignment_tactile_truth", alignment_summary(tactile_rows, o.settings)},
+          {"alignment_kinect_truth", alignment_summary(kinect_rows, o.settings)}};
+}
 
-  std::filesystem::create_directories(s.output);
-  const std::filesystem::path dir(s.output);
-  geom::StagedOutputs outputs;
-  outputs.stage((dir / "table.json").string(),
-                [&](const std::string& tmp) { write_json(tmp, table); });
-  const std::string md = markdown(results, o);
-  outputs.stage((dir / "table-5.3.md").string(),
-                [&](const std::string& tmp) { write_text(tmp, md); });
-  for (const ObjectResult& r : results) {
-    const std::string& name = r.object.name;
-    outputs.stage((dir / (name + "_kinect_c2m.png")).string(), [&](const std::string& tmp) {
-      write_distance_heatmap(tmp, *r.kinect_truth.evaluation);
+void stage_object_files(ExperimentOutputs& outputs, const ObjectResult& r) {
+  const std::string& name = r.object.name;
+  outputs.figure(
+      name + "_kinect_c2m.png", name + ": Kinect cloud vs truth",
+      [&](const std::string& tmp) { write_distance_heatmap(tmp, *r.kinect_truth.evaluation); });
+  if (r.tactile_truth.evaluation) {
+    outputs.figure(
+        name + "_tactile_c2m.png", name + ": tactile reconstruction vs truth",
+        [&](const std::string& tmp) { write_distance_heatmap(tmp, *r.tactile_truth.evaluation); });
+    outputs.file(name + "_reconstruction.stl", [&](const std::string& tmp) {
+      geom::write_mesh(tmp, *r.tactile_truth.reconstruction);
     });
-    if (r.tactile_truth.evaluation) {
-      outputs.stage((dir / (name + "_tactile_c2m.png")).string(), [&](const std::string& tmp) {
-        write_distance_heatmap(tmp, *r.tactile_truth.evaluation);
-      });
-      outputs.stage((dir / (name + "_reconstruction.stl")).string(), [&](const std::string& tmp) {
-        geom::write_mesh(tmp, *r.tactile_truth.reconstruction);
-      });
-    }
-    outputs.stage((dir / (name + "_truth.stl")).string(),
-                  [&](const std::string& tmp) { geom::write_mesh(tmp, r.probed.truth); });
+    outputs.mesh_pair(r.object.title, name + "_reconstruction.stl", name + "_truth.stl");
   }
-  outputs.commit();
-  log_stage("done");
-  std::fputs(md.c_str(), stdout);
-  return 0;
+  outputs.file(name + "_truth.stl",
+               [&](const std::string& tmp) { geom::write_mesh(tmp, r.probed.truth); });
 }
 
 }  // namespace
+
+ExperimentFiles run_table53(const Table53Options& o) {
+  if (!(o.probe_fraction > 0 && o.probe_fraction <= 1)) {
+    throw InputError("--probe-fraction", "must be in (0, 1]");
+  }
+  const std::vector<ObjectCase> objects = selected_objects(o.objects);
+  std::vector<ObjectResult> results;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    results.push_back(run_object(objects[i], o, surface_seed(o.settings, i)));
+  }
+  ExperimentOutputs outputs(o.settings.output);
+  const nlohmann::json table = table_json(results, o);
+  outputs.table("Table 5.3 in simulation: tactile vs Kinect (thesis beside)", "table.json", table,
+                "table-5.3.md",
+                markdown(results, o) + alignment_markdown(table["rows_tactile_truth"]));
+  for (const ObjectResult& r : results) stage_object_files(outputs, r);
+  return outputs.commit();
+}
 
 Command add_table53_experiment(CLI::App& parent) {
   auto o = std::make_shared<Table53Options>();
@@ -257,7 +246,7 @@ Command add_table53_experiment(CLI::App& parent) {
   app->add_option("--probe-fraction", o->probe_fraction,
                   "part of the lying object's short side the grid covers (0..1]")
       ->capture_default_str();
-  return {app, [o] { return run_table53(*o); }};
+  return {app, [o] { return print_experiment_result(run_table53(*o)); }};
 }
 
 }  // namespace tactile::cli

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "active_probing_cli.hpp"
 #include "commands.hpp"
+#include "experiment_outputs.hpp"
+#include "kinect_view.hpp"
 #include "simulation_options.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/eval/thesis_table.hpp"
@@ -36,13 +39,30 @@ struct ExperimentSettings {
   double resolution = 1.0;           // mm, ground-truth meshes
   std::size_t eval_samples = 20000;  // points sampled on the reconstruction (reference: 2x)
   int threads = 0;
-  // auto: libeval's automatic alignment (coarse + ICP); icp: ICP from the simulation's own
-  // frame (the thesis' manual point pairs give such a start); best: both, the lower ICP
-  // RMS kept (a periodic surface such as 5 can trap the coarse stage a period away).
-  std::string align = "best";
+  // placement: ICP from the simulation's frame perturbed by the placement uncertainty
+  // below (what a user who knows roughly where the object stands can do), automatic
+  // alignment when that ICP result contradicts the uncertainty; oracle: ICP from the
+  // simulation's exact frame (a best case no user has; reported beside the others as
+  // "oracle"); auto: libeval's automatic alignment (coarse + ICP); best: auto and oracle,
+  // the lower ICP RMS kept (the rule before placement existed).
+  std::string align = "placement";
+  double placement_sigma_mm = 3.0;
+  double placement_sigma_deg = 2.0;
 };
 
-// The --align values of the experiments: auto, icp, best (eval::AlignMethod names).
+// The run's settings as every table.json records them: seed, spacing_mm, noise,
+// resolution_mm, eval_samples, align.
+nlohmann::json settings_json(const ExperimentSettings& settings);
+
+// The seed of the index-th surface (0-based) of a run. One rule for every experiment that
+// probes the thesis surfaces, so that table-5.2's and table-5.4's tactile side repeats
+// table-5.1's numbers.
+std::uint64_t surface_seed(const ExperimentSettings& settings, std::size_t index);
+
+// "oracle" or its older name "icp": ICP from the simulation's exact frame.
+bool is_oracle_alignment(const std::string& align);
+
+// The --align values of the experiments: placement, oracle (icp), auto, best.
 std::vector<std::string> experiment_align_names();
 
 // --seed, --spacing, the noise options, -o, --resolution, --eval-samples, --threads.
@@ -99,6 +119,9 @@ struct SurfaceEvaluation {
   std::string method;
   std::optional<geom::Mesh> reconstruction;
   std::optional<eval::EvaluationResult> evaluation;
+  // The same reconstruction aligned by ICP from the simulation's exact frame, C2M only:
+  // the best case beside the chosen alignment (unset when --align oracle).
+  std::optional<eval::EvaluationResult> oracle;
   std::string error;
 };
 
@@ -107,15 +130,88 @@ SurfaceEvaluation reconstruct_and_evaluate(const geom::Mesh& truth,
                                            const std::string& method,
                                            const ExperimentSettings& settings);
 
-// {"name", "c2m", "c2m_signed", "c2c", "c2c_x", "c2c_y", "c2c_z"} (stats_json objects),
-// plus "alignment" and, on failure, "error".
-// libeval's evaluate() with the experiments' sampling, seeds and --align rule (auto, icp,
-// or best of both by ICP RMS). C2M needs a mesh reference (skipped for a cloud).
+// libeval's evaluate() with the experiments' sampling, seeds and --align rule. C2M needs a
+// mesh reference (skipped for a cloud).
 eval::EvaluationResult evaluate_aligned(const eval::Geometry& reference,
                                         const eval::Geometry& compared,
                                         const ExperimentSettings& settings);
 
+// The best case beside it: ICP from the simulation's exact frame, C2M only (the other
+// metrics would double the evaluation's cost for a column nobody compares).
+eval::EvaluationResult evaluate_oracle(const eval::Geometry& reference,
+                                       const eval::Geometry& compared,
+                                       const ExperimentSettings& settings);
+
+// {"name", "c2m", "c2m_signed", "c2c", "c2c_x", "c2c_y", "c2c_z"} (stats_json objects),
+// plus "alignment" ({"method", "rms_mm", "fallback", "tied_hypotheses", "tie_offset_mm"}),
+// "oracle" ({"c2m", "alignment"}) when computed, and, on failure, "error".
+
 nlohmann::json table_row_json(const std::string& name, const SurfaceEvaluation& e);
+
+// The table's "alignment" summary from its rows: {"method", "placement_sigma_mm",
+// "placement_sigma_deg", "rows", "fallbacks", "tied"}: how often the placement ICP was
+// rejected for the automatic alignment, and how many rows had tied hypotheses.
+nlohmann::json alignment_summary(const nlohmann::json& rows, const ExperimentSettings& settings);
+
+// Markdown: per row the alignment used, its fallback, and C/M beside the oracle's.
+std::string alignment_markdown(const nlohmann::json& rows);
+
+// The experiments as functions: the commands parse their options into these structs, the
+// pipeline's stages fill them from the configuration; each writes into settings.output and
+// returns what it wrote. Throw InputError / Error as the commands report them.
+struct Table51Options {
+  ExperimentSettings settings;
+  std::string method = "hermite";
+  std::string compare_method = "thesis";  // "none": no second method
+  std::string surfaces = "1,2,3,4,5";
+  double surface2_offset = 20.0;
+  bool keep_recordings = false;  // RUN/surfaceN/{recording.csv, plan.json, truth.stl}
+  bool keep_truth = false;       // RUN/surfaceN/{plan.json, truth.stl} only
+};
+ExperimentFiles run_table51(const Table51Options& options);
+
+struct SensitivityOptions {
+  ExperimentSettings settings;
+  std::string method = "hermite";
+  std::string surfaces = "1,3,5";
+  std::string spacings = "10,15,20,25,30";  // mm
+  std::string tilts = "0,1,2,4";            // degrees
+};
+ExperimentFiles run_sensitivity(const SensitivityOptions& options);
+
+struct Table52Options {
+  ExperimentSettings settings;
+  KinectViewSettings kinect;
+  std::string method = "hermite";
+  std::string surfaces = "1,2,3,4,5";
+  std::string tactile_table;  // a table-5.1 table.json instead of probing here
+  bool no_tactile = false;
+};
+ExperimentFiles run_table52(const Table52Options& options);
+
+struct Table53Options {
+  ExperimentSettings settings;
+  KinectViewSettings kinect;
+  std::string method = "hermite";
+  std::string objects = "mug,shampoo,comb,aerosol";
+  double probe_fraction = 0.5;  // of the short side probed (the top of a lying object)
+};
+ExperimentFiles run_table53(const Table53Options& options);
+
+// tactile experiment active (experiment_active.cpp, issue 21): grid, random and active
+// probing orders, C/M against the number of contacts. Writes active.json, active.md and
+// active_<surface>.png.
+struct ActiveOptions {
+  ExperimentSettings settings;  // --eval-samples defaults to 5000 here
+  std::string surfaces = "1,2,3,4,5,mug";
+  int seeds = 5;                                              // settings.seed, seed + 1, ...
+  std::vector<double> fractions = {0.4, 0.5, 0.6, 0.8, 1.0};  // checkpoints (of the grid)
+  ActiveProbingOptions probing;  // seed grid, candidate step, tilt limit
+  double gpis_step_mm = 2.0;     // lattice of the checkpoint reconstructions
+  bool quick = false;
+};
+ExperimentFiles run_active(const ActiveOptions& options);
+Command add_active_experiment(CLI::App& parent);
 
 // "%g" of v: short numbers for tables and messages.
 std::string format_number(double v);

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "alignment_scoring.hpp"
 #include "feature_alignment.hpp"
 #include "icp_engine.hpp"
 #include "tactile/geom/error.hpp"
@@ -167,12 +168,25 @@ bool flips_normals(const geom::PointCloud& compared, const geom::PointCloud& ref
   return agreement < 0.0;
 }
 
-AlignmentResult coarse_with_engine(const geom::PointCloud& compared,
-                                   const geom::PointCloud& reference,
-                                   const detail::IcpEngine& engine, const CoarseOptions& o) {
-  // Two rounds: every candidate gets a quick screening ICP on a small sample; the best
-  // few continue with the full short ICP. Most of the 24 axis hypotheses are plainly
-  // wrong after a few iterations, so screening them cheaply saves most of the time.
+// A coarse hypothesis after its short ICP.
+struct Hypothesis {
+  AlignmentResult result;
+  std::string method;
+  bool flipped = false;
+};
+
+bool better(const Hypothesis& a, const Hypothesis& b) {
+  if (a.flipped != b.flipped) return !a.flipped;
+  return a.result.rms_mm < b.result.rms_mm;
+}
+
+// The refined finalists of the coarse stage, best first. Two rounds: every candidate gets a
+// quick screening ICP on a small sample; the best few continue with the full short ICP.
+// Most of the 24 axis hypotheses are plainly wrong after a few iterations, so screening
+// them cheaply saves most of the time.
+std::vector<Hypothesis> coarse_finalists(const geom::PointCloud& compared,
+                                         const geom::PointCloud& reference,
+                                         const detail::IcpEngine& engine, const CoarseOptions& o) {
   IcpOptions screen;
   screen.kind = IcpOptions::PointToPlane;
   screen.max_iterations = std::min(o.refine_iterations, kScreenIterations);
@@ -183,19 +197,10 @@ AlignmentResult coarse_with_engine(const geom::PointCloud& compared,
   refine.max_iterations = o.refine_iterations;
   refine.sampling_limit = o.refine_sampling_limit;
 
-  struct Scored {
-    AlignmentResult result;
-    std::string method;
-    bool flipped;
-  };
   const auto flipped = [&](const Eigen::Matrix4d& pose) {
     return flips_normals(compared, reference, engine.tree(), pose, o.seed);
   };
-  const auto better = [](const Scored& a, const Scored& b) {
-    if (a.flipped != b.flipped) return !a.flipped;
-    return a.result.rms_mm < b.result.rms_mm;
-  };
-  std::vector<Scored> screened;
+  std::vector<Hypothesis> screened;
   for (const Candidate& c : candidates(compared, reference, engine, o)) {
     AlignmentResult r = engine.run(compared.points, c.pose, screen);
     const bool f = flipped(r.matrix);
@@ -204,16 +209,63 @@ AlignmentResult coarse_with_engine(const geom::PointCloud& compared,
   if (screened.empty()) throw InputError(kWhere, "no strategy produced a candidate pose");
   // Stable: ties keep the candidate order (axes hypotheses first, then features).
   std::stable_sort(screened.begin(), screened.end(), better);
-  std::optional<Scored> best;
+  std::vector<Hypothesis> finalists;
   for (std::size_t k = 0; k < std::min(kFinalists, screened.size()); ++k) {
     AlignmentResult r = engine.run(compared.points, screened[k].result.matrix, refine);
     r.iterations += screened[k].result.iterations;
     const bool f = flipped(r.matrix);
-    Scored candidate{std::move(r), screened[k].method, f};
-    if (!best || better(candidate, *best)) best = std::move(candidate);
+    finalists.push_back({std::move(r), screened[k].method, f});
   }
-  best->result.method = "coarse: " + best->method;
-  return best->result;
+  std::stable_sort(finalists.begin(), finalists.end(), better);
+  return finalists;
+}
+
+AlignmentResult coarse_with_engine(const geom::PointCloud& compared,
+                                   const geom::PointCloud& reference,
+                                   const detail::IcpEngine& engine, const CoarseOptions& o) {
+  Hypothesis best = coarse_finalists(compared, reference, engine, o).front();
+  best.result.method = "coarse: " + best.method;
+  return best.result;
+}
+
+// Every finalist of the coarse stage gets the full ICP; the best fit_score wins (poses that
+// flip the normals last). Hypotheses within kTieTolerance of the winner's score whose pose
+// lies more than max(kTieMinOffsetMm, kTieOffsetScores x the winner's score) away are
+// reported as ties: the data cannot tell them apart (a periodic surface, a symmetric part).
+constexpr double kTieTolerance = 0.05;
+constexpr double kTieMinOffsetMm = 1.0;
+constexpr double kTieOffsetScores = 5.0;
+constexpr std::size_t kScoreSamples = 2000;
+
+AlignmentResult refine_hypotheses(const geom::PointCloud& compared, const detail::IcpEngine& engine,
+                                  std::vector<Hypothesis> finalists, const CoarseOptions& coarse,
+                                  const IcpOptions& icp_options) {
+  const std::vector<Eigen::Vector3d> sample =
+      detail::score_sample(compared.points, kScoreSamples, coarse.seed);
+  std::vector<double> score(finalists.size());
+  for (std::size_t k = 0; k < finalists.size(); ++k) {
+    AlignmentResult fine = engine.run(compared.points, finalists[k].result.matrix, icp_options);
+    fine.iterations += finalists[k].result.iterations;
+    finalists[k].result = std::move(fine);
+    score[k] = detail::fit_score(sample, engine.tree(), finalists[k].result.matrix, coarse.overlap);
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < finalists.size(); ++k) {
+    const bool flip_k = finalists[k].flipped, flip_b = finalists[best].flipped;
+    if (flip_k != flip_b ? !flip_k : score[k] < score[best]) best = k;
+  }
+  AlignmentResult out = finalists[best].result;
+  out.method = "auto (coarse: " + finalists[best].method + ") + " + out.method;
+  const double min_offset = std::max(kTieMinOffsetMm, kTieOffsetScores * score[best]);
+  for (std::size_t k = 0; k < finalists.size(); ++k) {
+    if (k == best || finalists[k].flipped != finalists[best].flipped) continue;
+    if (score[k] > (1.0 + kTieTolerance) * score[best]) continue;
+    const double offset = detail::pose_offset(sample, out.matrix, finalists[k].result.matrix);
+    if (offset <= min_offset) continue;  // the same pose, reached from another start
+    if (out.tied_hypotheses == 0 || offset < out.tie_offset_mm) out.tie_offset_mm = offset;
+    ++out.tied_hypotheses;
+  }
+  return out;
 }
 
 tbb::task_arena make_arena(int threads) {
@@ -243,10 +295,9 @@ AlignmentResult auto_align(const geom::PointCloud& compared, const geom::PointCl
   tbb::task_arena arena = make_arena(icp_options.threads);
   return arena.execute([&] {
     const detail::IcpEngine engine(reference, true);
-    const AlignmentResult coarse = coarse_with_engine(compared, reference, engine, coarse_options);
-    AlignmentResult fine = engine.run(compared.points, coarse.matrix, icp_options);
-    fine.method = "auto (" + coarse.method + ") + " + fine.method;
-    return fine;
+    return refine_hypotheses(compared, engine,
+                             coarse_finalists(compared, reference, engine, coarse_options),
+                             coarse_options, icp_options);
   });
 }
 

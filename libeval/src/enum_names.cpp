@@ -43,11 +43,12 @@ std::vector<std::string> names_of(const NameTable<Enum, N>& table) {
   return out;
 }
 
-constexpr NameTable<AlignMethod, 5> kAlignMethods{{{AlignMethod::None, "none"},
+constexpr NameTable<AlignMethod, 6> kAlignMethods{{{AlignMethod::None, "none"},
                                                    {AlignMethod::Pairs, "pairs"},
                                                    {AlignMethod::Icp, "icp"},
                                                    {AlignMethod::Auto, "auto"},
-                                                   {AlignMethod::Best, "best"}}};
+                                                   {AlignMethod::Best, "best"},
+                                                   {AlignMethod::Placement, "placement"}}};
 constexpr NameTable<Metric, 7> kMetrics{{{Metric::C2M, "c2m"},
                                          {Metric::C2MSigned, "c2m_signed"},
                                          {Metric::C2C, "c2c"},

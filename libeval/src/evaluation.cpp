@@ -77,6 +77,9 @@ AlignmentResult align(const geom::PointCloud& compared, const geom::PointCloud& 
       if (from_start.rms_mm < best.rms_mm) best = std::move(from_start);
       return best;
     }
+    case AlignMethod::Placement:
+      return placement_align(compared, reference, options.initial_pose, options.placement,
+                             options.coarse, options.icp);
   }
   throw Error("evaluation", "unknown alignment method");
 }

@@ -66,8 +66,12 @@ GpHyperparameters hyperparameters(const GpObservations& o, const GpImplicitSurfa
   GpHyperparameters h;
   h.value_noise = opt.value_noise;
   h.gradient_noise = opt.gradient_noise;
-  h.length_scale = opt.length_scale > 0.0 ? opt.length_scale : 20.0;
-  h.signal_std = opt.signal_std > 0.0 ? opt.signal_std : 10.0;
+  h.length_scale = opt.length_scale > 0.0
+                       ? opt.length_scale
+                       : (opt.initial_length_scale > 0.0 ? opt.initial_length_scale : 20.0);
+  h.signal_std = opt.signal_std > 0.0
+                     ? opt.signal_std
+                     : (opt.initial_signal_std > 0.0 ? opt.initial_signal_std : 10.0);
   if (opt.length_scale > 0.0 && opt.signal_std > 0.0) return h;
   GpFitOptions fit = opt.fit;
   if (opt.length_scale > 0.0) fit.min_length_scale = fit.max_length_scale = opt.length_scale;

@@ -71,6 +71,12 @@ GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
     lo = lo.cwiseMin(local);
     hi = hi.cwiseMax(local);
   }
+  for (const Eigen::Vector3d& point : options.footprint_points) {
+    if (!point.allFinite()) throw InputError("GPIS", "a footprint point is not finite");
+    const Eigen::Vector3d local = rotation.transpose() * (point - c);
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+  }
   if (hi.x() - lo.x() < 1e-9 || hi.y() - lo.y() < 1e-9) {
     throw InputError("GPIS", "the contacts span no area over their mean plane");
   }
@@ -121,10 +127,10 @@ GpisReconstruction reconstruct_gpis(const GpImplicitSurface& surface,
                             norm > 0.0 ? Eigen::Vector3d(gradient / norm) : surface.plane_normal();
                       }
                     });
-  out.sigma = surface.stddevs(out.mesh.vertices);
+  if (options.sigma) out.sigma = surface.stddevs(out.mesh.vertices);
   out.mesh_seconds = seconds_since(start);
 
-  if (closed) {
+  if (closed || !options.nurbs) {
     return GpisReconstruction{std::move(out.mesh),
                               std::move(out.sigma),
                               std::nullopt,

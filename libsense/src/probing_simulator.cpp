@@ -112,18 +112,34 @@ class Session {
     const std::vector<GridPoint> order = serpentine(result_.plan);
     check_reach(order);
     check_under_plan(order);
-    Eigen::Vector3d at(order.front().xy.x(), order.front().xy.y(), hover_z_);
-    const Eigen::Vector4d q0 = solve(at, order.front());
-    const int hover_frames = static_cast<int>(std::ceil(motion_.hover_duration_s / dt_));
-    for (int i = 0; i < hover_frames; ++i) emit(q0, nullptr, false, Eigen::Vector3d::Zero());
-    for (const GridPoint& point : order) {
-      const Eigen::Vector3d hover(point.xy.x(), point.xy.y(), hover_z_);
-      transit(at, hover, point);
-      result_.approaches.push_back(approach(point));
-      at = hover;
-    }
+    for (const GridPoint& point : order) visit(point);
     return std::move(result_);
   }
+
+  // One approach: the hover (calibration) before the first, then transit at hover height,
+  // descent, hold and retreat. run() is visit() over the plan in serpentine order.
+  const ApproachTruth& visit(const GridPoint& point) {
+    if (!started_) {
+      at_ = Eigen::Vector3d(point.xy.x(), point.xy.y(), hover_z_);
+      const Eigen::Vector4d q0 = solve(at_, point);
+      const int hover_frames = static_cast<int>(std::ceil(motion_.hover_duration_s / dt_));
+      for (int i = 0; i < hover_frames; ++i) emit(q0, nullptr, false, Eigen::Vector3d::Zero());
+      started_ = true;
+    }
+    const Eigen::Vector3d hover(point.xy.x(), point.xy.y(), hover_z_);
+    transit(at_, hover, point);
+    result_.approaches.push_back(approach(point));
+    at_ = hover;
+    return result_.approaches.back();
+  }
+
+  // Throws InputError("grid plan", ...) when the point is out of reach at hover height or
+  // at the deepest descent (as run() checks every planned point first).
+  void check_point(const GridPoint& point) const { check_reach({point}); }
+
+  ProbingSimulation& result() { return result_; }
+  double hover_z() const { return hover_z_; }
+  double lowest_z() const { return lowest_z_; }
 
  private:
   static OmxGeometry arm_geometry(const ProbingSimulationOptions& o, const GridPlan& plan) {
@@ -313,10 +329,69 @@ class Session {
   bool first_frame_ = true;
   double previous_indentation_ = 0.0;
   Eigen::Matrix3d previous_orientation_ = Eigen::Matrix3d::Identity();
+  bool started_ = false;
+  Eigen::Vector3d at_ = Eigen::Vector3d::Zero();
   ProbingSimulation result_;
 };
 
 }  // namespace
+
+struct ProbingSession::Impl {
+  Impl(const geom::Mesh& mesh, const GridPlan& plan, const ProbingSimulationOptions& o)
+      : options(o), session(mesh, plan, options) {}
+  ProbingSimulationOptions options;  // before session: it keeps a reference
+  Session session;
+};
+
+namespace {
+
+GridPlan session_plan(double module_offset_mm, double spacing_mm) {
+  if (!std::isfinite(module_offset_mm)) {
+    throw InputError("probe", "the module offset must be finite");
+  }
+  if (!positive(spacing_mm)) {
+    throw InputError("grid plan", "spacing must be a positive number of mm");
+  }
+  GridPlan plan;
+  plan.rows = 1;
+  plan.cols = 0;
+  plan.spacing = spacing_mm;
+  plan.module_offset = module_offset_mm;
+  return plan;
+}
+
+}  // namespace
+
+ProbingSession::ProbingSession(const geom::Mesh& mesh, double module_offset_mm,
+                               const ProbingSimulationOptions& options, double spacing_mm) {
+  options.module.validate();
+  options.motion.validate();
+  options.barometer.validate();
+  if (mesh.empty()) throw InputError("mesh", "the mesh has no triangles");
+  impl_ = std::make_unique<Impl>(mesh, session_plan(module_offset_mm, spacing_mm), options);
+}
+
+ProbingSession::~ProbingSession() = default;
+ProbingSession::ProbingSession(ProbingSession&&) noexcept = default;
+ProbingSession& ProbingSession::operator=(ProbingSession&&) noexcept = default;
+
+const ApproachTruth& ProbingSession::probe(const Eigen::Vector2d& xy) {
+  if (!xy.allFinite()) throw InputError("probe", "the approach point must be finite");
+  GridPlan& plan = impl_->session.result().plan;
+  GridPoint point;
+  point.row = 0;
+  point.col = plan.cols;
+  point.xy = xy;
+  impl_->session.check_point(point);
+  plan.points.push_back(point);
+  plan.cols += 1;
+  return impl_->session.visit(point);
+}
+
+const ProbingSimulation& ProbingSession::simulation() const { return impl_->session.result(); }
+
+double ProbingSession::hover_z() const { return impl_->session.hover_z(); }
+double ProbingSession::lowest_z() const { return impl_->session.lowest_z(); }
 
 void ProbingMotionOptions::validate() const {
   require(positive(rate_hz), "rate_hz must be a positive number");

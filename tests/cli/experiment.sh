@@ -34,6 +34,18 @@ for f in t51/table-5.1.md t51/surface1_c2m.png t51/surface5_c2m.png \
   [ -s "$tmp/$f" ] || { echo "missing $f"; exit 1; }
 done
 
+# The default alignment is the user's (placement), reported per row with the oracle's C/M
+# beside it, and the table counts the fallbacks to the automatic alignment.
+"$py" - "$tmp/t51/table.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+a = t["alignment"]
+assert a["method"] == "placement" and a["rows"] == 5 and "fallbacks" in a, a
+for row in t["rows"]:
+    assert row["alignment"]["method"].startswith("placement (3 mm, 2 deg)"), row["alignment"]
+    assert row["oracle"]["c2m"]["mean"] > 0, row["name"]
+PY
+
 cmp_py="$(dirname "${BASH_SOURCE[0]}")/lib/experiment_compare.py"
 spread="$testdata/expected/experiment-spread.json"
 

@@ -127,8 +127,9 @@ TEST(EvaluationNames, EveryEnumRoundTrips) {
 }
 
 TEST(EvaluationNames, UnknownNamesListTheAcceptedOnesAndTheirOption) {
-  EXPECT_EQ(message_of([] { parse_align_method("Auto"); }),
-            "--align: unknown alignment method 'Auto' (valid: none, pairs, icp, auto, best)");
+  EXPECT_EQ(
+      message_of([] { parse_align_method("Auto"); }),
+      "--align: unknown alignment method 'Auto' (valid: none, pairs, icp, auto, best, placement)");
   EXPECT_EQ(message_of([] { parse_sign_rule("cc", "sign"); }),
             "sign: unknown sign rule 'cc' (valid: robust, cloudcompare)");
   EXPECT_EQ(message_of([] { parse_icp_kind("planar"); }),

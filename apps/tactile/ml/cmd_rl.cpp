@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "line_plot.hpp"
+#include "rl_commands.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/rl/evaluate.hpp"
@@ -29,33 +30,24 @@
 #include "tactile/sense/numeric_table.hpp"
 
 namespace tactile::cli {
+
+nlohmann::json RlEnvChoice::to_json() const {
+  return {{"env", env},
+          {"surface", surface},
+          {"mesh", mesh},
+          {"incremental", incremental},
+          {"thesis_observation", thesis_observation}};
+}
+
 namespace {
 
 constexpr int kEpisodeSteps = 50;  // the thesis' episodes
-
-// Which environment, and for `pressure` which surface (written to DIR/env.json by
-// `train`, the defaults of `eval`).
-struct EnvChoice {
-  std::string env = "reach";
-  std::string surface = "3";  // a reference surface, unless mesh is given
-  std::string mesh;
-  bool incremental = false;
-  bool thesis_observation = false;  // the thesis' 8 values, without the last command
-
-  nlohmann::json to_json() const {
-    return {{"env", env},
-            {"surface", surface},
-            {"mesh", mesh},
-            {"incremental", incremental},
-            {"thesis_observation", thesis_observation}};
-  }
-};
 
 // Builds environments; the pressure task's surface (probing simulation + reconstruction)
 // is computed once and shared by every copy.
 class EnvFactory {
  public:
-  explicit EnvFactory(const EnvChoice& choice) : choice_(choice) {
+  explicit EnvFactory(const RlEnvChoice& choice) : choice_(choice) {
     if (choice.env == "pressure") {
       const rl::PressureSurfaceOptions options = rl::PressureSurfaceOptions::defaults();
       surface_ = choice.mesh.empty() ? rl::PressureSurface::reference(choice.surface, options)
@@ -82,11 +74,11 @@ class EnvFactory {
   }
 
  private:
-  EnvChoice choice_;
+  RlEnvChoice choice_;
   std::shared_ptr<const rl::PressureSurface> surface_;
 };
 
-void add_env_options(CLI::App* app, EnvChoice& choice) {
+void add_env_options(CLI::App* app, RlEnvChoice& choice) {
   app->add_option("--env", choice.env, "environment: reach, pressure")->capture_default_str();
   app->add_option("--surface", choice.surface, "pressure: reference surface name")
       ->capture_default_str();
@@ -114,54 +106,39 @@ void write_training_curves(const std::string& dir, const std::vector<rl::UpdateL
                            {"Mean episode length (Figure 5.5)", "iteration", "steps", 900, 600});
 }
 
-// --iterations, --n-steps and --log-std-init default to the environment's training recipe
-// (training_recipe.hpp): `rl train --env pressure` alone trains the documented policy.
-struct TrainOptions {
-  EnvChoice env;
-  int iterations = 0;
-  int envs = 1;
-  int n_steps = 0;
-  std::uint64_t seed = 0;
-  double log_std_init = 0.0;
-  std::string output;
-};
-
-// Fills the options not given on the command line from the environment's recipe.
-void default_train_from_recipe(TrainOptions& o, const CLI::App& t) {
-  const rl::TrainingRecipe recipe = rl::training_recipe(o.env.env);
-  if (t.count("--iterations") == 0) o.iterations = recipe.iterations;
-  if (t.count("--n-steps") == 0) o.n_steps = recipe.n_steps;
-  if (t.count("--log-std-init") == 0) o.log_std_init = recipe.log_std_init;
-}
-
 void print_progress(const rl::UpdateLog& log, int iterations, double elapsed_s) {
   const double eta = elapsed_s / log.iteration * (iterations - log.iteration);
   std::printf("%s | ETA %.0f s\n", rl::format_update_log(log).c_str(), eta);
   std::fflush(stdout);
 }
 
-int run_train(const TrainOptions& o) {
+}  // namespace
+
+std::vector<rl::UpdateLog> rl_train(const RlTrainOptions& o) {
   if (o.output.empty()) throw InputError("rl train", "an output folder -o DIR is required");
-  if (o.iterations < 1 || o.envs < 1 || o.n_steps < 1) {
+  const rl::TrainingRecipe recipe = rl::training_recipe(o.env.env);  // unknown names fail here
+  const int iterations = o.iterations.value_or(recipe.iterations);
+  const int n_steps = o.n_steps.value_or(recipe.n_steps);
+  const double log_std_init = o.log_std_init.value_or(recipe.log_std_init);
+  if (iterations < 1 || o.envs < 1 || n_steps < 1) {
     throw InputError("rl train", "--iterations, --envs and --n-steps must be at least 1");
   }
-  const EnvFactory factory(o.env);  // unknown names fail before any work
+  const EnvFactory factory(o.env);  // the pressure task's surface, once for every copy
   rl::SyncVectorEnv envs = rl::SyncVectorEnv::make(o.envs, [&](int) { return factory.make(); });
   rl::PpoOptions options;
-  options.n_steps = o.n_steps;
+  options.n_steps = n_steps;
   options.seed = o.seed;
-  options.log_std_init = o.log_std_init;
+  options.log_std_init = log_std_init;
   rl::PpoTrainer trainer(envs, options);
   std::printf("training: %d updates x %d steps x %d copies, initial log sigma %g, seed %llu\n",
-              o.iterations, o.n_steps, o.envs, o.log_std_init,
-              static_cast<unsigned long long>(o.seed));
+              iterations, n_steps, o.envs, log_std_init, static_cast<unsigned long long>(o.seed));
   const auto start = std::chrono::steady_clock::now();
   std::vector<rl::UpdateLog> logs;
-  for (int i = 0; i < o.iterations; ++i) {
+  for (int i = 0; i < iterations; ++i) {
     logs.push_back(trainer.iterate());
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    print_progress(logs.back(), o.iterations, elapsed);
+    print_progress(logs.back(), iterations, elapsed);
   }
   trainer.save(o.output);
   rl::write_training_log_csv(o.output + "/training_log.csv", logs);
@@ -172,18 +149,10 @@ int run_train(const TrainOptions& o) {
       "policy written to %s (policy.pt, policy.json, env.json, training_log.csv, "
       "reward_curve.png, episode_length_curve.png)\n",
       o.output.c_str());
-  return 0;
+  return logs;
 }
 
-struct EvalOptions {
-  EnvChoice env;
-  std::string policy;
-  int episodes = 10;
-  std::uint64_t seed = 1000000;  // away from training seeds
-  std::string json;
-};
-
-int run_eval(const EvalOptions& o) {
+nlohmann::json rl_eval(const RlEvalOptions& o) {
   if (o.policy.empty()) throw InputError("rl eval", "a policy folder --policy DIR is required");
   if (o.episodes < 1) throw InputError("rl eval", "--episodes must be at least 1");
   const rl::SavedPolicy policy = rl::SavedPolicy::load(o.policy);
@@ -203,33 +172,26 @@ int run_eval(const EvalOptions& o) {
       *env, [&](const rl::Obs& obs) { return policy.act(obs); }, eval);
   std::printf("%d episodes: mean episode reward %.4f, mean episode length %.2f\n", o.episodes,
               r.mean_episode_reward, r.mean_episode_length);
+  nlohmann::json j = {{"env", o.env.env},
+                      {"environment", o.env.to_json()},
+                      {"policy", o.policy},
+                      {"seed", o.seed},
+                      {"episodes", o.episodes},
+                      {"mean_episode_reward", r.mean_episode_reward},
+                      {"mean_episode_length", r.mean_episode_length}};
+  for (const rl::EpisodeStats& e : r.episodes) {
+    j["episode_rewards"].push_back(e.total_reward);
+    j["episode_lengths"].push_back(e.length);
+  }
   if (!o.json.empty()) {
-    nlohmann::json j = {{"env", o.env.env},
-                        {"environment", o.env.to_json()},
-                        {"policy", o.policy},
-                        {"seed", o.seed},
-                        {"episodes", o.episodes},
-                        {"mean_episode_reward", r.mean_episode_reward},
-                        {"mean_episode_length", r.mean_episode_length}};
-    for (const rl::EpisodeStats& e : r.episodes) {
-      j["episode_rewards"].push_back(e.total_reward);
-      j["episode_lengths"].push_back(e.length);
-    }
     geom::write_file_atomically(o.json, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   }
-  return 0;
+  return j;
 }
-
-struct BaselineOptions {
-  EnvChoice env{"pressure", "3", "", false};
-  int episodes = 200;
-  std::uint64_t seed = 1000000;  // held-out episodes, as `eval`
-  std::string json;
-};
 
 // The hand-made controllers of pressure_baselines.hpp, tuned on episodes 0..N-1 and
 // evaluated on the held-out episodes SEED..SEED+N-1.
-int run_baselines(const BaselineOptions& o) {
+nlohmann::json rl_baselines(const RlBaselineOptions& o) {
   if (o.env.env != "pressure")
     throw InputError("rl baselines", "only --env pressure has baselines");
   if (o.episodes < 1) throw InputError("rl baselines", "--episodes must be at least 1");
@@ -267,8 +229,10 @@ int run_baselines(const BaselineOptions& o) {
   if (!o.json.empty()) {
     geom::write_file_atomically(o.json, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   }
-  return 0;
+  return j;
 }
+
+namespace {
 
 struct ActOptions {
   std::string policy;
@@ -337,7 +301,7 @@ int run_act(const ActOptions& o) {
 }
 
 // `eval` takes the environment the policy was trained on (DIR/env.json) unless told.
-void default_env_from_policy(EvalOptions& o, const CLI::App& e) {
+void default_env_from_policy(RlEvalOptions& o, const CLI::App& e) {
   if (o.policy.empty()) return;
   const std::string path = o.policy + "/env.json";
   std::ifstream in(path);
@@ -362,7 +326,7 @@ void default_env_from_policy(EvalOptions& o, const CLI::App& e) {
 Command add_rl_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand("rl", "Train (PPO) and evaluate control policies");
   app->require_subcommand(1);
-  auto train = std::make_shared<TrainOptions>();
+  auto train = std::make_shared<RlTrainOptions>();
   CLI::App* t = app->add_subcommand(
       "train",
       "Train a PPO policy from scratch. The defaults are the environment's recipe (doc/rl.md): "
@@ -377,14 +341,14 @@ Command add_rl_command(CLI::App& parent) {
                 "initial log sigma of the policy [recipe: pressure -1, reach 0]");
   t->add_option("--seed", train->seed, "seed of everything random")->capture_default_str();
   t->add_option("-o,--output", train->output, "output folder (policy.pt, policy.json, log)");
-  auto eval = std::make_shared<EvalOptions>();
+  auto eval = std::make_shared<RlEvalOptions>();
   CLI::App* e = app->add_subcommand("eval", "Evaluate a saved policy's deterministic action");
   e->add_option("--policy", eval->policy, "policy folder written by `rl train`");
   add_env_options(e, eval->env);
   e->add_option("--episodes", eval->episodes, "episodes to run")->capture_default_str();
   e->add_option("--seed", eval->seed, "episode k is reset with SEED + k")->capture_default_str();
   e->add_option("--json", eval->json, "write mean_episode_reward, mean_episode_length, episodes");
-  auto baselines = std::make_shared<BaselineOptions>();
+  auto baselines = std::make_shared<RlBaselineOptions>();
   CLI::App* b = app->add_subcommand(
       "baselines", "Tune and evaluate the fixed-offset and proportional pressure controllers");
   add_env_options(b, baselines->env);
@@ -405,13 +369,17 @@ Command add_rl_command(CLI::App& parent) {
   a->add_option("-o,--output", act->output, "CSV of the actions (t, action_0, ...)");
   return {app, [train, eval, baselines, act, t, e, b, a] {
             if (t->parsed()) {
-              default_train_from_recipe(*train, *t);
-              return run_train(*train);
+              rl_train(*train);
+              return 0;
             }
-            if (b->parsed()) return run_baselines(*baselines);
+            if (b->parsed()) {
+              rl_baselines(*baselines);
+              return 0;
+            }
             if (a->parsed()) return run_act(*act);
             default_env_from_policy(*eval, *e);
-            return run_eval(*eval);
+            rl_eval(*eval);
+            return 0;
           }};
 }
 

@@ -18,8 +18,7 @@
 
 #include "commands.hpp"
 #include "eval_report.hpp"
-#include "experiments.hpp"
-#include "pressure_controller_cli.hpp"
+#include "ml_experiments.hpp"
 #include "report_util.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/contact_csv.hpp"
@@ -30,13 +29,6 @@
 
 namespace tactile::cli {
 namespace {
-
-struct Table54Options {
-  ExperimentSettings settings;
-  ControllerSettings controller;
-  std::string method = "hermite";
-  std::string surfaces = "1,2,3,4,5";
-};
 
 // ProbingMotionOptions' default contact trigger: a hold reading at least this touches.
 constexpr double kContactTriggerCounts = 30.0;
@@ -231,30 +223,25 @@ std::string markdown(const std::vector<SurfaceResult>& results, const Table54Opt
   return out.str();
 }
 
-int run_table54(const Table54Options& o) {
+SurfaceResult run_surface(const SurfaceCase& surface, std::uint64_t seed, const Table54Options& o,
+                          nlohmann::json& controller_description) {
   const ExperimentSettings& s = o.settings;
-  const std::vector<SurfaceCase> surfaces = select_thesis_surfaces(o.surfaces);
-  if (o.controller.policy.empty() == o.controller.controller.empty()) {
-    throw InputError("--policy", "give either a policy directory or --controller proportional");
-  }
-  std::vector<SurfaceResult> results;
-  nlohmann::json controller_description;
-  std::uint64_t index = 0;
-  for (const SurfaceCase& surface : surfaces) {
-    SurfaceResult r;
-    r.surface = surface;
-    const std::uint64_t seed = s.seed + 1000 * index++;  // table-5.1's seed of this surface
-    log_stage(surface.name + ": first pass (probing, table-5.1)");
-    const ProbedSurface probed = probe_surface(surface, s, seed);
-    r.first = reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s);
-    log_stage(surface.name + ": aligned approaches and pressure adjustment");
-    controller_description = adjust_surface(r, probed, o, seed);
-    log_stage(surface.name + ": " + std::to_string(r.summary.in_contact) + " of " +
-              std::to_string(r.summary.grid_points) + " contacts aligned (" +
-              std::to_string(r.summary.settled) + " settled); reconstruct and evaluate");
-    r.adjusted = reconstruct_and_evaluate(probed.truth, r.contacts, o.method, s);
-    results.push_back(std::move(r));
-  }
+  SurfaceResult r;
+  r.surface = surface;
+  log_stage(surface.name + ": first pass (probing, table-5.1)");
+  const ProbedSurface probed = probe_surface(surface, s, seed);
+  r.first = reconstruct_and_evaluate(probed.truth, probed.contacts.contacts, o.method, s);
+  log_stage(surface.name + ": aligned approaches and pressure adjustment");
+  controller_description = adjust_surface(r, probed, o, seed);
+  log_stage(surface.name + ": " + std::to_string(r.summary.in_contact) + " of " +
+            std::to_string(r.summary.grid_points) + " contacts aligned (" +
+            std::to_string(r.summary.settled) + " settled); reconstruct and evaluate");
+  r.adjusted = reconstruct_and_evaluate(probed.truth, r.contacts, o.method, s);
+  return r;
+}
+
+nlohmann::json table_json(const std::vector<SurfaceResult>& results, const Table54Options& o,
+                          const nlohmann::json& controller_description) {
   nlohmann::json rows = nlohmann::json::array(), first_rows = nlohmann::json::array();
   for (const SurfaceResult& r : results) {
     nlohmann::json row = table_row_json(r.surface.name, r.adjusted);
@@ -263,41 +250,47 @@ int run_table54(const Table54Options& o) {
     first_rows.push_back(table_row_json(r.surface.name, r.first));
   }
   const rl::AdjustmentOptions& a = o.controller.adjustment;
-  const nlohmann::json table = {{"experiment", "table-5.4"},
-                                {"rows", rows},
-                                {"rows_first_pass", first_rows},
-                                {"settings",
-                                 {{"seed", s.seed},
-                                  {"spacing_mm", s.spacing},
-                                  {"noise", s.noise.profile},
-                                  {"resolution_mm", s.resolution},
-                                  {"eval_samples", s.eval_samples},
-                                  {"align", s.align},
-                                  {"method", o.method},
-                                  {"controller", controller_description},
-                                  {"band", {a.band_min_counts, a.band_max_counts}},
-                                  {"settle_readings", a.settle_readings},
-                                  {"max_steps", a.max_steps}}}};
-
-  std::filesystem::create_directories(s.output);
-  const std::filesystem::path dir(s.output);
-  geom::StagedOutputs outputs;
-  outputs.stage((dir / "table.json").string(),
-                [&](const std::string& tmp) { write_json(tmp, table); });
-  const std::string md = markdown(results, o, controller_description);
-  outputs.stage((dir / "table-5.4.md").string(),
-                [&](const std::string& tmp) { write_text(tmp, md); });
-  for (const SurfaceResult& r : results) {
-    outputs.stage((dir / (r.surface.name + "_adjusted.csv")).string(),
-                  [&](const std::string& tmp) { geom::write_contact_list_csv(tmp, r.contacts); });
-  }
-  outputs.commit();
-  log_stage("done");
-  std::fputs(md.c_str(), stdout);
-  return 0;
+  nlohmann::json settings = settings_json(o.settings);
+  settings["method"] = o.method;
+  settings["controller"] = controller_description;
+  settings["band"] = {a.band_min_counts, a.band_max_counts};
+  settings["settle_readings"] = a.settle_readings;
+  settings["max_steps"] = a.max_steps;
+  return {{"experiment", "table-5.4"},
+          {"rows", rows},
+          {"rows_first_pass", first_rows},
+          {"settings", settings},
+          {"alignment", alignment_summary(rows, o.settings)},
+          {"alignment_first_pass", alignment_summary(first_rows, o.settings)}};
 }
 
 }  // namespace
+
+ExperimentFiles run_table54(const Table54Options& o) {
+  const std::vector<SurfaceCase> surfaces = select_thesis_surfaces(o.surfaces);
+  if (o.controller.policy.empty() == o.controller.controller.empty()) {
+    throw InputError("--policy", "give either a policy directory or --controller proportional");
+  }
+  std::vector<SurfaceResult> results;
+  nlohmann::json controller_description;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    // table-5.1's seed of this surface
+    results.push_back(
+        run_surface(surfaces[i], surface_seed(o.settings, i), o, controller_description));
+  }
+  ExperimentOutputs outputs(o.settings.output);
+  const nlohmann::json table = table_json(results, o, controller_description);
+  outputs.table(
+      "Table 5.4 in simulation: alignment and pressure adjustment (thesis and first pass "
+      "beside)",
+      "table.json", table, "table-5.4.md",
+      markdown(results, o, controller_description) + alignment_markdown(table["rows"]));
+  for (const SurfaceResult& r : results) {
+    outputs.file(r.surface.name + "_adjusted.csv",
+                 [&](const std::string& tmp) { geom::write_contact_list_csv(tmp, r.contacts); });
+  }
+  return outputs.commit();
+}
 
 Command add_table54_command(CLI::App& experiment) {
   auto o = std::make_shared<Table54Options>();
@@ -309,7 +302,7 @@ Command add_table54_command(CLI::App& experiment) {
   add_controller_options(*app, o->controller);
   add_patch_method_option(*app, o->method);
   app->add_option("--surfaces", o->surfaces, "which surfaces, e.g. 1,3")->capture_default_str();
-  return {app, [o] { return run_table54(*o); }};
+  return {app, [o] { return print_experiment_result(run_table54(*o)); }};
 }
 
 }  // namespace tactile::cli

@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 
+#include "experiments.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/patch_grid.hpp"
@@ -80,10 +81,8 @@ std::vector<ConfigKey> make_schema() {
           with_none(geom::patch_method_names())),
       key("evaluation.points", Type::Integer, 100000, 20000,
           "points sampled on each reconstruction (the truth gets twice as many)", 100, 10000000),
-      key("evaluation.align", Type::Text, "best", "best", "alignment before the distances", -1e300,
-          1e300,
-          {eval::to_string(eval::AlignMethod::Auto), eval::to_string(eval::AlignMethod::Icp),
-           eval::to_string(eval::AlignMethod::Best)}),
+      key("evaluation.align", Type::Text, "placement", "placement",
+          "alignment before the distances", -1e300, 1e300, experiment_align_names()),
       list_key("sensitivity.surfaces", "1,2,3,4,5", "1,3,5", "surfaces of the sensitivity study",
                kSurfaces),
       list_key("sensitivity.spacings_mm", "10,15,20,25,30", "10,15,20,25,30",
@@ -108,10 +107,12 @@ std::vector<ConfigKey> make_schema() {
           "PPO updates of 2048 steps on the pressure task", 1, 100000),
       key("pressure.eval_episodes", Type::Integer, 100, 50,
           "held-out episodes of the policy's and the baselines' evaluation", 1, 100000),
-      key("texture.runs", Type::Integer, 25, 3, "training executions per trajectory and texture", 1,
+      key("texture.runs", Type::Integer, 20, 3, "training executions per trajectory and texture", 1,
           1000),
       key("texture.val_runs", Type::Integer, 5, 2,
           "validation executions per trajectory and texture", 1, 1000),
+      key("texture.test_runs", Type::Integer, 5, 2,
+          "test executions per trajectory and texture (the reported accuracies)", 1, 1000),
       key("texture.trajectories", Type::Integer, 3, 1, "trajectories per texture", 1, 20),
       key("texture.hidden", Type::Integer, 64, 16, "LSTM units per layer (thesis: 200)", 1, 1024),
       key("texture.epochs", Type::Integer, 60, 6, "maximum training epochs", 1, 1000),

@@ -1,6 +1,7 @@
 #pragma once
 // The run functions of the registered stages (stage_*.cpp). Each writes into
 // context.folder, throws InputError / Error on failure, and lists what it wrote.
+#include "experiment_outputs.hpp"
 #include "stage.hpp"
 
 namespace tactile::cli::pipeline {
@@ -21,10 +22,7 @@ StageOutputs run_rl_pressure_stage(const StageContext& context);
 // `tactile experiment section-5.5` (stage_texture.cpp): texture data, classifiers, table.
 StageOutputs run_section55_stage(const StageContext& context);
 
-// Formats a configuration value as a command-line argument ("20", "1,3", "hermite").
-std::string argument(const nlohmann::json& value);
-
-// Throws Error(stage, "...see LOG") when a subcommand returned non-zero.
-void require_success(int rc, const std::string& stage, const std::string& log_path);
+// The stage's listing of what an experiment function says it wrote (stage_experiments.cpp).
+StageOutputs listed_outputs(const ExperimentFiles& files);
 
 }  // namespace tactile::cli::pipeline

@@ -1,19 +1,29 @@
 #pragma once
-// Runs one of the toolkit's own subcommands inside this process, exactly as on the command
-// line, with its stdout and stderr going to a log file: the pipeline's stages call the same
-// code as `tactile experiment ...` or `tactile rl train ...` without copying it.
-#include <functional>
+// A stage's log: the pipeline's stages call the toolkit's own functions in this process
+// (the experiments' run_X(options), rl_train, ...), with what that code prints going to the
+// stage's log.txt instead of the terminal, where the progress lines are.
 #include <string>
-#include <vector>
-
-#include "commands.hpp"
 
 namespace tactile::cli::pipeline {
 
-// Adds the command with `add` to a fresh root, parses `args` (without a program name) and
-// runs it with fds 1 and 2 appended to `log_path`. Returns the command's exit code;
-// InputError and other exceptions propagate after the output is restored.
-int run_subcommand(const std::function<Command(CLI::App&)>& add,
-                   const std::vector<std::string>& args, const std::string& log_path);
+// Points fds 1 and 2 at a file (appending) for its lifetime, then restores them.
+class OutputToLog {
+ public:
+  explicit OutputToLog(const std::string& path);
+  ~OutputToLog();
+  OutputToLog(const OutputToLog&) = delete;
+  OutputToLog& operator=(const OutputToLog&) = delete;
+
+ private:
+  int saved_out_ = -1;
+  int saved_err_ = -1;
+};
+
+// work() with its output appended to LOG_PATH; returns what work() returns.
+template <class Work>
+auto with_output_to_log(const std::string& log_path, Work&& work) {
+  const OutputToLog redirect(log_path);
+  return work();
+}
 
 }  // namespace tactile::cli::pipeline

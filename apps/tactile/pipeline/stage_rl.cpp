@@ -1,4 +1,4 @@
-// The PPO stages, in process (ml/cmd_rl.cpp): `tactile rl train` then `tactile rl eval`
+// The PPO stages, through the functions of `tactile rl` (ml/rl_commands.hpp): train, then eval
 // on the reach task (a smoke test of the learner) and on the thesis' pressure task
 // (Section 5.2), with the tuned baselines beside the policy and the training curves of
 // Figures 5.4 and 5.5.
@@ -7,43 +7,25 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "commands.hpp"
-#include "in_process.hpp"
 #include "line_plot.hpp"
+#include "ml/rl_commands.hpp"
 #include "report_util.hpp"
 #include "stage_functions.hpp"
+#include "stage_log.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace tactile::cli::pipeline {
 namespace {
 
-// The rows of training_log.csv (librl's training_log.hpp: iteration, ...,
-// mean_episode_reward (column 10), mean_episode_length (11), ...).
-std::vector<std::vector<double>> read_training_log(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot read the training log");
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string field;
-    std::vector<double> v;
-    while (std::getline(fields, field, ',')) v.push_back(std::stod(field));
-    if (v.size() < 11) throw Error(path, "a line has fewer than 11 columns");
-    rows.push_back(std::move(v));
-  }
-  return rows;
-}
-
 // Mean episode reward per PPO update. The plot's axis starts at 0 and the reach task's
 // rewards are negative: the cost (-reward) is drawn.
-PlotSeries reward_curve(const std::string& path) {
+PlotSeries reward_curve(const std::vector<rl::UpdateLog>& logs) {
   PlotSeries s{"mean episode cost (-reward)", {}, {}};
-  for (const std::vector<double>& v : read_training_log(path)) {
-    s.x.push_back(v[0]);
-    s.y.push_back(-v[9]);
+  for (const rl::UpdateLog& l : logs) {
+    if (!std::isfinite(l.mean_episode_reward)) continue;
+    s.x.push_back(l.iteration);
+    s.y.push_back(-l.mean_episode_reward);
   }
   return s;
 }
@@ -52,18 +34,6 @@ StageOutputs stopped_early() {
   StageOutputs stopped;
   stopped.complete = false;
   return stopped;
-}
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot read");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception&) {
-    throw Error(path, "not valid JSON");
-  }
-  return j;
 }
 
 std::string fixed(const nlohmann::json& value, int digits = 2) {
@@ -76,9 +46,9 @@ std::string fixed(const nlohmann::json& value, int digits = 2) {
 
 // The training statistics (mean reward and length of the last 100 episodes) after
 // `iteration` updates; empty when training was shorter.
-std::vector<double> log_row(const std::string& path, int iteration) {
-  for (const std::vector<double>& v : read_training_log(path)) {
-    if (static_cast<int>(v[0]) == iteration) return {v[9], v[10]};
+std::vector<double> log_row(const std::vector<rl::UpdateLog>& logs, int iteration) {
+  for (const rl::UpdateLog& l : logs) {
+    if (l.iteration == iteration) return {l.mean_episode_reward, l.mean_episode_length};
   }
   return {};
 }
@@ -110,46 +80,41 @@ std::string pressure_table(const nlohmann::json& k, const nlohmann::json& evalua
   return md.str();
 }
 
+RlEnvChoice pressure_env(const StageContext& c) {
+  RlEnvChoice env;
+  env.env = "pressure";
+  env.surface = c.config.at("pressure.surface").get<std::string>();
+  return env;
+}
+
 }  // namespace
 
 StageOutputs run_rl_pressure_stage(const StageContext& c) {
   const auto& k = c.config;
   const std::string log = c.folder + "/log.txt";
-  const std::string policy = c.folder + "/policy";
-  const std::vector<std::string> env = {"--env", "pressure", "--surface",
-                                        argument(k.at("pressure.surface"))};
-  const auto with_env = [&](std::vector<std::string> args) {
-    args.insert(args.begin() + 2, env.begin(), env.end());
-    return args;
-  };
+  RlTrainOptions train;
+  train.env = pressure_env(c);
+  train.iterations = k.at("pressure.iterations").get<int>();
+  train.seed = k.at("seed").get<std::uint64_t>();
+  train.output = c.folder + "/policy";  // the policy of table-5.4 and section-5.5
   c.progress.step(0, 3, "PPO training on the pressure task");
-  require_success(run_subcommand(add_rl_command,
-                                 with_env({"rl", "train", "--iterations",
-                                           argument(k.at("pressure.iterations")), "--log-std-init",
-                                           "-1", "--seed", argument(k.at("seed")), "-o", policy}),
-                                 log),
-                  "rl-pressure", log);
+  const std::vector<rl::UpdateLog> logs = with_output_to_log(log, [&] { return rl_train(train); });
   if (interrupt_requested()) return stopped_early();
   c.progress.step(1, 3, "evaluation on held-out waypoints");
-  const std::string eval_json = c.folder + "/evaluation.json";
-  const std::string episodes = argument(k.at("pressure.eval_episodes"));
-  require_success(run_subcommand(add_rl_command,
-                                 with_env({"rl", "eval", "--policy", policy, "--episodes", episodes,
-                                           "--json", eval_json}),
-                                 log),
-                  "rl-pressure", log);
+  RlEvalOptions eval;
+  eval.env = train.env;
+  eval.policy = train.output;
+  eval.episodes = k.at("pressure.eval_episodes").get<int>();
+  eval.json = c.folder + "/evaluation.json";
+  const nlohmann::json evaluation = with_output_to_log(log, [&] { return rl_eval(eval); });
   if (interrupt_requested()) return stopped_early();
   c.progress.step(2, 3, "tuned baselines");
-  const std::string baselines_json = c.folder + "/baselines.json";
-  require_success(
-      run_subcommand(
-          add_rl_command,
-          with_env({"rl", "baselines", "--episodes", episodes, "--json", baselines_json}), log),
-      "rl-pressure", log);
-  const nlohmann::json evaluation = read_json(eval_json);
-  const nlohmann::json baselines = read_json(baselines_json);
-  const std::string text =
-      pressure_table(k, evaluation, baselines, log_row(policy + "/training_log.csv", 12));
+  RlBaselineOptions tuned;
+  tuned.env = train.env;
+  tuned.episodes = eval.episodes;
+  tuned.json = c.folder + "/baselines.json";
+  const nlohmann::json baselines = with_output_to_log(log, [&] { return rl_baselines(tuned); });
+  const std::string text = pressure_table(k, evaluation, baselines, log_row(logs, 12));
   geom::write_file_atomically(c.folder + "/rl-pressure.md",
                               [&](std::ostream& out) { out << text; });
   nlohmann::json table = {{"policy", evaluation}, {"baselines", baselines}};
@@ -159,7 +124,7 @@ StageOutputs run_rl_pressure_stage(const StageContext& c) {
   out.tables.push_back(
       {"Pressure control: PPO against tuned controllers", "rl-pressure.md", "rl-pressure.json"});
   for (const char* f : {"reward_curve.png", "episode_length_curve.png"}) {
-    std::filesystem::copy_file(policy + "/" + f, c.folder + "/" + f,
+    std::filesystem::copy_file(train.output + "/" + f, c.folder + "/" + f,
                                std::filesystem::copy_options::overwrite_existing);
   }
   out.figures.push_back({"reward_curve.png", "Figure 5.4: mean episode reward per PPO update"});
@@ -174,27 +139,25 @@ StageOutputs run_rl_pressure_stage(const StageContext& c) {
 StageOutputs run_rl_reach_stage(const StageContext& c) {
   const auto& k = c.config;
   const std::string log = c.folder + "/log.txt";
-  const std::string policy = c.folder + "/policy";
+  RlTrainOptions train;
+  train.env.env = "reach";
+  train.iterations = k.at("rl.iterations").get<int>();
+  train.envs = k.at("rl.envs").get<int>();
+  train.n_steps = k.at("rl.n_steps").get<int>();
+  train.seed = k.at("seed").get<std::uint64_t>();
+  train.output = c.folder + "/policy";
   c.progress.step(0, 2, "PPO training");
-  require_success(
-      run_subcommand(
-          add_rl_command,
-          {"rl", "train", "--env", "reach", "--iterations", argument(k.at("rl.iterations")),
-           "--envs", argument(k.at("rl.envs")), "--n-steps", argument(k.at("rl.n_steps")), "--seed",
-           argument(k.at("seed")), "-o", policy},
-          log),
-      "rl-reach", log);
+  const std::vector<rl::UpdateLog> logs = with_output_to_log(log, [&] { return rl_train(train); });
   if (interrupt_requested()) return stopped_early();
   c.progress.step(1, 2, "evaluation of the saved policy");
-  const std::string eval_json = c.folder + "/evaluation.json";
-  require_success(run_subcommand(add_rl_command,
-                                 {"rl", "eval", "--env", "reach", "--policy", policy, "--episodes",
-                                  argument(k.at("rl.eval_episodes")), "--json", eval_json},
-                                 log),
-                  "rl-reach", log);
-  const nlohmann::json evaluation = read_json(eval_json);
+  RlEvalOptions eval;
+  eval.env = train.env;
+  eval.policy = train.output;
+  eval.episodes = k.at("rl.eval_episodes").get<int>();
+  eval.json = c.folder + "/evaluation.json";
+  const nlohmann::json evaluation = with_output_to_log(log, [&] { return rl_eval(eval); });
 
-  const PlotSeries curve = reward_curve(policy + "/training_log.csv");
+  const PlotSeries curve = reward_curve(logs);
   write_line_plot_png(
       c.folder + "/rl_reach_training.png", {curve},
       {"PPO on the reach task", "PPO update", "mean episode cost (-reward)", 900, 600});

@@ -50,10 +50,14 @@ struct CoarseOptions {
 AlignmentResult coarse_align(const geom::PointCloud& compared, const geom::PointCloud& reference,
                              const CoarseOptions& options = {});
 
-// coarse_align, then a full ICP with `icp_options` from the coarse pose, sharing one
-// k-d tree of the reference. Returns the ICP's result, with method
-// "auto (<coarse method>) + icp point-to-plane" (or point-to-point). Throws as
-// coarse_align and icp do.
+// The coarse stage, then a full ICP with `icp_options` from each of its (up to three)
+// refined hypotheses, sharing one k-d tree of the reference. The hypotheses are scored
+// alike, by the RMS distance of the closest `overlap` fraction of a sample of compared
+// points; the lowest wins (poses that flip the normals last). Hypotheses that score within
+// 5 % of the winner at a clearly different pose are counted in tied_hypotheses (the
+// periodic ambiguity of surface 5, doc/alignment.md). Returns the winner's ICP result,
+// with method "auto (coarse: <strategy>) + icp point-to-plane" (or point-to-point).
+// Throws as coarse_align and icp do.
 AlignmentResult auto_align(const geom::PointCloud& compared, const geom::PointCloud& reference,
                            const CoarseOptions& coarse_options = {},
                            const IcpOptions& icp_options = {});

@@ -21,6 +21,7 @@
 #include "tactile/eval/icp.hpp"
 #include "tactile/eval/mesh_sampling.hpp"
 #include "tactile/eval/octree_metrics.hpp"
+#include "tactile/eval/placement_alignment.hpp"
 #include "tactile/eval/rigid_transform.hpp"
 
 namespace tactile::eval {
@@ -35,10 +36,14 @@ enum class AlignMethod {
   // coarse stage a period away while a known start (the simulation's frame, or the
   // thesis' manual point pairs) cannot.
   Best,
+  // ICP from initial_pose perturbed by EvaluationOptions::placement (what a user who knows
+  // roughly where the object stands can do), falling back to Auto when the result
+  // contradicts that uncertainty (placement_alignment.hpp).
+  Placement,
 };
 
-// "none", "pairs", "icp", "auto", "best" <-> AlignMethod. parse_align_method throws
-// InputError(where, "unknown alignment method 'X' (valid: none, pairs, icp, auto, best)").
+// "none", "pairs", "icp", "auto", "best", "placement" <-> AlignMethod. parse_align_method
+// throws InputError(where, "unknown alignment method 'X' (valid: none, pairs, ...)").
 AlignMethod parse_align_method(const std::string& name, const std::string& where = "--align");
 const char* to_string(AlignMethod method);
 std::vector<std::string> align_method_names();
@@ -80,6 +85,8 @@ struct EvaluationOptions {
   // Start of ICP (compared -> reference) for AlignMethod::Icp and Best's ICP arm: e.g. the
   // pose a simulation or point pairs give. Identity: the data's own frame.
   Eigen::Matrix4d initial_pose = Eigen::Matrix4d::Identity();
+  // AlignMethod::Placement: initial_pose is the nominal placement, known within this.
+  PlacementUncertainty placement;
 
   bool c2m = true;  // needs a mesh reference (skipped with a note otherwise)
   bool c2c = true;

@@ -24,6 +24,16 @@ struct AlignmentResult {
   std::string method;                // e.g. "point pairs (rigid)", "icp point-to-plane"
   bool converged = false;            // ICP: stopped by the RMS-decrease criterion, not by the cap
   double overlap = 1.0;              // fraction of the (sampled) compared points kept at the end
+  // Automatic alignment: how many other refined hypotheses fit about as well (score within
+  // 5 %) at a clearly different pose, e.g. one period away on a periodic surface; 0 when
+  // the winner is unambiguous. tie_offset_mm: RMS displacement of the compared points
+  // between the winner and the nearest tied hypothesis.
+  int tied_hypotheses = 0;
+  double tie_offset_mm = 0.0;
+  // Placement alignment: why the ICP from the nominal placement was rejected and the
+  // automatic alignment used instead; empty when the placement result was kept
+  // (doc/alignment.md, section 5).
+  std::string fallback;
 };
 
 // The parts of a similarity transform.

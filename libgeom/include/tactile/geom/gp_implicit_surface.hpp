@@ -31,6 +31,10 @@ struct GpImplicitSurfaceOptions {
   double gradient_noise = 0.02;  // std of each normal component (0.02 ~ 1.1 degrees)
   double length_scale = 0.0;     // mm; 0: by marginal likelihood
   double signal_std = 0.0;       // mm; 0: by marginal likelihood
+  // Where the marginal-likelihood search starts (0: 20 mm and 10 mm); with fit.sweeps = 0
+  // only the Nelder-Mead steps run from here (a warm start from an earlier fit).
+  double initial_length_scale = 0.0;
+  double initial_signal_std = 0.0;
   GpFitOptions fit;
 };
 

@@ -30,6 +30,12 @@ struct GpisReconstructionOptions {
   double step = 1.0;                // mm, largest lattice step
   double margin = 0.0;              // mm, extra lattice beyond the footprint's sides
   double nurbs_knot_spacing = 5.0;  // mm, largest knot interval of the NURBS fit
+  // Points the footprint must cover besides the contacts (e.g. the corners of a planned
+  // probing area, so that reconstructions of different contact sets cover the same area:
+  // the GP extrapolates where no contact is).
+  std::vector<Eigen::Vector3d> footprint_points;
+  bool sigma = true;  // posterior std at every vertex (O(n^2) per vertex; off: sigma empty)
+  bool nurbs = true;  // the NURBS fit (plane prior; off: no fit, no height-field check)
 };
 
 struct GpisReconstruction {

@@ -9,6 +9,7 @@
 // contacts. Modelling choices and their sources: doc/simulators.md.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "tactile/geom/mesh.hpp"
@@ -112,6 +113,38 @@ struct ProbingSimulation {
 // workspace), and InputError from the option validators.
 ProbingSimulation simulate_probing(const geom::Mesh& mesh, const GridPlan& plan,
                                    const ProbingSimulationOptions& options = {});
+
+// A probing session whose approach points come one at a time, e.g. each chosen from the
+// contacts so far (active probing, active_probing.hpp). The same session as
+// simulate_probing (arm, module, sensors, motion, noise): the first probe() hovers for the
+// calibration first, each probe() then transits at hover height to the point and
+// approaches it vertically. simulate_probing(mesh, plan) on a 1 x n plan whose column
+// order is the visiting order gives the same recording as these n probe() calls. The
+// simulation's plan is that 1 x n list (row 0, column = visiting index, spacing as given:
+// extract_contacts matches contacts within 0.5 x spacing of their point).
+class ProbingSession {
+ public:
+  // Throws InputError from the option validators, for an empty mesh or a non-finite
+  // module offset, or a spacing that is not positive.
+  ProbingSession(const geom::Mesh& mesh, double module_offset_mm,
+                 const ProbingSimulationOptions& options = {}, double spacing_mm = 20.0);
+  ~ProbingSession();
+  ProbingSession(ProbingSession&&) noexcept;
+  ProbingSession& operator=(ProbingSession&&) noexcept;
+
+  // Probes one more point (mm, base frame). Throws InputError("grid plan", ...) when the
+  // point is outside the arm's reach at hover height or at the deepest descent (nothing is
+  // recorded then), InputError("probe", ...) for a non-finite point.
+  const ApproachTruth& probe(const Eigen::Vector2d& xy);
+  // Everything so far: the recording, the 1 x n plan, the approaches.
+  const ProbingSimulation& simulation() const;
+  double hover_z() const;   // mm: the mesh's top + hover clearance
+  double lowest_z() const;  // mm: the deepest descent
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // The MARG options a probing session runs its sensor with: `options.marg` read at the
 // session's frame rate. With options.seed, a MargSimulator built from them is the
