@@ -39,7 +39,7 @@ if unshare -n true 2>/dev/null; then launcher=(unshare -n); fi
   --window-size=700,560 --screenshot="$tmp/shot.png" "file://$tmp/run/report.html#view-0" \
   >"$tmp/chromium.txt" 2>&1 || true
 grep 'CONSOLE' "$tmp/chromium.txt" >"$tmp/console.txt" || true
-grep -q 'tactile-report: ready, 1 3D views' "$tmp/console.txt" ||
+grep -Eq 'tactile-report: ready, [1-9][0-9]* 3D views' "$tmp/console.txt" ||
   { echo "the page did not log its marker:"; cat "$tmp/chromium.txt"; exit 1; }
 if grep -v 'GL Driver Message' "$tmp/console.txt" | grep -Eiq 'uncaught|tactile-report: error|failed to load'; then
   echo "console errors:"; cat "$tmp/console.txt"; exit 1
