@@ -8,7 +8,6 @@
 #include <regex>
 #include <sstream>
 
-#include "experiments.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/patch_grid.hpp"
@@ -82,7 +81,11 @@ std::vector<ConfigKey> make_schema() {
       key("evaluation.points", Type::Integer, 100000, 20000,
           "points sampled on each reconstruction (the truth gets twice as many)", 100, 10000000),
       key("evaluation.align", Type::Text, "placement", "placement",
-          "alignment before the distances", -1e300, 1e300, experiment_align_names()),
+          "alignment before the distances", -1e300, 1e300,
+          // The experiments' --align values (experiment_align_names(), experiment_common.cpp;
+          // not linked here: the fuzz target of this file has libeval only).
+          {"placement", "oracle", "icp", eval::to_string(eval::AlignMethod::Auto),
+           eval::to_string(eval::AlignMethod::Best)}),
       list_key("sensitivity.surfaces", "1,2,3,4,5", "1,3,5", "surfaces of the sensitivity study",
                kSurfaces),
       list_key("sensitivity.spacings_mm", "10,15,20,25,30", "10,15,20,25,30",
