@@ -42,26 +42,11 @@ struct ActiveCase {
 ActiveCase mug_case(const ExperimentSettings& s) {
   geom::ReferenceSurfaceOptions options;
   options.resolution_mm = s.resolution;
-  geom::Mesh mesh = geom::make_reference_surface("mug", options);
-  const geom::BoundingBox box = geom::bounding_box(mesh);
-  const Eigen::Vector3d extent = box.max - box.min;
-  std::array<int, 3> axes{0, 1, 2};
-  std::sort(axes.begin(), axes.end(), [&](int a, int b) { return extent[a] > extent[b]; });
-  Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
-  for (int k = 0; k < 3; ++k) r(k, axes[k]) = 1.0;
-  if (r.determinant() < 0) r.row(1) *= -1.0;
-  for (Eigen::Vector3d& v : mesh.vertices) v = r * v;
-  for (Eigen::Vector3d& n : mesh.normals) n = r * n;
   ActiveCase c;
   c.name = "mug";
   c.index = 5;
-  c.truth = sense::place_on_table(mesh);
-  const geom::BoundingBox placed = geom::bounding_box(c.truth);
-  const double length = placed.max.x() - placed.min.x() - 20.0;
-  const double width = 0.5 * (placed.max.y() - placed.min.y());
-  const int cols = std::max(2, static_cast<int>(std::floor(length / s.spacing)) + 1);
-  const int rows = std::max(2, static_cast<int>(std::floor(width / s.spacing)) + 1);
-  c.plan = sense::centred_grid_plan(c.truth, s.spacing, rows, cols);
+  c.truth = sense::place_on_table(lay_down(geom::make_reference_surface("mug", options)));
+  c.plan = object_plan(c.truth, s.spacing, 0.5);
   return c;
 }
 

@@ -55,33 +55,6 @@ std::vector<ObjectCase> selected_objects(const std::string& list) {
   return out;
 }
 
-// The object turned (a proper rotation permuting the axes) so that its longest extent runs
-// along x and its smallest is vertical: how one lays a bottle or a can on a table to
-// probe it from above.
-geom::Mesh lay_down(geom::Mesh mesh) {
-  const geom::BoundingBox box = geom::bounding_box(mesh);
-  const Eigen::Vector3d extent = box.max - box.min;
-  std::array<int, 3> axes{0, 1, 2};
-  std::sort(axes.begin(), axes.end(), [&](int a, int b) { return extent[a] > extent[b]; });
-  Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
-  for (int k = 0; k < 3; ++k) r(k, axes[k]) = 1.0;
-  if (r.determinant() < 0) r.row(1) *= -1.0;  // keep it a rotation (triangles stay outward)
-  for (Eigen::Vector3d& v : mesh.vertices) v = r * v;
-  for (Eigen::Vector3d& n : mesh.normals) n = r * n;
-  return mesh;
-}
-
-// A grid over the top of the lying object: the central `fraction` of the short side, the
-// long side inset by the module's 10 mm radius.
-sense::GridPlan object_plan(const geom::Mesh& truth, double spacing, double fraction) {
-  const geom::BoundingBox box = geom::bounding_box(truth);
-  const double length = box.max.x() - box.min.x() - 20.0;
-  const double width = fraction * (box.max.y() - box.min.y());
-  const int cols = std::max(2, static_cast<int>(std::floor(length / spacing)) + 1);
-  const int rows = std::max(2, static_cast<int>(std::floor(width / spacing)) + 1);
-  return sense::centred_grid_plan(truth, spacing, rows, cols);
-}
-
 struct ObjectResult {
   ObjectCase object;
   ProbedSurface probed;

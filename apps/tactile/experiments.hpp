@@ -20,6 +20,7 @@
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/eval/thesis_table.hpp"
 #include "tactile/geom/mesh.hpp"
+#include "tactile/sense/grid_plan.hpp"
 #include "tactile/sense/probing_contacts.hpp"
 #include "tactile/sense/probing_simulator.hpp"
 
@@ -97,6 +98,14 @@ struct ThesisValue {
 // A thesis row: 6 cells (U C/M, S C/M, C/C, C/C X, Y, Z) or 4 (C/C, X, Y, Z).
 eval::ThesisTableRow thesis_values_row(const std::string& name,
                                        const std::vector<ThesisValue>& cells);
+
+// The object turned (a proper rotation permuting the axes) so that its longest extent runs
+// along x and its smallest is vertical: how one lays a bottle or a can on a table.
+geom::Mesh lay_down(geom::Mesh mesh);
+
+// A grid over the top of a lying object: the central `fraction` of the short side, the
+// long side inset by the module's 10 mm radius (table-5.3's objects, the active mug).
+sense::GridPlan object_plan(const geom::Mesh& truth, double spacing, double fraction);
 
 // Probing + contacts of one surface.
 struct ProbedSurface {
