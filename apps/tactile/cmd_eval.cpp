@@ -318,11 +318,11 @@ Command add_eval_command(CLI::App& parent) {
                   "--placement-sigma-*, auto when that fails)");
   app->add_option("--placement-sigma-mm", o->placement_sigma_mm,
                   "placement: std of the position per axis (mm)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   app->add_option("--placement-sigma-deg", o->placement_sigma_deg,
                   "placement: std of the orientation (degrees)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 90.0))
       ->capture_default_str();
   app->add_option("--icp-kind", o->icp_kind, "point | plane")
       ->check(CLI::IsMember(eval::icp_kind_names()));

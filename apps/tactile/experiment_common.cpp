@@ -93,11 +93,11 @@ void add_experiment_options(CLI::App& app, ExperimentSettings& s) {
       ->capture_default_str();
   app.add_option("--placement-sigma-mm", s.placement_sigma_mm,
                  "placement uncertainty: std of the position per axis (mm)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   app.add_option("--placement-sigma-deg", s.placement_sigma_deg,
                  "placement uncertainty: std of the orientation (degrees)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 90.0))
       ->capture_default_str();
   app.add_option("--threads", s.threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
 }
