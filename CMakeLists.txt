@@ -92,6 +92,24 @@ if(TACTILE_WITH_ML)
   find_package(Torch REQUIRED)
 endif()
 
+# mimalloc as the allocator of the `tactile` executable (apps/tactile/allocator.hpp): on by
+# default where Debian's libmimalloc-dev is installed; never with the sanitizers or the
+# fuzzers, which bring their own allocator.
+find_package(mimalloc 2 CONFIG QUIET)
+if(mimalloc_FOUND AND NOT TACTILE_SANITIZE AND NOT TACTILE_FUZZ)
+  set(TACTILE_MIMALLOC_DEFAULT ON)
+else()
+  set(TACTILE_MIMALLOC_DEFAULT OFF)
+endif()
+option(TACTILE_WITH_MIMALLOC "mimalloc with huge pages as the allocator of tactile"
+       ${TACTILE_MIMALLOC_DEFAULT})
+if(TACTILE_WITH_MIMALLOC)
+  if(TACTILE_SANITIZE)
+    message(FATAL_ERROR "TACTILE_WITH_MIMALLOC and TACTILE_SANITIZE exclude each other")
+  endif()
+  find_package(mimalloc 2 CONFIG REQUIRED)
+endif()
+
 add_subdirectory(libgeom)
 add_subdirectory(libeval)
 add_subdirectory(libsense)
@@ -130,7 +148,7 @@ include(TactileInstall)
 include(TactilePackaging)
 
 message(STATUS "tactile ${PROJECT_VERSION} parts: core (libgeom, libeval, libsense, tactile)")
-foreach(part ML ROS PCL FREENECT CAD CERES PYTHON)
+foreach(part ML ROS PCL FREENECT CAD CERES PYTHON MIMALLOC)
   if(TACTILE_WITH_${part})
     message(STATUS "  TACTILE_WITH_${part}: ON")
   else()

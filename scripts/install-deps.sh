@@ -17,6 +17,7 @@ done
 core_packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libembree-dev libassimp-dev libtbb-dev libpng-dev libagg-dev liblzf-dev
+  libmimalloc-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
 )
 packages=(

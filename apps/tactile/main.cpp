@@ -8,6 +8,7 @@
 #include <exception>
 #include <string>
 
+#include "allocator.hpp"
 #include "commands.hpp"
 #include "tactile/geom/error.hpp"
 
@@ -39,6 +40,7 @@ int run_as_ml(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* allocator = tactile::cli::configure_allocator(argc, argv);
 #ifndef TACTILE_ML
   if (argc > 1) {
     for (const auto& command : tactile::cli::ml_commands()) {
@@ -50,7 +52,8 @@ int main(int argc, char** argv) {
   }
 #endif
   CLI::App app{"tactile: blind tactile perception toolkit (reconstruction, metrology)"};
-  app.set_version_flag("--version", std::string("tactile ") + TACTILE_VERSION);
+  app.set_version_flag(
+      "--version", std::string("tactile ") + TACTILE_VERSION + " (allocator: " + allocator + ")");
   app.require_subcommand(1);
   tactile::cli::register_commands(app);
   try {

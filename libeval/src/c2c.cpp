@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "huge_pages.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/huge_pages.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -27,8 +27,8 @@ void c2c_distances(const std::vector<Eigen::Vector3d>& compared, const NearestNe
   const std::vector<NearestNeighbors::Neighbor> nearest = reference.nearest(
       compared, options.max_distance, options.threads, &out.c2c_delta, options.progress);
   const std::size_t n = compared.size();
-  detail::assign_on_huge_pages(out.c2c, n, 0.0);
-  detail::assign_on_huge_pages(out.c2c_valid, n, std::uint8_t{0});
+  geom::detail::assign_on_huge_pages(out.c2c, n, 0.0);
+  geom::detail::assign_on_huge_pages(out.c2c_valid, n, std::uint8_t{0});
   tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),

@@ -15,9 +15,9 @@
 #include <mutex>
 #include <utility>
 
-#include "huge_pages.hpp"
 #include "morton_order.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/huge_pages.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -138,7 +138,7 @@ struct C2MReference::Impl {
 
 void C2MReference::Impl::build_face_normals(const geom::Mesh& mesh) {
   const std::size_t triangle_count = mesh.triangles.size();
-  detail::assign_on_huge_pages(face_normals, triangle_count, Vector3d::Zero().eval());
+  geom::detail::assign_on_huge_pages(face_normals, triangle_count, Vector3d::Zero().eval());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangle_count, 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t t = range.begin(); t != range.end(); ++t) {
@@ -157,11 +157,11 @@ void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
 
   // Fresh memory is costly to fault in (see huge_pages.hpp): every array of ~200k+
   // entries goes on huge pages.
-  detail::assign_on_huge_pages(corner_vertex, triangle_count, std::array<std::uint32_t, 3>{});
-  detail::assign_on_huge_pages(side_edge, triangle_count, std::array<std::uint32_t, 3>{});
+  geom::detail::assign_on_huge_pages(corner_vertex, triangle_count, std::array<std::uint32_t, 3>{});
+  geom::detail::assign_on_huge_pages(side_edge, triangle_count, std::array<std::uint32_t, 3>{});
   std::vector<std::uint8_t> contributes(triangle_count, 0);  // to pseudo-normal sums
   std::vector<Vector3d> corner_angles =                      // angle at v0, v1, v2
-      detail::huge_vector(triangle_count, Vector3d::Zero().eval());
+      geom::detail::huge_vector(triangle_count, Vector3d::Zero().eval());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangle_count, 4096),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t t = range.begin(); t != range.end(); ++t) {
@@ -181,7 +181,7 @@ void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
   // position ids (radix, stable), then the third compared inside each run.
   {
     std::vector<detail::MortonCode> keys =
-        detail::huge_vector(triangle_count, detail::MortonCode{});
+        geom::detail::huge_vector(triangle_count, detail::MortonCode{});
     std::vector<std::uint32_t> largest(triangle_count);
     for (std::size_t t = 0; t < triangle_count; ++t) {
       std::array<std::uint32_t, 3> v = corner_vertex[t];
@@ -211,7 +211,7 @@ void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
 
   // Edge ids: unordered pairs of position ids.
   std::vector<detail::MortonCode> sides =
-      detail::huge_vector(3 * triangle_count, detail::MortonCode{});
+      geom::detail::huge_vector(3 * triangle_count, detail::MortonCode{});
   for (std::size_t t = 0; t < triangle_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       sides[3 * t + k] = {edge_key(corner_vertex[t][k], corner_vertex[t][(k + 1) % 3]),
@@ -227,8 +227,8 @@ void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
   if (!sides.empty()) ++edge_count;
 
   // The sums are normalised in place.
-  detail::assign_on_huge_pages(edge_normals, edge_count, Vector3d::Zero().eval());
-  detail::assign_on_huge_pages(vertex_normals, vertex_count, Vector3d::Zero().eval());
+  geom::detail::assign_on_huge_pages(edge_normals, edge_count, Vector3d::Zero().eval());
+  geom::detail::assign_on_huge_pages(vertex_normals, vertex_count, Vector3d::Zero().eval());
   for (std::size_t t = 0; t < triangle_count; ++t) {
     if (!contributes[t]) continue;
     for (int k = 0; k < 3; ++k) {
@@ -355,9 +355,9 @@ void c2m_distances(const std::vector<Vector3d>& compared, const C2MReference& re
   // The order first, the outputs after: its temporaries are gone before they are allocated.
   const std::vector<std::uint32_t> order =
       arena.execute([&] { return detail::morton_order(compared); });
-  detail::assign_on_huge_pages(out.c2m, n, 0.0);
-  detail::assign_on_huge_pages(out.c2m_signed, n, 0.0);
-  detail::assign_on_huge_pages(out.c2m_valid, n, std::uint8_t{0});
+  geom::detail::assign_on_huge_pages(out.c2m, n, 0.0);
+  geom::detail::assign_on_huge_pages(out.c2m_signed, n, 0.0);
+  geom::detail::assign_on_huge_pages(out.c2m_valid, n, std::uint8_t{0});
   std::vector<Vector3d> chunk;
   chunk.reserve(std::min(n, kChunkSize));
   for (std::size_t start = 0; start < n; start += kChunkSize) {

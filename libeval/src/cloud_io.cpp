@@ -12,27 +12,11 @@
 #include "cloud_io_common.hpp"
 #include "ply_header.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_view.hpp"
 #include "tactile/geom/mesh_io.hpp"
 
 namespace tactile::eval {
 namespace detail {
-
-std::string read_file_bytes(const std::string& path) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw InputError(path, "file not found");
-  if (std::filesystem::is_directory(status)) throw InputError(path, "is a directory");
-  // One allocation of the file's size and one read: clouds of 10^6 points are tens of MB,
-  // and growing a buffer (or copying a stringstream) would cost as much as parsing.
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path, "cannot read the file");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(path, "cannot read the file");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), size)) throw InputError(path, "cannot read the file");
-  return bytes;
-}
 
 std::string lower_case_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -117,7 +101,7 @@ void finish_cloud(geom::PointCloud* cloud, const std::string& path, const CloudR
   }
 }
 
-bool ply_has_faces(const std::string& bytes, const std::string& path) {
+bool ply_has_faces(std::string_view bytes, const std::string& path) {
   // Keep the header alive while `face` points into it (find returns a pointer into the
   // header's elements: calling it on the temporary was a heap-use-after-free).
   const detail::PlyHeader header = detail::parse_ply_header(bytes, path);
@@ -125,8 +109,7 @@ bool ply_has_faces(const std::string& bytes, const std::string& path) {
   return face != nullptr && face->count > 0;
 }
 
-Geometry mesh_geometry(const std::string& path, double scale) {
-  geom::Mesh mesh = geom::read_mesh(path);
+Geometry mesh_geometry(geom::Mesh mesh, const std::string& path, double scale) {
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     mesh.vertices[i] *= scale;
     if (!mesh.vertices[i].allFinite()) {
@@ -154,11 +137,11 @@ geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& opt
   const std::string ext = detail::lower_case_extension(path);
   geom::PointCloud cloud;
   if (ext == ".ply") {
-    cloud = parse_ply_cloud(detail::read_file_bytes(path), path);
+    cloud = parse_ply_cloud(geom::FileView(path).bytes(), path);
   } else if (ext == ".pcd") {
-    cloud = parse_pcd_cloud(detail::read_file_bytes(path), path);
+    cloud = parse_pcd_cloud(geom::FileView(path).bytes(), path);
   } else if (is_text_cloud_extension(ext)) {
-    cloud = parse_xyz_cloud(detail::read_file_bytes(path), path);
+    cloud = parse_xyz_cloud(geom::FileView(path).bytes(), path);
   } else {
     if (!std::filesystem::exists(path)) throw InputError(path, "file not found");
     throw InputError(path, "unknown cloud extension '" + detail::printable_excerpt(ext) +
@@ -171,14 +154,18 @@ geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& opt
 Geometry read_geometry(const std::string& path, const CloudReadOptions& options) {
   check_scale(options.scale, path);
   const std::string ext = detail::lower_case_extension(path);
-  if (ext == ".stl" || ext == ".obj" || ext == ".off") return mesh_geometry(path, options.scale);
+  if (ext == ".stl" || ext == ".obj" || ext == ".off") {
+    return mesh_geometry(geom::read_mesh(path), path, options.scale);
+  }
   Geometry geometry;
   CloudReadReport report;
   if (ext == ".ply") {
     // Read once: the header decides, the same bytes give the cloud.
-    const std::string bytes = detail::read_file_bytes(path);
-    if (ply_has_faces(bytes, path)) return mesh_geometry(path, options.scale);
-    geometry.cloud = parse_ply_cloud(bytes, path);
+    const geom::FileView file(path);
+    if (ply_has_faces(file.bytes(), path)) {
+      return mesh_geometry(geom::parse_ply_mesh(file.bytes(), path), path, options.scale);
+    }
+    geometry.cloud = parse_ply_cloud(file.bytes(), path);
     finish_cloud(&geometry.cloud, path, options, &report);
   } else {
     geometry.cloud = read_cloud(path, options, &report);

@@ -12,10 +12,6 @@
 
 namespace tactile::eval::detail {
 
-// The whole file as bytes. Throws InputError(path, "file not found" | "is a directory" |
-// "cannot read the file").
-std::string read_file_bytes(const std::string& path);
-
 // Lower-case extension with its dot (".ply"), or "" when there is none.
 std::string lower_case_extension(const std::string& path);
 

@@ -17,13 +17,17 @@ namespace {
 using detail::CompensatedSum;
 
 // The kept values (valid, or all when `valid` is empty) of a metric, read in place.
+// Value i is values[i * stride] (a strided view: a component of 3-vectors needs no copy).
 struct KeptValues {
-  const std::vector<double>& values;
+  const double* values;
+  std::size_t stride;
+  std::size_t count;
   const std::vector<std::uint8_t>& valid;
+  double at(std::size_t i) const { return values[i * stride]; }
   template <class F>
   void for_each(F f) const {
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      if (valid.empty() || valid[i]) f(values[i]);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (valid.empty() || valid[i]) f(at(i));
     }
   }
 };
@@ -122,18 +126,24 @@ double percentile(const OrderStatistics& order, std::size_t count, double q) {
 
 DistanceStats compute_stats(const std::vector<double>& values,
                             const std::vector<std::uint8_t>& valid, int bins) {
-  if (!valid.empty() && valid.size() != values.size()) {
+  return compute_stats(values.data(), 1, values.size(), valid, bins);
+}
+
+DistanceStats compute_stats(const double* values, std::size_t stride, std::size_t count,
+                            const std::vector<std::uint8_t>& valid, int bins) {
+  if (!valid.empty() && valid.size() != count) {
     throw InputError("compute_stats", "valid flags and values differ in number");
   }
   if (bins < 1) throw InputError("compute_stats", "fewer than one histogram bin");
+  if (stride < 1) throw InputError("compute_stats", "stride below 1");
   DistanceStats s;
-  const KeptValues kept{values, valid};
-  for (std::size_t i = 0; i < values.size(); ++i) {
+  const KeptValues kept{values, stride, count, valid};
+  for (std::size_t i = 0; i < count; ++i) {
     if (!valid.empty() && valid[i] == 0) {
       ++s.invalid;
       continue;
     }
-    if (!std::isfinite(values[i])) {
+    if (!std::isfinite(kept.at(i))) {
       throw InputError("compute_stats", "value " + std::to_string(i) + " is not finite");
     }
     ++s.count;

@@ -1,5 +1,8 @@
 #include "tactile/eval/evaluation.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -96,20 +99,55 @@ AlignmentResult align(const geom::PointCloud& compared, const geom::PointCloud& 
   throw Error("evaluation", "unknown alignment method");
 }
 
-void add_stats(EvaluationResult& result, Metric metric, const std::vector<double>& v,
-               const std::vector<std::uint8_t>& valid) {
-  result.statistics.emplace_back(metric, compute_stats(v, valid));
+// One metric for the statistics: a field of the result, or a component of the C2C
+// offsets (read in place; the horizontal one is derived inside its task).
+struct StatsJob {
+  static constexpr int kHorizontal = 3;
+  Metric metric;
+  const std::vector<double>* field = nullptr;  // or, when null:
+  int component = -1;                          // of c2c_delta: 0-2, or kHorizontal
+  const std::vector<std::uint8_t>* valid = nullptr;
+};
+
+// Appends the statistics of `jobs` in their order. Each is several passes over all points
+// on one thread, so the metrics run side by side (a C2C split into X/Y/Z has four).
+void add_stats(EvaluationResult& result, const std::vector<StatsJob>& jobs, int threads) {
+  std::vector<DistanceStats> stats(jobs.size());
+  tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
+      const StatsJob& job = jobs[i];
+      if (job.field != nullptr) {
+        stats[i] = compute_stats(*job.field, *job.valid);
+        return;
+      }
+      const DistanceField& f = result.field;
+      if (job.component == StatsJob::kHorizontal) {
+        stats[i] = compute_stats(c2c_horizontal(f), *job.valid);
+        return;
+      }
+      // A component of the offsets, read in place (stride 3): no 8-byte copy a point.
+      const double* first = f.c2c_delta.empty() ? nullptr : f.c2c_delta.front().data();
+      stats[i] = compute_stats(first == nullptr ? nullptr : first + job.component, 3,
+                               f.c2c_delta.size(), *job.valid);
+    });
+  });
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    result.statistics.emplace_back(jobs[i].metric, std::move(stats[i]));
+  }
 }
 
-void c2c_component_stats(EvaluationResult& result, C2CSplit split) {
-  const DistanceField& f = result.field;
+// C2C and its components as `split` asks.
+std::vector<StatsJob> c2c_stats_jobs(const DistanceField& f, C2CSplit split) {
+  std::vector<StatsJob> jobs = {{Metric::C2C, &f.c2c, -1, &f.c2c_valid}};
   if (split == C2CSplit::XY_Z) {
-    add_stats(result, Metric::C2CXY, c2c_horizontal(f), f.c2c_valid);
-    add_stats(result, Metric::C2CZ, c2c_component(f, 2), f.c2c_valid);
-    return;
+    jobs.push_back({Metric::C2CXY, nullptr, StatsJob::kHorizontal, &f.c2c_valid});
+    jobs.push_back({Metric::C2CZ, nullptr, 2, &f.c2c_valid});
+  } else {
+    const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
+    for (int k = 0; k < 3; ++k) jobs.push_back({metrics[k], nullptr, k, &f.c2c_valid});
   }
-  const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
-  for (int k = 0; k < 3; ++k) add_stats(result, metrics[k], c2c_component(f, k), f.c2c_valid);
+  return jobs;
 }
 
 // CloudCompare's -MAX_DIST: points beyond max_distance (flagged invalid by the kernels)
@@ -228,12 +266,15 @@ EvaluationResult evaluate(const Geometry& reference, Geometry compared,
       clamp_beyond(result.field.c2m_signed, valid, options.max_distance);
       clamp_beyond(result.field.c2m, result.field.c2m_valid, options.max_distance);
     }
-    add_stats(result, Metric::C2M, result.field.c2m, result.field.c2m_valid);
+    const DistanceField& f = result.field;
+    std::vector<StatsJob> jobs = {{Metric::C2M, &f.c2m, -1, &f.c2m_valid}};
+    if (!options.c2m_unsigned_only) {
+      jobs.push_back({Metric::C2MSigned, &f.c2m_signed, -1, &f.c2m_valid});
+    }
+    add_stats(result, jobs, options.threads);
     if (options.c2m_unsigned_only) {
       result.field.c2m_signed.clear();
       result.field.c2m_signed.shrink_to_fit();
-    } else {
-      add_stats(result, Metric::C2MSigned, result.field.c2m_signed, result.field.c2m_valid);
     }
     timer.done("c2m");
   } else if (options.c2m) {
@@ -257,8 +298,7 @@ EvaluationResult evaluate(const Geometry& reference, Geometry compared,
     if (options.max_distance_mode == MaxDistanceMode::Clamp) {
       clamp_beyond(result.field.c2c, result.field.c2c_valid, options.max_distance);
     }
-    add_stats(result, Metric::C2C, result.field.c2c, result.field.c2c_valid);
-    c2c_component_stats(result, options.c2c_split);
+    add_stats(result, c2c_stats_jobs(result.field, options.c2c_split), options.threads);
     timer.done("c2c");
   }
   if (options.hausdorff) {

@@ -7,7 +7,7 @@
 #include <array>
 #include <cmath>
 
-#include "huge_pages.hpp"
+#include "tactile/geom/huge_pages.hpp"
 
 namespace tactile::eval::detail {
 namespace {
@@ -24,7 +24,7 @@ constexpr std::size_t kBuckets = std::size_t{1} << kRadixBits;
 void radix_sort_by_key(std::vector<MortonCode>& codes) {
   if (codes.empty()) return;
   std::vector<MortonCode> buffer;
-  assign_on_huge_pages(buffer, codes.size(), MortonCode{});
+  geom::detail::assign_on_huge_pages(buffer, codes.size(), MortonCode{});
   std::vector<std::size_t> offsets(kBuckets);
   for (int shift = 0; shift < 64; shift += kRadixBits) {
     std::fill(offsets.begin(), offsets.end(), 0);
@@ -88,7 +88,7 @@ std::vector<MortonCode> sorted_morton_codes(const std::vector<Eigen::Vector3d>& 
   const std::size_t n = points.size();
   std::vector<MortonCode> codes;
   if (n == 0) return codes;
-  assign_on_huge_pages(codes, n, MortonCode{});
+  geom::detail::assign_on_huge_pages(codes, n, MortonCode{});
   const MortonFrame f = morton_frame(points, bits_per_axis);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),
                     [&](const tbb::blocked_range<std::size_t>& range) {
@@ -115,7 +115,7 @@ std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& poin
     ++bits;
   const MortonFrame coarse = morton_frame(points, bits);
   std::vector<std::uint32_t> cell;  // 3 x 7 bits at most
-  assign_on_huge_pages(cell, n, std::uint32_t{0});
+  geom::detail::assign_on_huge_pages(cell, n, std::uint32_t{0});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
@@ -125,7 +125,7 @@ std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& poin
   std::vector<std::size_t> next((std::size_t{1} << (3 * bits)) + 1, 0);  // next slot of cell c
   for (const std::uint32_t c : cell) ++next[c + 1];
   for (std::size_t c = 1; c < next.size(); ++c) next[c] += next[c - 1];
-  assign_on_huge_pages(order, n, std::uint32_t{0});
+  geom::detail::assign_on_huge_pages(order, n, std::uint32_t{0});
   for (std::size_t i = 0; i < n; ++i) order[next[cell[i]]++] = static_cast<std::uint32_t>(i);
   return order;
 }

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <utility>
 
-#include "huge_pages.hpp"
 #include "morton_order.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/huge_pages.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -139,9 +139,9 @@ struct RadiusResult {
 // bounds lo / hi come from the actual coordinates, so pruning stays exact.
 void NearestNeighbors::Impl::build(const std::vector<Vector3d>& input) {
   const std::vector<detail::MortonCode> codes = detail::sorted_morton_codes(input);
-  detail::assign_on_huge_pages(points, codes.size(), Vector3d::Zero().eval());
-  detail::assign_on_huge_pages(ids, codes.size(), std::uint32_t{0});
-  detail::assign_on_huge_pages(where, codes.size(), std::uint32_t{0});
+  geom::detail::assign_on_huge_pages(points, codes.size(), Vector3d::Zero().eval());
+  geom::detail::assign_on_huge_pages(ids, codes.size(), std::uint32_t{0});
+  geom::detail::assign_on_huge_pages(where, codes.size(), std::uint32_t{0});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 16384),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
@@ -155,7 +155,7 @@ void NearestNeighbors::Impl::build(const std::vector<Vector3d>& input) {
                       }
                     });
   nodes.reserve(4 * codes.size() / kLeafSize + 16);
-  detail::advise_huge_pages(nodes.data(), nodes.capacity() * sizeof(Node));
+  geom::detail::advise_huge_pages(nodes.data(), nodes.capacity() * sizeof(Node));
   build_subtree(nodes, codes, 0, codes.size());
 }
 
@@ -273,8 +273,9 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
   // that rounding cannot drop a point at exactly max_distance) and filter exactly below.
   const double limit_d2 = pruning_bound(pruning_bound(max_distance * max_distance));
   std::vector<Neighbor> results;
-  detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
-  if (matched) detail::assign_on_huge_pages(*matched, queries.size(), Vector3d::Zero().eval());
+  geom::detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
+  if (matched)
+    geom::detail::assign_on_huge_pages(*matched, queries.size(), Vector3d::Zero().eval());
   tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
   const std::vector<std::uint32_t> order =
       arena.execute([&] { return detail::morton_order(queries); });

@@ -61,7 +61,7 @@ constexpr const char* kKeywords[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",  
 
 class PcdHeaderParser {
  public:
-  PcdHeaderParser(const std::string& bytes, const std::string& name) : bytes_(bytes), name_(name) {}
+  PcdHeaderParser(std::string_view bytes, const std::string& name) : bytes_(bytes), name_(name) {}
 
   PcdHeader parse() {
     std::size_t pos = 0;
@@ -221,7 +221,7 @@ class PcdHeaderParser {
     throw InputError(name_, "bad header: " + what);
   }
 
-  const std::string& bytes_;
+  std::string_view bytes_;
   const std::string& name_;
   PcdHeader header_;
   bool have_size_ = false;
@@ -231,7 +231,7 @@ class PcdHeaderParser {
   bool have_points_ = false;
 };
 
-std::uint32_t read_le_u32(const std::string& bytes, std::size_t at) {
+std::uint32_t read_le_u32(std::string_view bytes, std::size_t at) {
   std::uint32_t v = 0;
   for (int i = 0; i < 4; ++i)
     v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
@@ -243,7 +243,7 @@ std::string ends_after(const PcdHeader& h, std::uint64_t complete) {
          std::to_string(complete);
 }
 
-void check_ascii_body(const std::string& bytes, const PcdHeader& h, const std::string& name) {
+void check_ascii_body(std::string_view bytes, const PcdHeader& h, const std::string& name) {
   const std::size_t expected = h.values_per_point();
   std::size_t line_number =
       1 + static_cast<std::size_t>(std::count(
@@ -291,11 +291,11 @@ std::size_t PcdHeader::values_per_point() const {
   return n;
 }
 
-PcdHeader parse_pcd_header(const std::string& bytes, const std::string& name) {
+PcdHeader parse_pcd_header(std::string_view bytes, const std::string& name) {
   return PcdHeaderParser(bytes, name).parse();
 }
 
-void check_pcd_body(const std::string& bytes, const PcdHeader& h, const std::string& name) {
+void check_pcd_body(std::string_view bytes, const PcdHeader& h, const std::string& name) {
   const std::uint64_t available = bytes.size() - h.data_offset;
   const std::uint64_t point_size = h.point_size();
   switch (h.data) {

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tactile::eval::detail {
@@ -34,12 +35,12 @@ struct PcdHeader {
 // Parses and checks the header: keywords in PCL's order (FIELDS, SIZE, TYPE before COUNT,
 // POINTS, DATA last), sizes 1/2/4/8, types I/U/F (F of size 4 or 8), counts >= 1, WIDTH x
 // HEIGHT = POINTS, fields x, y and z present. Throws InputError(name, reason).
-PcdHeader parse_pcd_header(const std::string& bytes, const std::string& name);
+PcdHeader parse_pcd_header(std::string_view bytes, const std::string& name);
 
 // Checks that the body holds exactly header.points points: ASCII lines with the right
 // number of numeric values, binary data long enough, a binary_compressed block whose sizes
 // are consistent. Throws InputError(name, reason) ("expected N points, file ends after K",
 // "line L has M values, expected N", ...).
-void check_pcd_body(const std::string& bytes, const PcdHeader& header, const std::string& name);
+void check_pcd_body(std::string_view bytes, const PcdHeader& header, const std::string& name);
 
 }  // namespace tactile::eval::detail

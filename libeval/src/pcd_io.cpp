@@ -277,7 +277,7 @@ bool encode_ascii_value(std::string_view word, const PcdField& f, std::uint8_t* 
 
 // The ASCII body as the binary encoding would hold it. check_pcd_body has already made
 // sure that there are exactly `points` non-empty lines of values_per_point() numbers.
-std::vector<std::uint8_t> encode_ascii(const std::string& bytes, const PcdHeader& h,
+std::vector<std::uint8_t> encode_ascii(std::string_view bytes, const PcdHeader& h,
                                        const std::string& name) {
   const std::size_t point_size = h.point_size();
   std::vector<std::uint8_t> data(static_cast<std::size_t>(h.points) * point_size);
@@ -314,14 +314,14 @@ std::vector<std::uint8_t> encode_ascii(const std::string& bytes, const PcdHeader
   return data;
 }
 
-std::uint32_t read_le_u32(const std::string& bytes, std::size_t at) {
+std::uint32_t read_le_u32(std::string_view bytes, std::size_t at) {
   std::uint32_t v = 0;
   for (int i = 0; i < 4; ++i)
     v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
   return v;
 }
 
-std::vector<std::uint8_t> decompress(const std::string& bytes, const PcdHeader& h,
+std::vector<std::uint8_t> decompress(std::string_view bytes, const PcdHeader& h,
                                      const std::string& name) {
   // Sizes already checked against the file and the header by check_pcd_body.
   const std::uint32_t compressed = read_le_u32(bytes, h.data_offset);
@@ -338,7 +338,7 @@ std::vector<std::uint8_t> decompress(const std::string& bytes, const PcdHeader& 
 
 }  // namespace
 
-geom::PointCloud parse_pcd_cloud(const std::string& bytes, const std::string& name) {
+geom::PointCloud parse_pcd_cloud(std::string_view bytes, const std::string& name) {
   const PcdHeader header = detail::parse_pcd_header(bytes, name);
   detail::check_pcd_body(bytes, header, name);
   if (header.points == 0) return {};

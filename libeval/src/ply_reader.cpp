@@ -10,6 +10,7 @@
 #include "ply_header.hpp"
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/huge_pages.hpp"
 
 namespace tactile::eval {
 namespace {
@@ -166,39 +167,50 @@ double load_as(const unsigned char* p, bool swap) {
   return static_cast<double>(value);
 }
 
-// One value of `type` at p, in the file's byte order (swap: it differs from the host's).
-double load_value(const unsigned char* p, PlyType type, bool swap) {
+// Calls f(Value{}, Bits{}) with the C++ type of a PLY scalar type and the unsigned type of
+// its bits: the one switch over the types, shared by the readers below.
+template <typename F>
+auto with_ply_type(PlyType type, F f) {
   switch (type) {
     case PlyType::kInt8:
-      return static_cast<std::int8_t>(p[0]);
+      return f(std::int8_t{}, std::uint8_t{});
     case PlyType::kUInt8:
-      return p[0];
+      return f(std::uint8_t{}, std::uint8_t{});
     case PlyType::kInt16:
-      return load_as<std::int16_t, std::uint16_t>(p, swap);
+      return f(std::int16_t{}, std::uint16_t{});
     case PlyType::kUInt16:
-      return load_as<std::uint16_t, std::uint16_t>(p, swap);
+      return f(std::uint16_t{}, std::uint16_t{});
     case PlyType::kInt32:
-      return load_as<std::int32_t, std::uint32_t>(p, swap);
+      return f(std::int32_t{}, std::uint32_t{});
     case PlyType::kUInt32:
-      return load_as<std::uint32_t, std::uint32_t>(p, swap);
+      return f(std::uint32_t{}, std::uint32_t{});
     case PlyType::kFloat32:
-      return load_as<float, std::uint32_t>(p, swap);
+      return f(float{}, std::uint32_t{});
     case PlyType::kFloat64:
-      return load_as<double, std::uint64_t>(p, swap);
+      break;
   }
-  return 0.0;
+  return f(double{}, std::uint64_t{});
+}
+
+// One value of `type` at p, in the file's byte order (swap: it differs from the host's).
+double load_value(const unsigned char* p, PlyType type, bool swap) {
+  return with_ply_type(type, [&](auto value, auto bits) {
+    return load_as<decltype(value), decltype(bits)>(p, swap);
+  });
 }
 
 // Reads binary values in the file's byte order whatever the host's.
 class BinaryCursor {
  public:
-  BinaryCursor(const std::string& bytes, std::size_t offset, bool big_endian)
+  BinaryCursor(std::string_view bytes, std::size_t offset, bool big_endian)
       : data_(reinterpret_cast<const unsigned char*>(bytes.data())),
         size_(bytes.size()),
         pos_(offset),
         swap_(big_endian == host_is_little_endian()) {}
 
   std::size_t remaining() const { return size_ - pos_; }
+  const unsigned char* here() const { return data_ + pos_; }
+  bool swapped() const { return swap_; }
   bool skip(std::size_t n) {
     if (n > remaining()) return false;
     pos_ += n;
@@ -259,8 +271,74 @@ void skip_binary_element(BinaryCursor& in, const PlyElement& element, const std:
   }
 }
 
+[[noreturn]] void throw_truncated_vertices(const PlyElement& vertex, std::uint64_t complete,
+                                           const std::string& name) {
+  throw InputError(name, "expected " + std::to_string(vertex.count) +
+                             " vertices, file ends after " + std::to_string(complete));
+}
+
+// Calls store(v, value) for property values at first, first + stride, ... (count of them).
+template <typename Value, typename Bits, typename Store>
+void gather_column(const unsigned char* first, std::size_t stride, std::size_t count, bool swap,
+                   Store store) {
+  for (std::size_t v = 0; v < count; ++v) store(v, load_as<Value, Bits>(first + v * stride, swap));
+}
+
+template <typename Store>
+void gather_column(PlyType type, const unsigned char* first, std::size_t stride, std::size_t count,
+                   bool swap, Store store) {
+  with_ply_type(type, [&](auto value, auto bits) {
+    gather_column<decltype(value), decltype(bits)>(first, stride, count, swap, store);
+  });
+}
+
+// A vertex element without lists (what CloudCompare, Open3D and PCL write) has a fixed
+// stride, so each property is one typed column: read without a switch per value, straight
+// into arrays sized once (on huge pages: faulting in 24 MB of points for 1M points on small
+// pages cost as much as parsing them). Same values and errors as the general reader.
+void read_fixed_stride_vertices(BinaryCursor& in, const PlyElement& vertex,
+                                const VertexLayout& layout, geom::PointCloud* cloud,
+                                const std::string& name) {
+  const std::size_t stride = vertex.fixed_stride();
+  if (vertex.count > in.remaining() / stride) {
+    throw_truncated_vertices(vertex, in.remaining() / stride, name);
+  }
+  const auto count = static_cast<std::size_t>(vertex.count);
+  geom::detail::assign_on_huge_pages(cloud->points, count, Eigen::Vector3d::Zero().eval());
+  if (layout.normal[0] != kNone) {
+    geom::detail::assign_on_huge_pages(cloud->normals, count, Eigen::Vector3d::Zero().eval());
+  }
+  std::vector<std::vector<double>*> columns;
+  for (const std::string& s : layout.scalar_names) {
+    columns.push_back(&cloud->scalars[s]);
+    geom::detail::assign_on_huge_pages(*columns.back(), count, 0.0);
+  }
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
+    const PlyProperty& p = vertex.properties[i];
+    const unsigned char* first = in.here() + offset;
+    offset += detail::ply_type_size(p.type);
+    const int target = layout.target[i];
+    if (target >= 6) {
+      std::vector<double>& column = *columns[static_cast<std::size_t>(target - 6)];
+      gather_column(p.type, first, stride, count, in.swapped(),
+                    [&](std::size_t v, double x) { column[v] = x; });
+    } else if (target >= 0) {
+      std::vector<Eigen::Vector3d>& vectors = target >= 3 ? cloud->normals : cloud->points;
+      const int axis = target % 3;
+      gather_column(p.type, first, stride, count, in.swapped(),
+                    [&](std::size_t v, double x) { vectors[v][axis] = x; });
+    }
+  }
+  in.skip(count * stride);
+}
+
 void read_binary_vertices(BinaryCursor& in, const PlyElement& vertex, const VertexLayout& layout,
                           geom::PointCloud* cloud, const std::string& name) {
+  if (!vertex.has_lists() && !vertex.properties.empty()) {
+    read_fixed_stride_vertices(in, vertex, layout, cloud, name);
+    return;
+  }
   const std::size_t min_stride = std::max<std::size_t>(1, vertex.fixed_stride());
   const std::size_t expected =
       static_cast<std::size_t>(std::min<std::uint64_t>(vertex.count, in.remaining() / min_stride));
@@ -277,10 +355,7 @@ void read_binary_vertices(BinaryCursor& in, const PlyElement& vertex, const Vert
         ok = in.read(p.type, &value);
         if (ok) sink.set(i, value);
       }
-      if (!ok) {
-        throw InputError(name, "expected " + std::to_string(vertex.count) +
-                                   " vertices, file ends after " + std::to_string(v));
-      }
+      if (!ok) throw_truncated_vertices(vertex, v, name);
     }
     sink.end_vertex();
   }
@@ -291,7 +366,7 @@ void read_binary_vertices(BinaryCursor& in, const PlyElement& vertex, const Vert
 // Lines of the body, one element instance per line; blank lines are skipped.
 class LineCursor {
  public:
-  LineCursor(const std::string& text, std::size_t offset) : text_(text), pos_(offset) {}
+  LineCursor(std::string_view text, std::size_t offset) : text_(text), pos_(offset) {}
   bool next(std::vector<std::string_view>* words) {
     while (pos_ < text_.size()) {
       std::size_t end = text_.find('\n', pos_);
@@ -316,7 +391,7 @@ class LineCursor {
       if (i > start) words->push_back(line.substr(start, i - start));
     }
   }
-  const std::string& text_;
+  std::string_view text_;
   std::size_t pos_;
 };
 
@@ -387,7 +462,7 @@ void skip_ascii_element(LineCursor& lines, const PlyElement& element, const std:
 
 }  // namespace
 
-geom::PointCloud parse_ply_cloud(const std::string& bytes, const std::string& name) {
+geom::PointCloud parse_ply_cloud(std::string_view bytes, const std::string& name) {
   const PlyHeader header = detail::parse_ply_header(bytes, name);
   const PlyElement* vertex = header.find("vertex");
   if (vertex == nullptr) throw InputError(name, "bad header: no 'vertex' element");

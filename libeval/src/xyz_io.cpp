@@ -76,7 +76,7 @@ std::string_view strip_comment_marker(std::string_view line, bool* had_marker) {
 
 class XyzParser {
  public:
-  XyzParser(const std::string& text, const std::string& name) : text_(text), name_(name) {}
+  XyzParser(std::string_view text, const std::string& name) : text_(text), name_(name) {}
 
   geom::PointCloud parse() {
     std::vector<std::string_view> fields;
@@ -176,7 +176,7 @@ class XyzParser {
 
   [[noreturn]] void fail(const std::string& reason) const { throw InputError(name_, reason); }
 
-  const std::string& text_;
+  std::string_view text_;
   const std::string& name_;
   geom::PointCloud cloud_;
   std::optional<std::vector<std::string>> header_;
@@ -195,7 +195,7 @@ void append_number(std::string* out, double value) {
 
 }  // namespace
 
-geom::PointCloud parse_xyz_cloud(const std::string& text, const std::string& name) {
+geom::PointCloud parse_xyz_cloud(std::string_view text, const std::string& name) {
   return XyzParser(text, name).parse();
 }
 

@@ -7,7 +7,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <system_error>
 
 #include "tactile/geom/error.hpp"
@@ -38,29 +37,12 @@ std::ifstream open_for_reading(const std::string& path) {
 }  // namespace
 
 void check_readable_file(const std::string& path) {
-  status_of_file(path);
+  check_is_file(path);
   std::ifstream in = open_for_reading(path);
   if (in.peek() == std::ifstream::traits_type::eof()) throw InputError(path, "empty file");
 }
 
-std::string read_file_bytes(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status status = status_of_file(path);
-  std::ifstream in = open_for_reading(path);
-  std::string bytes;
-  if (fs::is_regular_file(status)) {
-    // One read of the known size: several times faster than an istreambuf_iterator.
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (ec) throw InputError(path, "cannot determine file size: " + ec.message());
-    bytes.resize(static_cast<std::size_t>(size));
-    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
-  } else {
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  if (in.bad()) throw InputError(path, "read error");
-  return bytes;
-}
+void check_is_file(const std::string& path) { status_of_file(path); }
 
 std::string lowercase_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();

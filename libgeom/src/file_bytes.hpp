@@ -1,15 +1,15 @@
 #pragma once
-// Private to libgeom: whole-file reading shared by the mesh readers.
+// Private to libgeom: file checks shared by the readers (the bytes: tactile/geom/file_view.hpp).
 #include <string>
 
 namespace tactile::geom::detail {
 
-// Returns the bytes of the file at `path`.
-// Throws InputError(path, reason) when it does not exist, is a directory, cannot be opened
-// or cannot be read.
-std::string read_file_bytes(const std::string& path);
+// Throws InputError(path, reason) when `path` does not exist, cannot be examined or is a
+// directory (which an ifstream would open without complaint and then read nothing from).
+void check_is_file(const std::string& path);
 
-// Throws as read_file_bytes would, or InputError(path, "empty file"), without reading it.
+// Throws as check_is_file, or InputError(path, reason) when the file cannot be opened or is
+// empty, without reading it.
 void check_readable_file(const std::string& path);
 
 // Lower-case extension of `path` including the dot (".stl"), or "" when there is none.

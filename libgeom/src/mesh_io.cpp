@@ -16,6 +16,7 @@
 #include "ply_io.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_view.hpp"
 #include "tactile/geom/stl_io.hpp"
 #include "vertex_index.hpp"
 
@@ -207,8 +208,12 @@ void write_bytes_atomically(const std::string& path, const std::string& bytes) {
 Mesh read_mesh(const std::string& path) {
   const std::string extension = detail::lowercase_extension(path);
   if (extension == ".stl") return read_stl(path);
-  if (extension == ".ply") return detail::parse_ply(detail::read_file_bytes(path), path);
+  if (extension == ".ply") return detail::parse_ply(FileView(path).bytes(), path);
   return read_with_assimp(path, extension);
+}
+
+Mesh parse_ply_mesh(std::string_view bytes, const std::string& name) {
+  return detail::parse_ply(bytes, name);
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/huge_pages.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -398,8 +399,11 @@ void MeshQuery::Impl::build(const Mesh& mesh) {
   const RTCDevice device = shared_device();
   scene = rtcNewScene(device);
   throw_on_embree_error(device, "rtcNewScene");
-  rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST |
-                                                     RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+  // Compact: 63 MB less at the peak of a 10M-point C2M against 2M triangles (821 MB instead
+  // of 884), no slower (doc/benchmarks.md).
+  rtcSetSceneFlags(scene,
+                   static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT |
+                                              RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
 
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -539,9 +543,13 @@ int MeshQuery::Impl::crossing_count(const Vector3d& p, const Vector3d& direction
 MeshQuery::MeshQuery(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   validate_mesh(mesh);
   for (const Vector3d& v : mesh.vertices) impl_->scale = std::max(impl_->scale, max_abs(v));
-  impl_->corners.reserve(mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    impl_->corners.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+  // 72 bytes a triangle, on huge pages: faulting in fresh small pages cost a third as much
+  // as building the BVH (see huge_pages.hpp).
+  detail::assign_on_huge_pages(impl_->corners, mesh.triangles.size(), TriangleCorners{});
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& corner = mesh.triangles[t];
+    impl_->corners[t] = {mesh.vertices[corner[0]], mesh.vertices[corner[1]],
+                         mesh.vertices[corner[2]]};
   }
   impl_->build(mesh);
 }

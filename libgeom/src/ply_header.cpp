@@ -36,7 +36,7 @@ std::vector<std::string> split_words(const std::string& line) {
 
 class HeaderParser {
  public:
-  HeaderParser(const std::string& bytes, const std::string& name) : bytes_(bytes), name_(name) {}
+  HeaderParser(std::string_view bytes, const std::string& name) : bytes_(bytes), name_(name) {}
 
   PlyHeader parse() {
     std::string line;
@@ -145,7 +145,7 @@ class HeaderParser {
     throw InputError(name_, "bad header: " + what);
   }
 
-  const std::string& bytes_;
+  std::string_view bytes_;
   const std::string& name_;
   std::size_t pos_ = 0;
   std::size_t line_ = 0;  // lines read so far
@@ -207,7 +207,7 @@ const PlyElement* PlyHeader::find(const std::string& element_name) const {
   return nullptr;
 }
 
-PlyHeader parse_ply_header(const std::string& bytes, const std::string& name) {
+PlyHeader parse_ply_header(std::string_view bytes, const std::string& name) {
   return HeaderParser(bytes, name).parse();
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/huge_pages.hpp"
 #include "tactile/geom/ply_header.hpp"
 
 namespace tactile::geom::detail {
@@ -44,7 +45,7 @@ struct ItemLabel {
 
 class AsciiSource {
  public:
-  AsciiSource(const std::string& bytes, const Header& h, const std::string& where)
+  AsciiSource(std::string_view bytes, const Header& h, const std::string& where)
       : bytes_(bytes), pos_(h.body_offset), line_(h.body_line), where_(where) {}
 
   std::size_t bytes_left() const { return bytes_.size() - pos_; }
@@ -100,15 +101,17 @@ class AsciiSource {
                                  "'");
   }
 
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::size_t pos_;
   std::size_t line_;
   const std::string& where_;
 };
 
+constexpr bool kHostIsBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
+
 class BinarySource {
  public:
-  BinarySource(const std::string& bytes, const Header& h, const std::string& where)
+  BinarySource(std::string_view bytes, const Header& h, const std::string& where)
       : bytes_(bytes),
         pos_(h.body_offset),
         big_endian_(h.format == PlyFormat::kBinaryBigEndian),
@@ -145,13 +148,31 @@ class BinarySource {
     if (bytes_left() < size) {
       throw InputError(where_, "truncated binary PLY: data ends in " + item.text());
     }
-    std::uint64_t value = 0;
-    for (std::size_t k = 0; k < size; ++k) {
-      const auto byte = static_cast<unsigned char>(bytes_[pos_ + (big_endian_ ? k : size - 1 - k)]);
-      value = (value << 8) | byte;
-    }
+    const char* at = bytes_.data() + pos_;
     pos_ += size;
-    return value;
+    // One load per value (a byte loop was most of the time of reading a 200k-face mesh).
+    switch (size) {
+      case 1:
+        return static_cast<unsigned char>(*at);
+      case 2:
+        return in_file_order<std::uint16_t>(at);
+      case 4:
+        return in_file_order<std::uint32_t>(at);
+      default:
+        return in_file_order<std::uint64_t>(at);
+    }
+  }
+
+  template <typename Bits>
+  std::uint64_t in_file_order(const char* at) const {
+    Bits bits;
+    std::memcpy(&bits, at, sizeof bits);
+    if (big_endian_ != kHostIsBigEndian) {
+      if constexpr (sizeof(Bits) == 2) bits = static_cast<Bits>(__builtin_bswap16(bits));
+      if constexpr (sizeof(Bits) == 4) bits = __builtin_bswap32(bits);
+      if constexpr (sizeof(Bits) == 8) bits = __builtin_bswap64(bits);
+    }
+    return bits;
   }
 
   static std::int64_t as_integer(Scalar type, std::uint64_t raw) {
@@ -167,7 +188,7 @@ class BinarySource {
     }
   }
 
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::size_t pos_;
   bool big_endian_;
   const std::string& where_;
@@ -182,6 +203,13 @@ struct RawTriangle {
   std::int64_t corner[3];
   std::uint64_t face;
 };
+
+// Room for n elements, on huge pages when that is large (see huge_pages.hpp).
+template <class T>
+void reserve_on_huge_pages(std::vector<T>& v, std::uint64_t n) {
+  v.reserve(static_cast<std::size_t>(n));
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
 
 constexpr const char* kNoIndexList = "element 'face' has no list property 'vertex_indices'";
 
@@ -266,8 +294,8 @@ class BodyReader {
       }
     }
     const bool with_normals = present[3] && present[4] && present[5];
-    mesh.vertices.reserve(element.count);
-    if (with_normals) mesh.normals.reserve(element.count);
+    reserve_on_huge_pages(mesh.vertices, element.count);
+    if (with_normals) reserve_on_huge_pages(mesh.normals, element.count);
     ItemLabel item{&element, 0};
     for (; item.index < element.count; ++item.index) {
       double value[6] = {};
@@ -301,7 +329,7 @@ class BodyReader {
     if (!is_integer(indices->type)) {
       throw InputError(where_, "face vertex indices must have an integer type");
     }
-    triangles.reserve(element.count);
+    reserve_on_huge_pages(triangles, element.count);
     std::vector<std::int64_t> polygon;
     ItemLabel item{&element, 0};
     for (; item.index < element.count; ++item.index) {
@@ -368,7 +396,7 @@ void append_double(std::string& out, double d) {
 
 }  // namespace
 
-Mesh parse_ply(const std::string& bytes, const std::string& where) {
+Mesh parse_ply(std::string_view bytes, const std::string& where) {
   if (bytes.empty()) throw InputError(where, "empty file");
   const Header header = parse_ply_header(bytes, where);
   Mesh mesh;

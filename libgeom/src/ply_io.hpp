@@ -7,6 +7,7 @@
 // crashes on truncated binary data and silently rewires out-of-range face indices.
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tactile/geom/mesh.hpp"
@@ -20,7 +21,7 @@ namespace tactile::geom::detail {
 // polygons). Vertices are kept as in the file (no merging): PLY is already indexed.
 // Throws InputError(where, reason) for any malformed, truncated or inconsistent file, a
 // non-finite coordinate or normal, an out-of-range index, or a file without faces.
-Mesh parse_ply(const std::string& bytes, const std::string& where);
+Mesh parse_ply(std::string_view bytes, const std::string& where);
 
 // Binary little-endian PLY: double x, y, z (and nx, ny, nz when the mesh has one normal per
 // vertex), then one double `scalar_<name>` per entry of `vertex_scalars` (name order),

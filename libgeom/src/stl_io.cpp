@@ -14,9 +14,9 @@
 #include <system_error>
 #include <unordered_map>
 
-#include "file_bytes.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_view.hpp"
 #include "vertex_index.hpp"
 
 namespace tactile::geom {
@@ -92,13 +92,13 @@ std::uint64_t binary_size_for(std::uint64_t triangles) {
 // The binary size rule: the file holds exactly the triangles its header declares, plus at
 // most kTriangleBytes - 1 bytes of trailing padding (some exporters append a newline or
 // zero bytes). A trailing part of 50 bytes or more would be a whole undeclared triangle.
-bool matches_binary_size(const std::string& bytes) {
+bool matches_binary_size(std::string_view bytes) {
   if (bytes.size() < kPrefixBytes) return false;
   const std::uint64_t needed = binary_size_for(load_u32_le(bytes.data() + kHeaderBytes));
   return bytes.size() >= needed && bytes.size() - needed < kTriangleBytes;
 }
 
-std::string binary_size_disagreement(const std::string& bytes) {
+std::string binary_size_disagreement(std::string_view bytes) {
   const std::uint64_t count = load_u32_le(bytes.data() + kHeaderBytes);
   const std::uint64_t needed = binary_size_for(count);
   const std::string detail = "header says " + std::to_string(count) + " triangles (needs " +
@@ -108,7 +108,7 @@ std::string binary_size_disagreement(const std::string& bytes) {
   return "binary STL longer than its triangle count: " + detail;
 }
 
-Mesh parse_binary(const std::string& bytes, const std::string& where) {
+Mesh parse_binary(std::string_view bytes, const std::string& where) {
   const std::uint32_t count = load_u32_le(bytes.data() + kHeaderBytes);
   if (count == 0) throw InputError(where, "binary STL has no triangles");
   // Mesh indices are int: a closed mesh needs fewer vertices, but a soup needs 3 per facet.
@@ -133,7 +133,7 @@ bool is_space(char c) {
 
 // Text has no control bytes other than white space; binary float data almost always does
 // (at the least the zero high byte of a triangle count below 2^24).
-bool looks_like_text(const std::string& bytes) {
+bool looks_like_text(std::string_view bytes) {
   for (char c : bytes) {
     const auto u = static_cast<unsigned char>(c);
     if ((u < 0x20 && !is_space(c)) || u == 0x7f) return false;
@@ -151,7 +151,7 @@ bool equals_ignoring_case(std::string_view a, std::string_view b) {
   return true;
 }
 
-bool starts_with_solid_keyword(const std::string& bytes) {
+bool starts_with_solid_keyword(std::string_view bytes) {
   std::size_t i = 0;
   while (i < bytes.size() && is_space(bytes[i])) ++i;
   const std::string_view rest(bytes.data() + i, bytes.size() - i);
@@ -177,7 +177,7 @@ bool parse_float(std::string_view token, float& out) {
 
 class AsciiStlParser {
  public:
-  AsciiStlParser(const std::string& text, const std::string& where) : text_(text), where_(where) {}
+  AsciiStlParser(std::string_view text, const std::string& where) : text_(text), where_(where) {}
 
   Mesh parse() {
     IndexedMeshBuilder builder(text_.size() / 256);  // ~250 bytes per ASCII facet
@@ -264,7 +264,7 @@ class AsciiStlParser {
                      "line " + std::to_string(token_line_) + ": " + expected + ", found " + shown);
   }
 
-  const std::string& text_;
+  std::string_view text_;
   const std::string& where_;
   std::size_t pos_ = 0;
   std::size_t line_ = 1;
@@ -395,7 +395,7 @@ std::string stl_bytes_for(const Mesh& mesh, StlFormat format, const std::string&
 
 }  // namespace
 
-Mesh parse_stl(const std::string& bytes, const std::string& name_for_errors) {
+Mesh parse_stl(std::string_view bytes, const std::string& name_for_errors) {
   if (bytes.empty()) throw InputError(name_for_errors, "empty file");
   // Binary first: a binary header may well begin with "solid", but an ASCII file cannot
   // satisfy the size rule (its bytes 80..83 are text, i.e. a count of at least 0x09000000
@@ -413,7 +413,7 @@ Mesh parse_stl(const std::string& bytes, const std::string& name_for_errors) {
   throw InputError(name_for_errors, binary_size_disagreement(bytes));
 }
 
-Mesh read_stl(const std::string& path) { return parse_stl(detail::read_file_bytes(path), path); }
+Mesh read_stl(const std::string& path) { return parse_stl(FileView(path).bytes(), path); }
 
 std::string stl_to_bytes(const Mesh& mesh, StlFormat format, const std::string& header) {
   return stl_bytes_for(mesh, format, header, "STL");

@@ -344,7 +344,7 @@ TEST_F(CloudIoTest, Read_MissingFileAndUnknownExtension) {
             "unknown cloud extension '' "
             "(expected .ply, .pcd, .xyz, .asc, .txt or .pts)");
   fs::create_directories(path("dir.ply"));
-  EXPECT_EQ(reason_of([&] { read_cloud(path("dir.ply")); }), "is a directory");
+  EXPECT_EQ(reason_of([&] { read_cloud(path("dir.ply")); }), "is a directory, not a file");
 }
 
 TEST_F(CloudIoTest, Read_EmptyFilesAreNamedPerFormat) {

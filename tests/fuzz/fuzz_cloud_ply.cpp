@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "cloud_io_common.hpp"
 #include "tactile/eval/cloud_io.hpp"
@@ -63,7 +64,9 @@ void check_invariants(const PointCloud& cloud) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  // The exact bytes, not a NUL-terminated copy: files are mapped (geom::FileView), and a
+  // read past the end of a file whose size is a multiple of the page size would fault.
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   try {
     check_invariants(tactile::eval::parse_ply_cloud(bytes, "fuzz"));
   } catch (const tactile::Error&) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/geom/error.hpp"
@@ -19,7 +20,9 @@ void require(bool condition) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  // The exact bytes, not a NUL-terminated copy: files are mapped (geom::FileView), and a
+  // read past the end of a file whose size is a multiple of the page size would fault.
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   try {
     const tactile::geom::PointCloud cloud = tactile::eval::parse_pcd_cloud(bytes, "fuzz");
     require(cloud.normals.empty() || cloud.normals.size() == cloud.size());

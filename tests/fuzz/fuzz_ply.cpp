@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 
 #include "ply_io.hpp"
 #include "tactile/geom/error.hpp"
@@ -39,7 +40,9 @@ void check_invariants(const Mesh& mesh) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  // The exact bytes, not a NUL-terminated copy: files are mapped (geom::FileView), and a
+  // read past the end of a file whose size is a multiple of the page size would fault.
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   try {
     check_invariants(tactile::geom::detail::parse_ply(bytes, "fuzz"));
   } catch (const tactile::Error&) {

@@ -5,12 +5,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/geom/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  // The exact bytes, not a NUL-terminated copy (files are mapped: geom::FileView).
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     const tactile::geom::PointCloud cloud = tactile::eval::parse_xyz_cloud(text, "fuzz");
     if (!cloud.normals.empty() && cloud.normals.size() != cloud.size()) std::abort();

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "tactile/geom/mesh.hpp"
 #include "tactile/geom/point_cloud.hpp"
@@ -42,13 +43,15 @@ struct CloudReadReport {
 //                         x y z, columns 4-6 are normals when named nx ny nz, any other
 //                         column is a scalar named by the header or "col<k>" (1-based).
 // Full rules and messages: doc/cloud_formats.md.
+// The file is mapped, not copied (geom::FileView).
 // Output: points (mm after scaling; normals and scalar fields are not scaled). Scalar
 // fields may hold NaN (CloudCompare's "invalid value"); coordinates and normals never do.
 // `report`, when given, receives what drop_non_finite removed.
 // Throws InputError(path, reason) with a one-line reason: "file not found", "unknown
 // cloud extension '.foo'", "no points", "bad header: ...", "expected N vertices, file ends
 // after K", "point K has a non-finite coordinate" (K 0-based, in file order), "line L has
-// M fields, expected N", "no x, y, z fields", "bad scale ...", "cannot read the file".
+// M fields, expected N", "no x, y, z fields", "bad scale ...", "is a directory, not a
+// file", "cannot open file: <system reason>".
 geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& options = {},
                             CloudReadReport* report = nullptr);
 
@@ -56,16 +59,16 @@ geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& opt
 // as stored (no scale, no finiteness check: read_cloud adds those). `name` is used as the
 // InputError's `where`. This is the entry point of the PLY fuzz target.
 // Throws InputError(name, reason) for anything malformed, truncated or unsupported.
-geom::PointCloud parse_ply_cloud(const std::string& bytes, const std::string& name);
+geom::PointCloud parse_ply_cloud(std::string_view bytes, const std::string& name);
 
 // Parses the bytes of a PCD file: strict validation of the header and of the body's size
 // (PCL itself would silently read a malformed ASCII line as zeros), then PCL's decoder.
 // Coordinates as stored. Throws InputError(name, reason). Entry point of the PCD fuzzer.
-geom::PointCloud parse_pcd_cloud(const std::string& bytes, const std::string& name);
+geom::PointCloud parse_pcd_cloud(std::string_view bytes, const std::string& name);
 
 // Parses the text of an XYZ/ASC file (see read_cloud), coordinates as stored.
 // Throws InputError(name, reason).
-geom::PointCloud parse_xyz_cloud(const std::string& text, const std::string& name);
+geom::PointCloud parse_xyz_cloud(std::string_view text, const std::string& name);
 
 // Reference or compared data of `tactile eval`: a mesh (then `cloud` holds its vertices,
 // with its vertex normals if it has them) or a cloud (then `mesh` is empty).

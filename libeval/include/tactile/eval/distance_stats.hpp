@@ -32,4 +32,9 @@ struct DistanceStats {
 DistanceStats compute_stats(const std::vector<double>& values,
                             const std::vector<std::uint8_t>& valid = {}, int bins = 64);
 
+// The same over a strided view, read in place: value i is values[i * stride], i < count
+// (e.g. one component of a std::vector<Eigen::Vector3d>: its first double + k, stride 3).
+DistanceStats compute_stats(const double* values, std::size_t stride, std::size_t count,
+                            const std::vector<std::uint8_t>& valid = {}, int bins = 64);
+
 }  // namespace tactile::eval

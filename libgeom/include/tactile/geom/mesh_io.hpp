@@ -4,6 +4,7 @@
 // documented in doc/formats.md.
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tactile/geom/mesh.hpp"
@@ -26,6 +27,11 @@ namespace tactile::geom {
 // the reader rejects (assimp's message on one line), a non-finite coordinate, no
 // triangles ("no triangles"), or vertices without faces ("has no faces (a point cloud?)").
 Mesh read_mesh(const std::string& path);
+
+// The bytes of a PLY file (any encoding) as a mesh, as read_mesh reads a ".ply": for a
+// caller that has already looked at the bytes (e.g. a header, to decide mesh or cloud).
+// `name` is the InputError's `where`.
+Mesh parse_ply_mesh(std::string_view bytes, const std::string& name);
 
 // Writes `mesh` through write_file_atomically, format by extension:
 //   .stl  binary STL (write_stl, float);

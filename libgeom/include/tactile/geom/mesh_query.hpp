@@ -36,7 +36,7 @@ struct ClosestPoint {
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
-// Spatial index over one mesh. Builds an Embree BVH (RTC_BUILD_QUALITY_HIGH, robust mode)
+// Spatial index over one mesh. Builds an Embree BVH (RTC_BUILD_QUALITY_HIGH, robust, compact)
 // over a float copy of the vertices and keeps its own double copy of the geometry, so the
 // Mesh passed in may be destroyed or changed afterwards.
 //

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tactile::geom {
@@ -48,7 +49,7 @@ struct PlyHeader {
 // Parses the header at the start of `bytes`. Throws InputError(name, "bad header: ...")
 // for a missing magic, format or end_header line, an unknown keyword, type or version, a
 // property outside an element, a duplicate name or a malformed count.
-PlyHeader parse_ply_header(const std::string& bytes, const std::string& name);
+PlyHeader parse_ply_header(std::string_view bytes, const std::string& name);
 
 // `text` cut to `max_chars` with non-printable bytes replaced by '?', for quoting file
 // content in a one-line error message.

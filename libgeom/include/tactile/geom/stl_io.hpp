@@ -9,6 +9,7 @@
 // bit, in both binary and ASCII (ASCII prints %.9g, enough digits to recover a float).
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "tactile/geom/mesh.hpp"
 
@@ -29,7 +30,7 @@ Mesh read_stl(const std::string& path);
 
 // As read_stl, on the bytes of a file already in memory; name_for_errors is the `where` of
 // the InputError thrown.
-Mesh parse_stl(const std::string& bytes, const std::string& name_for_errors);
+Mesh parse_stl(std::string_view bytes, const std::string& name_for_errors);
 
 // Writes `mesh` as an STL file through write_file_atomically (no partial file on failure).
 // Each facet normal is computed from the triangle's winding (unit vector, zero for a

@@ -1,9 +1,9 @@
 #pragma once
-// Private helper of libeval: large buffers backed by transparent huge pages.
+// Internal to the libraries (libgeom, libeval): large buffers on transparent huge pages.
 //
 // Why: on the virtual machines this project runs on, the first touch of fresh memory costs
-// about 6 ms per MiB with 4 KiB pages (a 1M-point distance field and its temporaries are
-// ~150 MiB, i.e. most of a second), and about 0.2 ms per MiB with 2 MiB pages. The kernel
+// about 2 ms per MiB with 4 KiB pages (~8 us a page fault; a 1M-point distance field and its
+// temporaries are ~150 MiB), and 0.05-1.5 ms per MiB with 2 MiB pages. The kernel
 // gives huge pages to anonymous memory only where asked (transparent_hugepage=madvise), so
 // every large vector is reserved first, advised, and only then filled.
 #include <sys/mman.h>
@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace tactile::eval::detail {
+namespace tactile::geom::detail {
 
 // Below this a buffer is not worth a system call.
 constexpr std::size_t kHugePageMinBytes = std::size_t{4} << 20;
@@ -45,4 +45,4 @@ std::vector<T> huge_vector(std::size_t n, const T& value) {
   return v;
 }
 
-}  // namespace tactile::eval::detail
+}  // namespace tactile::geom::detail
