@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "cloud_io_common.hpp"
 #include "tactile/eval/c2c.hpp"
 #include "tactile/eval/nearest_neighbors.hpp"
 #include "tactile/eval/point_pair_alignment.hpp"
@@ -127,8 +128,7 @@ void add_stats(EvaluationResult& result, const std::vector<StatsJob>& jobs, int 
         return;
       }
       // A component of the offsets, read in place (stride 3): no 8-byte copy a point.
-      const double* first = f.c2c_delta.empty() ? nullptr : f.c2c_delta.front().data();
-      stats[i] = compute_stats(first == nullptr ? nullptr : first + job.component, 3,
+      stats[i] = compute_stats(detail::coordinates(f.c2c_delta, job.component), 3,
                                f.c2c_delta.size(), *job.valid);
     });
   });

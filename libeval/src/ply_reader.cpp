@@ -9,6 +9,7 @@
 
 #include "ply_header.hpp"
 #include "tactile/eval/cloud_io.hpp"
+#include "tactile/geom/byte_order.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/huge_pages.hpp"
 
@@ -140,28 +141,9 @@ class VertexSink {
 
 // ---- binary ---------------------------------------------------------------------------
 
-bool host_is_little_endian() {
-  const std::uint16_t one = 1;
-  unsigned char first;
-  std::memcpy(&first, &one, 1);
-  return first == 1;
-}
-
-template <typename Bits>
-Bits load_bits(const unsigned char* p, bool swap) {
-  Bits bits;
-  std::memcpy(&bits, p, sizeof bits);
-  if (swap) {
-    if constexpr (sizeof(Bits) == 2) bits = static_cast<Bits>(__builtin_bswap16(bits));
-    if constexpr (sizeof(Bits) == 4) bits = __builtin_bswap32(bits);
-    if constexpr (sizeof(Bits) == 8) bits = __builtin_bswap64(bits);
-  }
-  return bits;
-}
-
 template <typename Value, typename Bits>
 double load_as(const unsigned char* p, bool swap) {
-  const Bits bits = load_bits<Bits>(p, swap);
+  const Bits bits = geom::detail::load_bits<Bits>(p, swap);
   Value value;
   std::memcpy(&value, &bits, sizeof value);
   return static_cast<double>(value);
@@ -206,7 +188,7 @@ class BinaryCursor {
       : data_(reinterpret_cast<const unsigned char*>(bytes.data())),
         size_(bytes.size()),
         pos_(offset),
-        swap_(big_endian == host_is_little_endian()) {}
+        swap_(geom::detail::needs_swap(big_endian)) {}
 
   std::size_t remaining() const { return size_ - pos_; }
   const unsigned char* here() const { return data_ + pos_; }

@@ -49,19 +49,17 @@ FileView::FileView(const std::string& path) {
   struct stat status {};
   if (::fstat(file.fd, &status) != 0) throw InputError(path, system_reason("cannot stat file: "));
   if (S_ISREG(status.st_mode) && status.st_size > 0) {
-    size_ = static_cast<std::size_t>(status.st_size);
+    const auto size = static_cast<std::size_t>(status.st_size);
     // Pre-faulted: one system call maps every page instead of one fault per 4 KiB later.
-    void* mapping = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd, 0);
+    void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd, 0);
     if (mapping != MAP_FAILED) {
       mapping_ = mapping;
-      data_ = static_cast<const char*>(mapping);
+      mapped_ = size;
       return;
     }
   }
   // Not mappable (a pipe, /dev/stdin, an empty or special file): read it.
   owned_ = read_all(file.fd, path);
-  data_ = owned_.data();
-  size_ = owned_.size();
 }
 
 FileView::~FileView() { release(); }
@@ -72,19 +70,16 @@ FileView& FileView::operator=(FileView&& other) noexcept {
   if (this == &other) return *this;
   release();
   mapping_ = std::exchange(other.mapping_, nullptr);
+  mapped_ = std::exchange(other.mapped_, 0);
   owned_ = std::move(other.owned_);
-  size_ = std::exchange(other.size_, 0);
-  data_ = mapping_ != nullptr ? static_cast<const char*>(mapping_) : owned_.data();
-  other.data_ = nullptr;
   other.owned_.clear();
   return *this;
 }
 
 void FileView::release() noexcept {
-  if (mapping_ != nullptr) ::munmap(mapping_, size_);
+  if (mapping_ != nullptr) ::munmap(mapping_, mapped_);
   mapping_ = nullptr;
-  data_ = nullptr;
-  size_ = 0;
+  mapped_ = 0;
   owned_.clear();
 }
 

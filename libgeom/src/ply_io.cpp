@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "tactile/geom/byte_order.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/huge_pages.hpp"
 #include "tactile/geom/ply_header.hpp"
@@ -107,8 +108,6 @@ class AsciiSource {
   const std::string& where_;
 };
 
-constexpr bool kHostIsBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
-
 class BinarySource {
  public:
   BinarySource(std::string_view bytes, const Header& h, const std::string& where)
@@ -165,14 +164,7 @@ class BinarySource {
 
   template <typename Bits>
   std::uint64_t in_file_order(const char* at) const {
-    Bits bits;
-    std::memcpy(&bits, at, sizeof bits);
-    if (big_endian_ != kHostIsBigEndian) {
-      if constexpr (sizeof(Bits) == 2) bits = static_cast<Bits>(__builtin_bswap16(bits));
-      if constexpr (sizeof(Bits) == 4) bits = __builtin_bswap32(bits);
-      if constexpr (sizeof(Bits) == 8) bits = __builtin_bswap64(bits);
-    }
-    return bits;
+    return load_bits<Bits>(at, needs_swap(big_endian_));
   }
 
   static std::int64_t as_integer(Scalar type, std::uint64_t raw) {
@@ -203,13 +195,6 @@ struct RawTriangle {
   std::int64_t corner[3];
   std::uint64_t face;
 };
-
-// Room for n elements, on huge pages when that is large (see huge_pages.hpp).
-template <class T>
-void reserve_on_huge_pages(std::vector<T>& v, std::uint64_t n) {
-  v.reserve(static_cast<std::size_t>(n));
-  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
-}
 
 constexpr const char* kNoIndexList = "element 'face' has no list property 'vertex_indices'";
 
@@ -294,8 +279,8 @@ class BodyReader {
       }
     }
     const bool with_normals = present[3] && present[4] && present[5];
-    reserve_on_huge_pages(mesh.vertices, element.count);
-    if (with_normals) reserve_on_huge_pages(mesh.normals, element.count);
+    reserve_on_huge_pages(mesh.vertices, static_cast<std::size_t>(element.count));
+    if (with_normals) reserve_on_huge_pages(mesh.normals, static_cast<std::size_t>(element.count));
     ItemLabel item{&element, 0};
     for (; item.index < element.count; ++item.index) {
       double value[6] = {};
@@ -329,7 +314,7 @@ class BodyReader {
     if (!is_integer(indices->type)) {
       throw InputError(where_, "face vertex indices must have an integer type");
     }
-    reserve_on_huge_pages(triangles, element.count);
+    reserve_on_huge_pages(triangles, static_cast<std::size_t>(element.count));
     std::vector<std::int64_t> polygon;
     ItemLabel item{&element, 0};
     for (; item.index < element.count; ++item.index) {

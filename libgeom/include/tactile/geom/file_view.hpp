@@ -28,15 +28,17 @@ class FileView {
   FileView(const FileView&) = delete;
   FileView& operator=(const FileView&) = delete;
 
-  std::string_view bytes() const { return {data_, size_}; }
+  std::string_view bytes() const {
+    return mapping_ != nullptr ? std::string_view(static_cast<const char*>(mapping_), mapped_)
+                               : std::string_view(owned_);
+  }
 
  private:
   void release() noexcept;
 
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-  void* mapping_ = nullptr;  // what munmap releases, or nullptr
-  std::string owned_;        // the bytes when they were read rather than mapped
+  void* mapping_ = nullptr;  // the mapped file (mapped_ bytes), or nullptr
+  std::size_t mapped_ = 0;
+  std::string owned_;  // the bytes when they were read rather than mapped
 };
 
 }  // namespace tactile::geom

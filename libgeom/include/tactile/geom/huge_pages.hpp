@@ -26,13 +26,20 @@ inline void advise_huge_pages(void* data, std::size_t bytes) {
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+// Room for n elements in the empty vector `v` (for push_back), on huge pages when large:
+// advised before anything touches the new storage.
+template <class T, class A>
+void reserve_on_huge_pages(std::vector<T, A>& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
 // Makes `v` hold n copies of `value`, with fresh storage on huge pages when it must grow.
 template <class T, class A>
 void assign_on_huge_pages(std::vector<T, A>& v, std::size_t n, const T& value) {
   if (v.capacity() < n) {
     std::vector<T, A>().swap(v);
-    v.reserve(n);
-    advise_huge_pages(v.data(), n * sizeof(T));
+    reserve_on_huge_pages(v, n);
   }
   v.assign(n, value);
 }
