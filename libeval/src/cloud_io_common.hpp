@@ -23,6 +23,7 @@ struct PlyColumn {
   const double* values = nullptr;
   std::size_t stride = 1;
   const std::uint8_t* valid = nullptr;
+  bool as_float = false;  // written as "float": only where every value is exactly a float
 
   double at(std::size_t i) const {
     return valid && !valid[i] ? std::numeric_limits<double>::quiet_NaN() : values[i * stride];
@@ -32,10 +33,16 @@ struct PlyColumn {
 // Coordinate `axis` of the first vector (stride 3), or nullptr for an empty vector.
 const double* coordinates(const std::vector<Eigen::Vector3d>& v, int axis);
 
+// The three coordinate columns of `v` under `names`, as float when every coordinate of
+// `v` is exactly a float (a cloud read from a float file and left where it was), else as
+// double: lossless either way, and the float file a quarter to a half smaller.
+std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
+                                          const char* const (&names)[3]);
+
 // x, y, z, [nx, ny, nz,] then scalar_<name> for each scalar field (sorted by name).
 std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud);
 
-// A PLY file of `count` vertices with these double properties (no checks).
+// A PLY file of `count` vertices with these properties (float or double; no checks).
 void write_ply_columns(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
                        bool binary);
 

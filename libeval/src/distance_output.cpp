@@ -65,9 +65,7 @@ geom::PointCloud distances_as_cloud(const EvaluationResult& result) {
 void write_distances_ply(const std::string& path, const EvaluationResult& result, bool binary) {
   const std::vector<Eigen::Vector3d>& points = result.compared_points;
   if (points.empty()) throw InputError(path, "no points to write");
-  std::vector<detail::PlyColumn> columns;
-  for (int k = 0; k < 3; ++k)
-    columns.push_back({std::string(1, "xyz"[k]), detail::coordinates(points, k), 3});
+  std::vector<detail::PlyColumn> columns = detail::coordinate_columns(points, {"x", "y", "z"});
   std::vector<double> horizontal;
   for (auto& [name, column] : distance_fields(result, &horizontal))
     columns.push_back(std::move(column));

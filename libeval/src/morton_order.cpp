@@ -122,7 +122,10 @@ std::vector<std::uint32_t> morton_order(const std::vector<Eigen::Vector3d>& poin
                         cell[i] = static_cast<std::uint32_t>(morton_code(points[i], coarse));
                       }
                     });
-  std::vector<std::size_t> next((std::size_t{1} << (3 * bits)) + 1, 0);  // next slot of cell c
+  // Next slot of cell c. 32 bits suffice (the order holds 32-bit indices) and halve the
+  // histogram's fresh memory (2^21 cells: 8 MB instead of 16 MB).
+  std::vector<std::uint32_t> next =
+      geom::detail::huge_vector((std::size_t{1} << (3 * bits)) + 1, std::uint32_t{0});
   for (const std::uint32_t c : cell) ++next[c + 1];
   for (std::size_t c = 1; c < next.size(); ++c) next[c] += next[c - 1];
   geom::detail::assign_on_huge_pages(order, n, std::uint32_t{0});

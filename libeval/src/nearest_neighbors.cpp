@@ -77,6 +77,11 @@ struct NearestNeighbors::Impl {
   template <class Result>
   void descend(std::uint32_t node_index, const Vector3d& q, Vector3d& offset, double bound,
                Result& result) const;
+
+  template <class Found, class Prefetch>
+  void search_batch(const std::vector<Vector3d>& queries, double max_distance, int threads,
+                    const BatchProgress& progress, const Found& found,
+                    const Prefetch& prefetch) const;
 };
 
 namespace {
@@ -154,8 +159,7 @@ void NearestNeighbors::Impl::build(const std::vector<Vector3d>& input) {
                         where[codes[i].second] = static_cast<std::uint32_t>(i);
                       }
                     });
-  nodes.reserve(4 * codes.size() / kLeafSize + 16);
-  geom::detail::advise_huge_pages(nodes.data(), nodes.capacity() * sizeof(Node));
+  geom::detail::reserve_on_huge_pages(nodes, 4 * codes.size() / kLeafSize + 16);
   build_subtree(nodes, codes, 0, codes.size());
 }
 
@@ -262,9 +266,14 @@ NearestNeighbors::Neighbor NearestNeighbors::nearest(const Vector3d& query) cons
   return {best.id, best.d2};
 }
 
-std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
-    const std::vector<Vector3d>& queries, double max_distance, int threads,
-    std::vector<Vector3d>* matched, const BatchProgress& progress) const {
+// The batched search behind both nearest(queries) and nearest_squared_distances: checks,
+// walks the queries along a Morton curve (each answer seeds the next search) and hands
+// every answer within max_distance to found(query index, squared distance, tree position);
+// prefetch(query index) is called a few queries ahead, for the caller's output slots.
+template <class Found, class Prefetch>
+void NearestNeighbors::Impl::search_batch(const std::vector<Vector3d>& queries, double max_distance,
+                                          int threads, const BatchProgress& progress,
+                                          const Found& found, const Prefetch& prefetch) const {
   if (threads < 0) throw InputError("nearest", "threads is negative");
   if (!(max_distance >= 0)) throw InputError("nearest", "max_distance is negative or NaN");
   if (queries.size() >= kNone) throw InputError("nearest", "2^32 queries or more");
@@ -272,10 +281,6 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
   // Nothing beyond max_distance can be the answer: start from a ball a hair larger (so
   // that rounding cannot drop a point at exactly max_distance) and filter exactly below.
   const double limit_d2 = pruning_bound(pruning_bound(max_distance * max_distance));
-  std::vector<Neighbor> results;
-  geom::detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
-  if (matched)
-    geom::detail::assign_on_huge_pages(*matched, queries.size(), Vector3d::Zero().eval());
   tbb::task_arena arena(threads == 0 ? tbb::task_arena::automatic : threads);
   const std::vector<std::uint32_t> order =
       arena.execute([&] { return detail::morton_order(queries); });
@@ -285,20 +290,18 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
       if (k + kPrefetchDistance < range.end()) {
         const std::uint32_t ahead = order[k + kPrefetchDistance];
         __builtin_prefetch(&queries[ahead]);
-        __builtin_prefetch(&results[ahead], 1);
-        if (matched) __builtin_prefetch(&(*matched)[ahead], 1);
+        prefetch(ahead);
       }
       const std::uint32_t i = order[k];
       const Vector3d& q = queries[i];
-      BestResult best{impl_->ids.data()};
+      BestResult best{ids.data()};
       best.d2 = limit_d2;
       // A seed only shrinks the first ball; the minimum is the same without it.
-      if (seed != kNone) best.offer((impl_->points[seed] - q).squaredNorm(), seed);
+      if (seed != kNone) best.offer((points[seed] - q).squaredNorm(), seed);
       Vector3d offset = Vector3d::Zero();
-      impl_->descend(0, q, offset, 0.0, best);
+      descend(0, q, offset, 0.0, best);
       if (best.id != kNone && std::sqrt(best.d2) <= max_distance) {
-        results[i] = {best.id, best.d2};
-        if (matched) (*matched)[i] = impl_->points[best.position];
+        found(i, best.d2, best.position);
         seed = best.position;
       }
     }
@@ -311,7 +314,45 @@ std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
     });
     if (progress) progress(stop, order.size());
   }
+}
+
+std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
+    const std::vector<Vector3d>& queries, double max_distance, int threads,
+    std::vector<Vector3d>* matched, const BatchProgress& progress) const {
+  std::vector<Neighbor> results;
+  geom::detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
+  if (matched)
+    geom::detail::assign_on_huge_pages(*matched, queries.size(), Vector3d::Zero().eval());
+  impl_->search_batch(
+      queries, max_distance, threads, progress,
+      [&](std::uint32_t i, double d2, std::uint32_t position) {
+        results[i] = {impl_->ids[position], d2};
+        if (matched) (*matched)[i] = impl_->points[position];
+      },
+      [&](std::uint32_t ahead) {
+        __builtin_prefetch(&results[ahead], 1);
+        if (matched) __builtin_prefetch(&(*matched)[ahead], 1);
+      });
   return results;
+}
+
+void NearestNeighbors::nearest_squared_distances(const std::vector<Vector3d>& queries,
+                                                 double max_distance, int threads,
+                                                 std::vector<double>& squared_distances,
+                                                 std::vector<Vector3d>& matched,
+                                                 const BatchProgress& progress) const {
+  geom::detail::assign_on_huge_pages(squared_distances, queries.size(), kInf);
+  geom::detail::assign_on_huge_pages(matched, queries.size(), Vector3d::Zero().eval());
+  impl_->search_batch(
+      queries, max_distance, threads, progress,
+      [&](std::uint32_t i, double d2, std::uint32_t position) {
+        squared_distances[i] = d2;
+        matched[i] = impl_->points[position];
+      },
+      [&](std::uint32_t ahead) {
+        __builtin_prefetch(&squared_distances[ahead], 1);
+        __builtin_prefetch(&matched[ahead], 1);
+      });
 }
 
 std::vector<NearestNeighbors::Neighbor> NearestNeighbors::knn(const Vector3d& query,

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cloud_io_common.hpp"
@@ -28,20 +29,28 @@ std::string ply_header(std::size_t count, const std::vector<detail::PlyColumn>& 
   h += binary ? "format binary_little_endian 1.0\n" : "format ascii 1.0\n";
   h += "comment written by tactile\n";
   h += "element vertex " + std::to_string(count) + "\n";
-  for (const detail::PlyColumn& c : columns) h += "property double " + c.name + "\n";
+  for (const detail::PlyColumn& c : columns)
+    h += std::string("property ") + (c.as_float ? "float " : "double ") + c.name + "\n";
   h += "end_header\n";
   return h;
 }
 
 // Little-endian whatever the host: the bytes of the IEEE-754 value, least significant first.
-void store_le_double(char* out, double value) {
+template <class Real, class Bits>
+void store_le(char* out, Real value) {
+  static_assert(sizeof(Real) == sizeof(Bits), "same width");
   if constexpr (__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__) {
     std::memcpy(out, &value, sizeof value);
   } else {
-    std::uint64_t bits;
+    Bits bits;
     std::memcpy(&bits, &value, sizeof bits);
-    for (int i = 0; i < 8; ++i) out[i] = static_cast<char>((bits >> (8 * i)) & 0xffu);
+    for (std::size_t i = 0; i < sizeof bits; ++i)
+      out[i] = static_cast<char>((bits >> (8 * i)) & 0xffu);
   }
+}
+
+std::size_t value_bytes(const detail::PlyColumn& column) {
+  return column.as_float ? sizeof(float) : sizeof(double);
 }
 
 // The binary body, a block of rows at a time and a column at a time within it: one tight
@@ -49,20 +58,29 @@ void store_le_double(char* out, double value) {
 // command, which writes 56 MB, went from 0.44 s to 0.40 s).
 void write_binary_rows(std::ostream& out, std::size_t count,
                        const std::vector<detail::PlyColumn>& columns) {
-  const std::size_t row = sizeof(double) * columns.size();
+  std::size_t row = 0;
+  for (const detail::PlyColumn& c : columns) row += value_bytes(c);
   const std::size_t rows_per_block = std::max<std::size_t>(1, kBufferBytes / row);
   std::vector<char> block(rows_per_block * row);
   for (std::size_t first = 0; first < count; first += rows_per_block) {
     const std::size_t rows = std::min(rows_per_block, count - first);
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      char* to = block.data() + sizeof(double) * c;
-      for (std::size_t i = 0; i < rows; ++i)
-        store_le_double(to + i * row, columns[c].at(first + i));
+    char* to = block.data();
+    for (const detail::PlyColumn& c : columns) {
+      if (c.as_float) {
+        for (std::size_t i = 0; i < rows; ++i)
+          store_le<float, std::uint32_t>(to + i * row, static_cast<float>(c.at(first + i)));
+      } else {
+        for (std::size_t i = 0; i < rows; ++i)
+          store_le<double, std::uint64_t>(to + i * row, c.at(first + i));
+      }
+      to += value_bytes(c);
     }
     out.write(block.data(), static_cast<std::streamsize>(rows * row));
   }
 }
 
+// %.17g reads back as the same double, also in a "float" column (whose values are exact
+// floats): a reader that parses it as double gets the value itself, not its 9-digit twin.
 void append_ascii_double(std::string* out, double value) {
   char buffer[32];
   const int n = std::snprintf(buffer, sizeof buffer, "%.17g", value);
@@ -78,14 +96,22 @@ const double* coordinates(const std::vector<Eigen::Vector3d>& v, int axis) {
   return v.empty() ? nullptr : v.front().data() + axis;
 }
 
-std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud) {
+std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
+                                          const char* const (&names)[3]) {
+  const bool exact_floats = std::all_of(v.begin(), v.end(), [](const Eigen::Vector3d& p) {
+    return p.cast<float>().cast<double>() == p;
+  });
   std::vector<PlyColumn> columns;
-  const char* axes[] = {"x", "y", "z"};
-  for (int k = 0; k < 3; ++k) columns.push_back({axes[k], coordinates(cloud.points, k), 3});
+  for (int k = 0; k < 3; ++k)
+    columns.push_back({names[k], coordinates(v, k), 3, nullptr, exact_floats});
+  return columns;
+}
+
+std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud) {
+  std::vector<PlyColumn> columns = coordinate_columns(cloud.points, {"x", "y", "z"});
   if (cloud.has_normals()) {
-    const char* normal_axes[] = {"nx", "ny", "nz"};
-    for (int k = 0; k < 3; ++k)
-      columns.push_back({normal_axes[k], coordinates(cloud.normals, k), 3});
+    for (PlyColumn& c : coordinate_columns(cloud.normals, {"nx", "ny", "nz"}))
+      columns.push_back(std::move(c));
   }
   for (const auto& [field, values] : cloud.scalars)
     columns.push_back({"scalar_" + field, values.data(), 1});

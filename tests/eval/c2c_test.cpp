@@ -55,6 +55,34 @@ TEST(NearestNeighbors, NearestEqualsBruteForce) {
   }
 }
 
+TEST(NearestNeighbors, SquaredDistancesEqualTheBatchedSearch) {
+  const std::vector<Vector3d> reference = clustered_points(3000, 3);
+  const std::vector<Vector3d> queries = random_points(700, 12.0, 4);
+  const NearestNeighbors tree(reference);
+  for (const double max_distance : {std::numeric_limits<double>::infinity(), 0.4}) {
+    std::vector<Vector3d> matched_batch;
+    const auto batched = tree.nearest(queries, max_distance, 2, &matched_batch);
+    std::vector<double> d2;
+    std::vector<Vector3d> matched;
+    tree.nearest_squared_distances(queries, max_distance, 2, d2, matched);
+    ASSERT_EQ(d2.size(), queries.size());
+    ASSERT_EQ(matched.size(), queries.size());
+    std::size_t none = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      EXPECT_EQ(d2[i], batched[i].squared_distance);  // inf where none: the same
+      EXPECT_EQ(matched[i], matched_batch[i]);
+      none += batched[i].index == NearestNeighbors::npos;
+    }
+    if (max_distance < 1.0) {
+      EXPECT_GT(none, 0u);  // the limit was exercised
+    }
+  }
+  std::vector<double> d2;
+  std::vector<Vector3d> matched;
+  EXPECT_THROW(tree.nearest_squared_distances({Vector3d::Zero()}, -1.0, 0, d2, matched),
+               InputError);
+}
+
 TEST(NearestNeighbors, TiesPickTheLowestIndex) {
   // Many copies of the same points, and queries equidistant from several of them.
   std::vector<Vector3d> reference;

@@ -128,6 +128,30 @@ TEST_F(CloudIoTest, PlyWrite_ScalarFieldsGetCloudComparePrefix) {
   EXPECT_NE(text.find("property double scalar_c2c\n"), std::string::npos);
 }
 
+// Coordinates that are all exactly floats (a cloud read from a float file) are written as
+// float, losslessly; one coordinate that is not keeps them all double. Scalars stay double.
+TEST_F(CloudIoTest, PlyWrite_FloatCoordinatesWhereLossless) {
+  geom::PointCloud cloud;
+  cloud.points = {{0.1f, -2.5f, 3e7f}, {1.0f / 3.0f, 5.0f, -6.25f}};
+  cloud.scalars["d"] = {0.5, 0.25};
+  for (const bool binary : {true, false}) {
+    write_cloud_ply(path("f.ply"), cloud, binary);
+    std::ifstream in(path("f.ply"), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("property float x\nproperty float y\nproperty float z\n"),
+              std::string::npos);
+    EXPECT_NE(text.find("property double scalar_d\n"), std::string::npos);
+    expect_identical(cloud, read_cloud(path("f.ply")));
+  }
+  cloud.points[1].x() = 0.1;  // not a float
+  write_cloud_ply(path("d.ply"), cloud);
+  std::ifstream in(path("d.ply"), std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("property double x\nproperty double y\nproperty double z\n"),
+            std::string::npos);
+  expect_identical(cloud, read_cloud(path("d.ply")));
+}
+
 // The same vertices with mixed property types, in both byte orders.
 std::string mixed_type_ply(bool big_endian) {
   std::string ply = std::string("ply\nformat ") +
@@ -225,7 +249,8 @@ TEST_F(CloudIoTest, PlyRead_EmptyVertexElementIsNoPoints) {
 
 TEST_F(CloudIoTest, PlyRead_TruncatedBinarySaysWhereItEnds) {
   geom::PointCloud cloud;
-  for (int i = 0; i < 10; ++i) cloud.points.emplace_back(i, i, i);
+  // x is not a float, so the coordinates are written as double: 24 bytes a vertex.
+  for (int i = 0; i < 10; ++i) cloud.points.emplace_back(i + 0.1, i, i);
   write_cloud_ply(path("full.ply"), cloud);
   std::ifstream in(path("full.ply"), std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});

@@ -60,6 +60,15 @@ class NearestNeighbors {
                                 int threads = 0, std::vector<Eigen::Vector3d>* matched = nullptr,
                                 const BatchProgress& progress = {}) const;
 
+  // What C2C needs of nearest(queries), without the 16-byte Neighbor per query: the
+  // squared distance to the nearest point (inf where none lies within max_distance) and
+  // that point's coordinates (zero where none), resized to one per query. The same answers
+  // as nearest(queries), bit for bit, and the same errors.
+  void nearest_squared_distances(const std::vector<Eigen::Vector3d>& queries, double max_distance,
+                                 int threads, std::vector<double>& squared_distances,
+                                 std::vector<Eigen::Vector3d>& matched,
+                                 const BatchProgress& progress = {}) const;
+
   // The k nearest points (all points when k >= size()), sorted by (squared distance,
   // index). Throws InputError("knn", ...) for a non-finite query.
   std::vector<Neighbor> knn(const Eigen::Vector3d& query, std::size_t k) const;
