@@ -8,9 +8,11 @@
 namespace tactile::cli {
 
 Command add_experiment_command(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand("experiment",
-                                        "Reproduce the thesis' experiments in simulation "
-                                        "(table-5.1, table-5.2, table-5.3, sensitivity, active)");
+  CLI::App* app = parent.add_subcommand(
+      "experiment",
+      "Reproduce the thesis' experiments in simulation "
+      "(table-5.1, table-5.2, table-5.3, sensitivity, active; merge joins the parts of a "
+      "sharded seed study)");
   app->require_subcommand(1);
   auto experiments = std::make_shared<std::vector<Command>>();
   experiments->push_back(add_table51_experiment(*app));
@@ -18,6 +20,7 @@ Command add_experiment_command(CLI::App& parent) {
   experiments->push_back(add_table52_experiment(*app));
   experiments->push_back(add_table53_experiment(*app));
   experiments->push_back(add_active_experiment(*app));
+  experiments->push_back(add_seed_merge_command(*app));
   return {app, [experiments] {
             for (const Command& c : *experiments) {
               if (c.app->parsed()) return c.run();

@@ -198,7 +198,7 @@ Command add_table51_experiment(CLI::App& parent) {
       ->capture_default_str();
   app->add_flag("--keep-recordings", o->keep_recordings,
                 "also write RUN/surfaceN/{recording.csv, plan.json, truth.stl}");
-  return {app, [o] { return print_experiment_result(run_table51(*o)); }};
+  return experiment_with_seed_study(app, o, "table-5.1", run_table51);
 }
 
 }  // namespace tactile::cli

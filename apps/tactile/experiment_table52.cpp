@@ -244,7 +244,7 @@ Command add_table52_experiment(CLI::App& parent) {
   app->add_option("--tactile", o->tactile_table,
                   "tactile side from a table-5.1 run's table.json instead of probing here");
   app->add_flag("--no-tactile", o->no_tactile, "Kinect only (Figure 5.1 without tactile bars)");
-  return {app, [o] { return print_experiment_result(run_table52(*o)); }};
+  return experiment_with_seed_study(app, o, "table-5.2", run_table52);
 }
 
 }  // namespace tactile::cli

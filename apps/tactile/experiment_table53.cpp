@@ -219,7 +219,7 @@ Command add_table53_experiment(CLI::App& parent) {
   app->add_option("--probe-fraction", o->probe_fraction,
                   "part of the lying object's short side the grid covers (0..1]")
       ->capture_default_str();
-  return {app, [o] { return print_experiment_result(run_table53(*o)); }};
+  return experiment_with_seed_study(app, o, "table-5.3", run_table53);
 }
 
 }  // namespace tactile::cli

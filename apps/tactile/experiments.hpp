@@ -7,6 +7,8 @@
 // cmd_experiment.cpp.
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -16,6 +18,7 @@
 #include "commands.hpp"
 #include "experiment_outputs.hpp"
 #include "kinect_view.hpp"
+#include "seed_study.hpp"
 #include "simulation_options.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/eval/thesis_table.hpp"
@@ -225,6 +228,34 @@ struct ActiveOptions {
 };
 ExperimentFiles run_active(const ActiveOptions& options);
 Command add_active_experiment(CLI::App& parent);
+
+// A seed study of an experiment whose table.json has table_row_json rows (table-5.1,
+// table-5.2, table-5.3; experiment_seed_study.cpp): run(settings) once per seed of the
+// shard, with settings.seed and settings.output set, each summarised by its rows' metric
+// means ("surface1 c2m mean", ...).
+int run_experiment_seed_study(const SeedStudyOptions& study, const nlohmann::json& identity,
+                              const ExperimentSettings& settings,
+                              const std::function<ExperimentFiles(const ExperimentSettings&)>& run);
+
+// The command of an experiment that takes --seeds / --shard / --part (added to `app`
+// here): run(*options) once, or a seed study of it, with `name` ("table-5.1") in the
+// study's identity.
+template <class Options>
+Command experiment_with_seed_study(CLI::App* app, std::shared_ptr<Options> options,
+                                   const std::string& name,
+                                   ExperimentFiles (*run)(const Options&)) {
+  auto study = std::make_shared<SeedStudyOptions>();
+  add_seed_study_options(*app, *study);
+  return {app, [app, options, name, run, study] {
+            if (!study->active()) return print_experiment_result(run(*options));
+            return run_experiment_seed_study(*study, study_identity(*app, "experiment " + name),
+                                             options->settings, [&](const ExperimentSettings& s) {
+                                               Options one = *options;
+                                               one.settings = s;
+                                               return run(one);
+                                             });
+          }};
+}
 
 // "%g" of v: short numbers for tables and messages.
 std::string format_number(double v);

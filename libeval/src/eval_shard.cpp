@@ -38,7 +38,7 @@ std::vector<std::size_t> shard_pairs(std::size_t total, const Shard& shard) {
 }
 
 void check_shard_set(const std::vector<Shard>& parts, const std::vector<std::size_t>& pair_indices,
-                     std::size_t total, const std::string& where) {
+                     std::size_t total, const std::string& where, const std::string& item) {
   if (parts.empty()) throw InputError(where, "no shard outputs to merge");
   const std::size_t n = parts.front().count;
   std::vector<int> seen(n, 0);
@@ -61,14 +61,14 @@ void check_shard_set(const std::vector<Shard>& parts, const std::vector<std::siz
   std::vector<int> pairs(total, 0);
   for (std::size_t i : pair_indices) {
     if (i >= total) {
-      throw InputError(where, "pair index " + std::to_string(i) + " beyond the manifest's " +
-                                  std::to_string(total) + " pairs");
+      throw InputError(where, item + " " + std::to_string(i) + " beyond the " +
+                                  std::to_string(total) + " of the batch");
     }
-    if (++pairs[i] > 1) throw InputError(where, "pair " + std::to_string(i) + " appears twice");
+    if (++pairs[i] > 1) throw InputError(where, item + " " + std::to_string(i) + " appears twice");
   }
   const auto missing = std::find(pairs.begin(), pairs.end(), 0);
   if (missing != pairs.end()) {
-    throw InputError(where, "pair " + std::to_string(missing - pairs.begin()) + " is missing");
+    throw InputError(where, item + " " + std::to_string(missing - pairs.begin()) + " is missing");
   }
 }
 

@@ -38,4 +38,18 @@ expect_error "no column 'speed'" "$tmp/a4.csv" \
   rl act --policy "$tmp/policy" --observations "$tmp/obs.csv" --columns position,speed -o "$tmp/a4.csv"
 
 expect_error "unknown environment 'nope'" "$tmp/never" rl train --env nope -o "$tmp/never"
+
+# A seed sweep (--seeds), and the same sweep in two shards joined by `rl merge`: the serial
+# run's seeds.md and seeds.json byte for byte (training is deterministic per seed).
+sweep=(rl train --env reach --iterations 2 --n-steps 64 --seed 7 --seeds 3 --score-episodes 4)
+"$tactile" "${sweep[@]}" -o "$tmp/sweep" >"$tmp/sweep.out" 2>/dev/null
+for s in 7 8 9; do [ -s "$tmp/sweep/seed_$s/policy.pt" ] || { echo "no policy of seed $s"; exit 1; }; done
+grep -q '^| held_out_reward | 3 | ' "$tmp/sweep/seeds.md"
+for k in 1 2; do "$tactile" "${sweep[@]}" --shard "$k/2" -o "$tmp/swept" >/dev/null 2>&1; done
+"$tactile" rl merge "$tmp/swept/seeds_part_2_of_2.json" "$tmp/swept/seeds_part_1_of_2.json" \
+  --json "$tmp/swept/all.json" --table "$tmp/swept/all.md" >/dev/null
+cmp "$tmp/sweep/seeds.md" "$tmp/swept/all.md"
+cmp "$tmp/sweep/seeds.json" "$tmp/swept/all.json"
+expect_error "shard 1/2 is missing" "$tmp/x.md" rl merge "$tmp/swept/seeds_part_2_of_2.json" \
+  --table "$tmp/x.md"
 echo "cli.rl: ok"

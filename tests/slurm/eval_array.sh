@@ -3,8 +3,10 @@
 # (munged, slurmctld and slurmd from Debian's munge and slurm-wlm, a generated slurm.conf in
 # a temporary folder: proctrack/linuxproc, task/none, no cgroups, no accounting), submits a
 # 20-pair manifest as a 4-task array plus the dependent merge, waits (bounded), checks the
-# merge against the serial run (table byte for byte, per-pair JSON without timings), and
-# stops every daemon it started. Exits 77 (ctest: skipped) with the reason where Slurm
+# merge against the serial run (table byte for byte, per-pair JSON without timings); then
+# the same for a seed study (scripts/slurm/seeds-array.sbatch: `experiment table-5.1
+# --seeds 4` in 2 shards, seeds.md and seeds.json byte for byte); and stops every daemon it
+# started. Exits 77 (ctest: skipped) with the reason where Slurm
 # cannot start: not root, a package missing, a daemon that does not come up.
 #   bash tests/slurm/eval_array.sh TACTILE_BINARY TESTDATA_DIR
 set -uo pipefail
@@ -53,3 +55,19 @@ if strip(a) != strip(b):
     print("FAIL: merged JSON differs from the serial run"); sys.exit(1)
 PY
 echo "slurm eval array: 20 pairs in 4 shards, merge equals the serial run"
+
+# A seed study through scripts/slurm/seeds-array.sbatch: 4 seeds of a small table-5.1 in
+# 2 array tasks and the merge, against the same study run serially.
+study=(experiment table-5.1 --surfaces 1 --spacing 30 --resolution 2 --eval-samples 1000
+  --compare-method none --threads 1 --seeds 4)
+"$tactile" "${study[@]}" -o "$tmp/seeds_serial" >/dev/null 2>&1 || { echo "FAIL: serial study"; exit 1; }
+ids=$(cd "$tmp" && TACTILE=$tactile bash "$here/../../scripts/slurm/seeds-array.sbatch" \
+  "$tmp/seeds" 2 "${study[@]}") || { echo "FAIL: study submission"; exit 1; }
+echo "submitted: seed study array and merge jobs $ids"
+wait_for_jobs "$ids" 300 || { echo "FAIL: study jobs still queued after 300 s"; squeue; exit 1; }
+[ -f "$tmp/seeds/seeds.md" ] || {
+  echo "FAIL: no merged study"; cat "$tmp/seeds/"*.log 2>/dev/null | tail -20; exit 1
+}
+cmp "$tmp/seeds_serial/seeds.md" "$tmp/seeds/seeds.md" || { echo "FAIL: merged study differs"; exit 1; }
+cmp "$tmp/seeds_serial/seeds.json" "$tmp/seeds/seeds.json" || { echo "FAIL: merged JSON differs"; exit 1; }
+echo "slurm seed study: 4 seeds in 2 shards, merge equals the serial run"

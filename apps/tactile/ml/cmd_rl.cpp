@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "commands.hpp"
 #include "line_plot.hpp"
 #include "rl_commands.hpp"
+#include "seed_study.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/rl/evaluate.hpp"
@@ -300,6 +302,32 @@ int run_act(const ActOptions& o) {
   return 0;
 }
 
+// One seed of `rl train --seeds S`: trains into `folder`, then scores the policy on the
+// held-out episodes that `rl eval` runs by default (seeds 1000000 + k, away from training).
+SeedRun train_and_score(RlTrainOptions o, std::uint64_t seed, const std::string& folder,
+                        int score_episodes) {
+  o.seed = seed;
+  o.output = folder;
+  const std::vector<rl::UpdateLog> logs = rl_train(o);
+  RlEvalOptions e;
+  e.env = o.env;
+  e.policy = folder;
+  e.episodes = score_episodes;
+  const nlohmann::json score = rl_eval(e);
+  double final_reward = std::numeric_limits<double>::quiet_NaN();  // no episode ended
+  for (auto it = logs.rbegin(); it != logs.rend(); ++it) {
+    if (std::isfinite(it->mean_episode_reward)) {
+      final_reward = it->mean_episode_reward;
+      break;
+    }
+  }
+  SeedRun r;
+  r.values = {{"training_reward_last_update", final_reward},
+              {"held_out_reward", score.at("mean_episode_reward").get<double>()},
+              {"held_out_length", score.at("mean_episode_length").get<double>()}};
+  return r;
+}
+
 // `eval` takes the environment the policy was trained on (DIR/env.json) unless told.
 void default_env_from_policy(RlEvalOptions& o, const CLI::App& e) {
   if (o.policy.empty()) return;
@@ -330,7 +358,7 @@ Command add_rl_command(CLI::App& parent) {
   CLI::App* t = app->add_subcommand(
       "train",
       "Train a PPO policy from scratch. The defaults are the environment's recipe (doc/rl.md): "
-      "--env pressure trains 120 updates x 2048 steps from log sigma -1, 46.6-48.7 of 50 over "
+      "--env pressure trains 120 updates x 2048 steps from log sigma -1, 48.0-49.2 of 50 over "
       "five seeds in about 35 s of CPU");
   add_env_options(t, train->env);
   t->add_option("--iterations", train->iterations,
@@ -341,6 +369,13 @@ Command add_rl_command(CLI::App& parent) {
                 "initial log sigma of the policy [recipe: pressure -1, reach 0]");
   t->add_option("--seed", train->seed, "seed of everything random")->capture_default_str();
   t->add_option("-o,--output", train->output, "output folder (policy.pt, policy.json, log)");
+  auto study = std::make_shared<SeedStudyOptions>();
+  add_seed_study_options(*t, *study);
+  auto score_episodes = std::make_shared<int>(10);
+  t->add_option("--score-episodes", *score_episodes,
+                "seed study: held-out episodes that score each seed's policy (as rl eval)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   auto eval = std::make_shared<RlEvalOptions>();
   CLI::App* e = app->add_subcommand("eval", "Evaluate a saved policy's deterministic action");
   e->add_option("--policy", eval->policy, "policy folder written by `rl train`");
@@ -367,11 +402,20 @@ Command add_rl_command(CLI::App& parent) {
                 "the observation's columns in order (default: all but t)")
       ->delimiter(',');
   a->add_option("-o,--output", act->output, "CSV of the actions (t, action_0, ...)");
-  return {app, [train, eval, baselines, act, t, e, b, a] {
+  Command merge = add_seed_merge_command(*app);
+  return {app, [train, eval, baselines, act, t, e, b, a, study, score_episodes, merge] {
+            if (t->parsed() && study->active()) {
+              return run_seed_study(
+                  *study, study_identity(*t, "rl train"), train->seed, train->output,
+                  [&](std::size_t, std::uint64_t seed, const std::string& folder) {
+                    return train_and_score(*train, seed, folder, *score_episodes);
+                  });
+            }
             if (t->parsed()) {
               rl_train(*train);
               return 0;
             }
+            if (merge.app->parsed()) return merge.run();
             if (b->parsed()) {
               rl_baselines(*baselines);
               return 0;

@@ -25,7 +25,8 @@ std::vector<std::size_t> shard_pairs(std::size_t total, const Shard& shard);
 // once, and that `pair_indices` (the manifest index of every pair found in them, any order)
 // are exactly 0..total-1, each once. Throws InputError(where, reason) naming the first
 // problem: a missing or repeated shard, parts of different N, a missing or repeated pair.
+// `item` names what is sharded in the messages ("pair"; seed studies: "seed index").
 void check_shard_set(const std::vector<Shard>& parts, const std::vector<std::size_t>& pair_indices,
-                     std::size_t total, const std::string& where);
+                     std::size_t total, const std::string& where, const std::string& item = "pair");
 
 }  // namespace tactile::eval
