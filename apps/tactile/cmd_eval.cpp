@@ -1,6 +1,9 @@
 // tactile eval: compared cloud/mesh vs reference mesh/cloud -> alignment, C2M, C2C,
 // Hausdorff, thesis octree metrics; JSON, PLY with scalar fields, heat map, thesis table.
+#include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -16,6 +19,7 @@
 #include "tactile/eval/eval_shard.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/eval/heatmap.hpp"
+#include "tactile/eval/sigma_mask.hpp"
 #include "tactile/eval/thesis_table.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
@@ -53,6 +57,8 @@ struct EvalOptions {
   bool unsigned_only = false;
   std::string split = "xyz";
   bool compared_vertices = false;
+  double max_sigma = std::numeric_limits<double>::quiet_NaN();  // NaN: no mask
+  std::string sigma_field = "sigma";
   std::string c2c_model = "none";
   std::size_t c2c_neighbours = 6;
   double c2c_radius = 0.0;
@@ -170,7 +176,52 @@ struct PairResult {
   std::string reference;
   std::string compared;
   eval::EvaluationResult result;
+  nlohmann::json sigma_mask;  // null without --max-sigma
 };
+
+// --max-sigma: the compared geometry reduced to where its sigma field is within the bound.
+// A mesh's per-vertex fields are read from its file's vertex element (read_geometry keeps
+// the mesh only); sigma is a length, so it is scaled with the coordinates (--scale).
+eval::Geometry mask_compared(const eval::Geometry& compared, const std::string& path,
+                             const EvalOptions& o, nlohmann::json* report_json) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (compared.mesh && extension != ".ply") {
+    throw InputError(path, "no per-vertex field '" + o.sigma_field +
+                               "' for --max-sigma (of the mesh formats, only PLY has such fields)");
+  }
+  const geom::PointCloud fields = compared.mesh ? eval::read_cloud(path) : geom::PointCloud{};
+  const geom::PointCloud& source = compared.mesh ? fields : compared.cloud;
+  const auto field = source.scalars.find(o.sigma_field);
+  if (field == source.scalars.end()) {
+    std::string names;
+    for (const auto& entry : source.scalars) names += (names.empty() ? "" : ", ") + entry.first;
+    throw InputError(path, "no per-vertex field '" + o.sigma_field + "' for --max-sigma (fields: " +
+                               (names.empty() ? std::string("none") : names) + ")");
+  }
+  std::vector<double> sigma = field->second;
+  for (double& v : sigma) v *= o.scale;
+  eval::SigmaMaskReport report;
+  eval::Geometry kept = eval::mask_by_sigma(compared, sigma, o.max_sigma, path, &report);
+  *report_json = {{"field", o.sigma_field},
+                  {"max_sigma_mm", o.max_sigma},
+                  {"unit", compared.mesh ? "triangles" : "points"},
+                  {"kept", report.kept},
+                  {"total", report.total}};
+  if (compared.mesh) {
+    (*report_json)["kept_area_mm2"] = report.kept_area;
+    (*report_json)["total_area_mm2"] = report.total_area;
+  }
+  if (!o.quiet) {
+    char area[48] = "";
+    if (compared.mesh)
+      std::snprintf(area, sizeof area, ", %.1f %% of the area",
+                    100.0 * report.kept_area / report.total_area);
+    std::fprintf(stderr, "  sigma mask: %zu of %zu %s kept (sigma <= %g mm%s)\n", report.kept,
+                 report.total, compared.mesh ? "triangles" : "points", o.max_sigma, area);
+  }
+  return kept;
+}
 
 PairResult evaluate_pair(const std::string& name, const std::string& reference_path,
                          const std::string& compared_path, const EvalOptions& o) {
@@ -183,6 +234,8 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
                  reference_path.c_str());
   const eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
   eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
+  nlohmann::json sigma_mask;
+  if (!std::isnan(o.max_sigma)) compared = mask_compared(compared, compared_path, o, &sigma_mask);
   eval::EvaluationOptions options = evaluation_options(o);
   ProgressBar bar;
   if (!o.quiet) {
@@ -193,7 +246,8 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
   // Moved in: the evaluation keeps the compared points without a copy (10M points: 240 MB).
   PairResult pair{
       name, reference_path, compared_path,
-      eval::evaluate(reference, std::move(compared), options, progress_printer(o.quiet))};
+      eval::evaluate(reference, std::move(compared), options, progress_printer(o.quiet)),
+      sigma_mask};
   for (const std::string& w : pair.result.warnings) {
     std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
   }
@@ -206,7 +260,8 @@ int run_single(const EvalOptions& o) {
   }
   const std::string name = o.name.empty() ? o.compared : o.name;
   const PairResult pair = evaluate_pair(name, o.reference, o.compared, o);
-  const nlohmann::json json = evaluation_json(pair.result, pair.reference, pair.compared);
+  nlohmann::json json = evaluation_json(pair.result, pair.reference, pair.compared);
+  if (!pair.sigma_mask.is_null()) json["sigma_mask"] = pair.sigma_mask;
 
   geom::StagedOutputs outputs;
   if (!o.json.empty())
@@ -253,6 +308,7 @@ int run_manifest(const EvalOptions& o) {
     nlohmann::json j = evaluation_json(pair.result, pair.reference, pair.compared);
     j["name"] = name;
     j["index"] = i;
+    if (!pair.sigma_mask.is_null()) j["sigma_mask"] = pair.sigma_mask;
     all.push_back(j);
   }
   const std::string layout = manifest.value("layout", o.layout);
@@ -365,6 +421,14 @@ Command add_eval_command(CLI::App& parent) {
       ->check(CLI::IsMember({"xyz", "xy_z"}));
   app->add_flag("--compared-vertices", o->compared_vertices,
                 "a compared mesh is measured by its vertices, not sampled");
+  app->add_option("--max-sigma", o->max_sigma,
+                  "evaluate only where the compared geometry's sigma field is <= this (mm): a "
+                  "mesh keeps the triangles whose three vertices are within it (GPIS "
+                  "reconstructions store sigma per vertex)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--sigma-field", o->sigma_field,
+                  "the per-vertex field --max-sigma reads (PLY scalar_<name>)")
+      ->capture_default_str();
   app->add_option("--c2c-model", o->c2c_model,
                   "C2C local model of the reference: none | ls (plane) | tri (Delaunay) | hf "
                   "(quadric height function)")

@@ -113,4 +113,29 @@ expect_error "--align: unknown alignment method 'bogus' (valid: none, pairs, icp
 expect_error "--align: pairs needs a file" eval --reference "$truth" --compared "$tmp/rec3.stl" --align pairs --json "$tmp/out.json"
 printf '{"pairs": [{"reference": 3}]}' >"$tmp/bad_manifest.json"
 expect_error "bad_manifest.json: pair 1 needs a string" eval --manifest "$tmp/bad_manifest.json" --json "$tmp/out.json"
+# --max-sigma: a GPIS reconstruction evaluated where its sigma field vouches for it.
+"$tactile" make-surface 1 -o "$tmp/truth1.stl" --resolution 1 >/dev/null
+"$tactile" reconstruct --contacts "$data/contacts/surface1.csv" --method gpis -o "$tmp/g1.ply" \
+  >/dev/null
+"$tactile" eval --reference "$tmp/truth1.stl" --compared "$tmp/g1.ply" --metrics c2m \
+  --json "$tmp/all.json" -q >/dev/null
+"$tactile" eval --reference "$tmp/truth1.stl" --compared "$tmp/g1.ply" --metrics c2m \
+  --max-sigma 0.1 --json "$tmp/masked.json" -q >/dev/null
+$py - "$tmp/all.json" "$tmp/masked.json" <<'PY'
+import json, sys
+full, masked = (json.load(open(p)) for p in sys.argv[1:])
+m = masked["sigma_mask"]
+assert "sigma_mask" not in full
+assert m["field"] == "sigma" and m["max_sigma_mm"] == 0.1 and m["unit"] == "triangles", m
+assert 0 < m["kept"] < m["total"], m                      # the bound cuts the uncertain rim
+assert 0 < m["kept_area_mm2"] < m["total_area_mm2"], m
+assert masked["metrics"]["c2m"]["max"] <= full["metrics"]["c2m"]["max"], (masked, full)
+PY
+expect_error "truth1.stl: no per-vertex field 'sigma' for --max-sigma (of the mesh formats, only PLY" \
+  eval --reference "$tmp/g1.ply" --compared "$tmp/truth1.stl" --max-sigma 0.1 --json "$tmp/out.json"
+expect_error "g1.ply: no triangle has sigma <= 0.001 mm" \
+  eval --reference "$tmp/truth1.stl" --compared "$tmp/g1.ply" --max-sigma 0.001 --json "$tmp/out.json"
+printf 'x y z\n0 0 0\n1 0 0\n' >"$tmp/plain.xyz"
+expect_error "plain.xyz: no per-vertex field 'sigma' for --max-sigma (fields: none)" \
+  eval --reference "$tmp/truth1.stl" --compared "$tmp/plain.xyz" --max-sigma 0.1 --json "$tmp/out.json"
 echo "eval CLI: all checks passed"
