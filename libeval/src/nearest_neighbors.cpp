@@ -59,6 +59,13 @@ void require_finite(const Vector3d& p, const char* where, const char* what) {
   if (!p.allFinite()) throw InputError(where, std::string(what) + " has a non-finite coordinate");
 }
 
+void check_batch(const std::vector<Vector3d>& queries, double max_distance, int threads) {
+  if (threads < 0) throw InputError("nearest", "threads is negative");
+  if (!(max_distance >= 0)) throw InputError("nearest", "max_distance is negative or NaN");
+  if (queries.size() >= kNone) throw InputError("nearest", "2^32 queries or more");
+  for (const Vector3d& q : queries) require_finite(q, "nearest", "a query point");
+}
+
 }  // namespace
 
 struct NearestNeighbors::Impl {
@@ -266,18 +273,15 @@ NearestNeighbors::Neighbor NearestNeighbors::nearest(const Vector3d& query) cons
   return {best.id, best.d2};
 }
 
-// The batched search behind both nearest(queries) and nearest_squared_distances: checks,
-// walks the queries along a Morton curve (each answer seeds the next search) and hands
+// The batched search behind both nearest(queries) and nearest_squared_distances (which
+// check the input first, with check_batch, before they allocate their outputs): walks the
+// queries along a Morton curve (each answer seeds the next search) and hands
 // every answer within max_distance to found(query index, squared distance, tree position);
 // prefetch(query index) is called a few queries ahead, for the caller's output slots.
 template <class Found, class Prefetch>
 void NearestNeighbors::Impl::search_batch(const std::vector<Vector3d>& queries, double max_distance,
                                           int threads, const BatchProgress& progress,
                                           const Found& found, const Prefetch& prefetch) const {
-  if (threads < 0) throw InputError("nearest", "threads is negative");
-  if (!(max_distance >= 0)) throw InputError("nearest", "max_distance is negative or NaN");
-  if (queries.size() >= kNone) throw InputError("nearest", "2^32 queries or more");
-  for (const Vector3d& q : queries) require_finite(q, "nearest", "a query point");
   // Nothing beyond max_distance can be the answer: start from a ball a hair larger (so
   // that rounding cannot drop a point at exactly max_distance) and filter exactly below.
   const double limit_d2 = pruning_bound(pruning_bound(max_distance * max_distance));
@@ -319,6 +323,7 @@ void NearestNeighbors::Impl::search_batch(const std::vector<Vector3d>& queries, 
 std::vector<NearestNeighbors::Neighbor> NearestNeighbors::nearest(
     const std::vector<Vector3d>& queries, double max_distance, int threads,
     std::vector<Vector3d>* matched, const BatchProgress& progress) const {
+  check_batch(queries, max_distance, threads);
   std::vector<Neighbor> results;
   geom::detail::assign_on_huge_pages(results, queries.size(), Neighbor{});
   if (matched)
@@ -341,6 +346,7 @@ void NearestNeighbors::nearest_squared_distances(const std::vector<Vector3d>& qu
                                                  std::vector<double>& squared_distances,
                                                  std::vector<Vector3d>& matched,
                                                  const BatchProgress& progress) const {
+  check_batch(queries, max_distance, threads);
   geom::detail::assign_on_huge_pages(squared_distances, queries.size(), kInf);
   geom::detail::assign_on_huge_pages(matched, queries.size(), Vector3d::Zero().eval());
   impl_->search_batch(

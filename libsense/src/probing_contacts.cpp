@@ -18,16 +18,34 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-// Efforts of the free approach (its first half, away from the surface) against those just
+// The first frame of the vertical descent that ends in contact c: walking back from the
+// first contact frame while the contact point stays within `tolerance_mm` of where it
+// touched (in x, y). Before it the arm was crossing over from the previous point, and that
+// change of posture alone moves the joint efforts (a transit of the whole area in the
+// active order tripped the test below on 30 of 99 contacts of surface 5, doc/probing.md).
+std::size_t descent_begin(const Recording& r, const ProbeCycle& c,
+                          const ContactPointKinematics& kinematics, double tolerance_mm) {
+  const Eigen::Vector2d touched = kinematics(r.frames[c.contact_begin].joints).head<2>();
+  std::size_t begin = c.contact_begin;
+  while (begin > c.approach_begin &&
+         (kinematics(r.frames[begin - 1].joints).head<2>() - touched).norm() <= tolerance_mm)
+    --begin;
+  return begin;
+}
+
+// Efforts of the free descent (its first half, away from the surface) against those just
 // before contact: a jump means a link of the arm met the surface before the module did.
-bool arm_touched_first(const Recording& r, const ProbeCycle& c, double threshold) {
-  if (!r.channels.efforts || c.contact_begin < c.approach_begin + 4) return false;
-  const std::size_t half = c.approach_begin + (c.contact_begin - c.approach_begin) / 2;
+bool arm_touched_first(const Recording& r, const ProbeCycle& c,
+                       const ContactPointKinematics& kinematics, const ProbingOptions& o) {
+  if (!r.channels.efforts) return false;
+  const std::size_t begin = descent_begin(r, c, kinematics, o.descent_xy_tolerance_mm);
+  if (c.contact_begin < begin + 4) return false;
+  const std::size_t half = begin + (c.contact_begin - begin) / 2;
   Eigen::Vector4d baseline = Eigen::Vector4d::Zero();
-  for (std::size_t i = c.approach_begin; i < half; ++i) baseline += r.frames[i].efforts;
-  baseline /= static_cast<double>(half - c.approach_begin);
+  for (std::size_t i = begin; i < half; ++i) baseline += r.frames[i].efforts;
+  baseline /= static_cast<double>(half - begin);
   for (std::size_t i = half; i < c.contact_begin; ++i) {
-    if ((r.frames[i].efforts - baseline).cwiseAbs().maxCoeff() > threshold) return true;
+    if ((r.frames[i].efforts - baseline).cwiseAbs().maxCoeff() > o.effort_threshold) return true;
   }
   return false;
 }
@@ -82,7 +100,7 @@ CycleReport locate_contact(const Recording& r, const ProbeCycle& c,
   contact.normal = geom::rotate(*contact.orientation, o.sensor_face_normal.normalized());
   report.tilt_deg = angle_between(contact.normal, Eigen::Vector3d::UnitZ()) / kDegree;
   if (!c.stable_hold || std::sqrt(acc_variance) > o.hold_acc_std) contact.flags |= kNoStableHold;
-  if (arm_touched_first(r, c, o.effort_threshold)) contact.flags |= kArmTouchedFirst;
+  if (arm_touched_first(r, c, kinematics, o)) contact.flags |= kArmTouchedFirst;
   if (report.tilt_deg > o.max_tilt_deg) contact.flags |= kSteepTilt;
   return report;
 }

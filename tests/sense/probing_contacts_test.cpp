@@ -203,6 +203,24 @@ TEST(ProbingContacts, FlagsArmTouchingBeforeTheModule) {
   EXPECT_FALSE(result.cycles[1].contact.flags & kArmTouchedFirst);
 }
 
+// A change of posture while the arm crosses over to the point (here: 10 mm off in x,
+// with other efforts) is not the arm touching the surface: the test looks at the vertical
+// descent only. The same jump within the descent still flags.
+TEST(ProbingContacts, EffortsOfTheTransitDoNotFlagArmTouchingFirst) {
+  Synthetic s = synthesise(2, 2, 20.0);
+  s.recording.channels.efforts = true;
+  for (std::size_t i = 0; i < 15; ++i) {
+    s.recording.frames[i].joints[1] += 10.0;  // radius: x + 10 mm at this yaw
+    s.recording.frames[i].efforts[2] = 0.5;
+  }
+  ProbingResult result = extract_contacts(s.recording, s.plan, cylindrical_arm);
+  EXPECT_FALSE(result.cycles[0].contact.flags & kArmTouchedFirst);
+  // Without the xy offset those frames belong to the descent, and the jump flags.
+  for (std::size_t i = 0; i < 15; ++i) s.recording.frames[i].joints[1] -= 10.0;
+  result = extract_contacts(s.recording, s.plan, cylindrical_arm);
+  EXPECT_TRUE(result.cycles[0].contact.flags & kArmTouchedFirst);
+}
+
 TEST(ProbingContacts, RejectsRecordingsWithoutBarometerOrContacts) {
   Synthetic s = synthesise(2, 2, 20.0);
   Recording no_baro = s.recording;

@@ -27,14 +27,16 @@ enum class NormalSource {
 struct ProbingOptions {
   ContactDetectionOptions detection;
   NormalSource normal_source = NormalSource::Accelerometer;
-  double madgwick_beta = 0.1;        // rad/s, NormalSource::Madgwick
-  double match_tolerance = 0.5;      // × plan spacing: farther from every planned point
-                                     // is an off-plan touch, reported and not used
-  double max_tilt_deg = 60.0;        // steeper normals are flagged kSteepTilt
-  double neighbour_tilt_deg = 30.0;  // angle to the neighbours' mean normal that flags
-  double hold_acc_std = 0.5;         // m/s²: the module shakes during the hold above it
-  double effort_threshold = 0.3;     // N·m: efforts that far from the free approach's
-                                     // mean before contact mean the arm touched first
+  double madgwick_beta = 0.1;            // rad/s, NormalSource::Madgwick
+  double match_tolerance = 0.5;          // × plan spacing: farther from every planned point
+                                         // is an off-plan touch, reported and not used
+  double max_tilt_deg = 60.0;            // steeper normals are flagged kSteepTilt
+  double neighbour_tilt_deg = 30.0;      // angle to the neighbours' mean normal that flags
+  double hold_acc_std = 0.5;             // m/s²: the module shakes during the hold above it
+  double effort_threshold = 0.3;         // N·m: efforts that far from the free descent's
+                                         // mean before contact mean the arm touched first
+  double descent_xy_tolerance_mm = 2.0;  // the descent: frames before contact whose contact
+                                         // point lies this close (x, y) to where it touched
   Eigen::Vector3d sensor_face_normal = Eigen::Vector3d::UnitZ();  // sensor frame
 };
 
