@@ -8,7 +8,7 @@ tactile_warnings(tactile_ros)
 target_include_directories(tactile_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(tactile_ros SYSTEM PUBLIC ${roscpp_INCLUDE_DIRS}
                                                      ${rosbag_storage_INCLUDE_DIRS})
-target_link_libraries(tactile_ros PUBLIC tactile::sense tactile::geom ${roscpp_LIBRARIES}
+target_link_libraries(tactile_ros PUBLIC tactile::sense tactile::eval tactile::geom ${roscpp_LIBRARIES}
                                          ${rosbag_storage_LIBRARIES} CLI11::CLI11
                                          nlohmann_json::nlohmann_json Threads::Threads)
 foreach(node sim_robot sensing_node probing_node bag_recorder)

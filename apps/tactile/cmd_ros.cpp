@@ -305,9 +305,11 @@ int run_session(const SessionOptions& o) {
          std::to_string(plan.module_offset), "--inject-faults", std::to_string(o.inject_faults)},
         logs + "/sim_robot.log");
   }
-  const pid_t probing =
-      children.start("probing_node", {node("probing_node"), "--grid", plan_path, "-o", o.output},
-                     logs + "/probing_node.log");
+  // Simulated: the truth is known, so the marker shows the reconstruction's signed error.
+  std::vector<std::string> probing_args = {node("probing_node"), "--grid", plan_path, "-o",
+                                           o.output};
+  if (o.simulated) probing_args.insert(probing_args.end(), {"--truth", truth_path});
+  const pid_t probing = children.start("probing_node", probing_args, logs + "/probing_node.log");
 
   const double start = now_s();
   int status = -1;
@@ -340,6 +342,7 @@ int run_session(const SessionOptions& o) {
       {"failures", probing_report.at("failures")},
       {"motions", probing_report.at("motions")},
       {"rejected_messages", probing_report.value("rejected_messages", nlohmann::json::object())},
+      {"marker_colour", probing_report.value("marker_colour", nlohmann::json())},
       {"latency_s",
        {{"contact_to_published", summarize(latencies)},
         {"detection_processing", summarize(processing)},

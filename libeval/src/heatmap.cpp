@@ -9,19 +9,9 @@
 #include "tactile/geom/raster_draw.hpp"
 
 namespace tactile::eval {
-namespace {
-
-using geom::Rgb8;
-using geom::RgbImage;
-
-constexpr int kMargin = 50;
-constexpr int kBarWidth = 24;
-constexpr int kBarSpace = 110;
-
-const Rgb8 kBlack{0, 0, 0};
 
 // Colour of t in [0, 1]: a diverging blue-white-red map, or a sequential one.
-Rgb8 colour(double t, bool diverging) {
+std::array<std::uint8_t, 3> heatmap_colour(double t, bool diverging) {
   t = std::clamp(t, 0.0, 1.0);
   if (diverging) {
     const double s = 2.0 * t - 1.0;  // -1 blue .. 0 white .. +1 red
@@ -39,6 +29,22 @@ Rgb8 colour(double t, bool diverging) {
   const Eigen::Vector3d c = stops[i] * (1.0 - f) + stops[i + 1] * f;
   return {static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
           static_cast<std::uint8_t>(c[2])};
+}
+
+namespace {
+
+using geom::Rgb8;
+using geom::RgbImage;
+
+constexpr int kMargin = 50;
+constexpr int kBarWidth = 24;
+constexpr int kBarSpace = 110;
+
+const Rgb8 kBlack{0, 0, 0};
+
+Rgb8 colour(double t, bool diverging) {
+  const std::array<std::uint8_t, 3> c = heatmap_colour(t, diverging);
+  return {c[0], c[1], c[2]};
 }
 
 // Sums of `values` (h x w, row-major) over the (2r + 1)^2 box about each pixel, the image

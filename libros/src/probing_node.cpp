@@ -4,19 +4,27 @@
 // node's event of that motion; a point without a contact is tried again (--retries). At the
 // end it reconstructs the surface (Hermite patches, libgeom), writes surface.stl,
 // contacts.csv and probing.json into --output and publishes the mesh as a
-// visualization_msgs/Marker TRIANGLE_LIST (latched). doc/ros.md.
+// visualization_msgs/Marker TRIANGLE_LIST (latched), each vertex coloured by its signed
+// distance to --truth when a ground truth is given (diverging map), else by the posterior
+// std of a GPIS fitted to the same contacts (sequential map): where the surface is wrong, or
+// where it is least known. doc/ros.md.
 #include <std_msgs/String.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/Marker.h>
 
+#include <algorithm>
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "ros_common.hpp"
+#include "tactile/eval/c2m.hpp"
+#include "tactile/eval/heatmap.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/gp_implicit_surface.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/patch_grid.hpp"
 #include "tactile/geom/tessellate.hpp"
@@ -31,6 +39,7 @@ namespace {
 struct Options {
   std::string grid;
   std::string output;
+  std::string truth;        // optional ground-truth mesh (base frame, mm): colours the marker
   double hover_z = 60.0;    // mm, first trajectory point
   double lowest_z = -10.0;  // mm, the descent's end (the arm stops on contact before)
   int retries = 1;
@@ -45,7 +54,36 @@ trajectory_msgs::JointTrajectoryPoint point(const Eigen::Vector4d& q, double t) 
   return p;
 }
 
-visualization_msgs::Marker marker(const geom::Mesh& mesh) {
+// What the marker's colours show: one value per vertex and the range of the colour map.
+struct VertexColouring {
+  std::string what;  // "signed_distance_mm" or "gpis_sigma_mm"
+  std::vector<double> values;
+  double low = 0.0, high = 0.0;
+  bool diverging = false;
+};
+
+// Signed distance of each vertex to the truth (robust sign), symmetric range of its largest
+// magnitude; or the GPIS posterior std from the contacts over [0, its largest value].
+VertexColouring vertex_colouring(const geom::Mesh& mesh, const std::vector<geom::Contact>& contacts,
+                                 const std::string& truth_path) {
+  VertexColouring c;
+  if (!truth_path.empty()) {
+    eval::DistanceField field;
+    eval::c2m_distances(mesh.vertices, geom::read_mesh(truth_path), eval::C2MOptions{}, field);
+    c.what = "signed_distance_mm";
+    c.values = field.c2m_signed;
+    for (double v : c.values) c.high = std::max(c.high, std::abs(v));
+    c.low = -c.high;
+    c.diverging = true;
+  } else {
+    c.what = "gpis_sigma_mm";
+    c.values = geom::GpImplicitSurface(contacts).stddevs(mesh.vertices);
+    for (double v : c.values) c.high = std::max(c.high, v);
+  }
+  return c;
+}
+
+visualization_msgs::Marker marker(const geom::Mesh& mesh, const VertexColouring& colouring) {
   visualization_msgs::Marker m;
   m.header.frame_id = kBaseFrame;
   m.header.stamp = ros::Time::now();
@@ -54,10 +92,8 @@ visualization_msgs::Marker marker(const geom::Mesh& mesh) {
   m.action = visualization_msgs::Marker::ADD;
   m.pose.orientation.w = 1.0;
   m.scale.x = m.scale.y = m.scale.z = 1.0;
-  m.color.r = 0.2f;
-  m.color.g = 0.6f;
-  m.color.b = 0.9f;
   m.color.a = 1.0f;
+  const double span = colouring.high > colouring.low ? colouring.high - colouring.low : 1.0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       geometry_msgs::Point p;
@@ -66,6 +102,15 @@ visualization_msgs::Marker marker(const geom::Mesh& mesh) {
       p.y = v.y() * 1e-3;
       p.z = v.z() * 1e-3;
       m.points.push_back(p);
+      const auto rgb = eval::heatmap_colour(
+          (colouring.values[static_cast<std::size_t>(t[k])] - colouring.low) / span,
+          colouring.diverging);
+      std_msgs::ColorRGBA colour;
+      colour.r = static_cast<float>(rgb[0]) / 255.0f;
+      colour.g = static_cast<float>(rgb[1]) / 255.0f;
+      colour.b = static_cast<float>(rgb[2]) / 255.0f;
+      colour.a = 1.0f;
+      m.colors.push_back(colour);
     }
   }
   return m;
@@ -163,8 +208,13 @@ int run(const Options& o) {
     const geom::PatchGrid patches(grid, options);
     const geom::Mesh mesh = geom::tessellate(patches, geom::TessellationOptions{});
     geom::write_mesh((dir / "surface.stl").string(), mesh);
-    marker_pub.publish(marker(mesh));
+    const VertexColouring colouring = vertex_colouring(mesh, contacts, o.truth);
+    marker_pub.publish(marker(mesh, colouring));
     report["mesh_triangles"] = mesh.triangles.size();
+    report["marker_colour"] = {{"by", colouring.what},
+                               {"low", colouring.low},
+                               {"high", colouring.high},
+                               {"map", colouring.diverging ? "diverging" : "sequential"}};
   }
   std::ofstream((dir / "probing.json").string()) << report.dump(2) << "\n";
   if (!complete) {
@@ -184,6 +234,9 @@ int main(int argc, char** argv) {
     CLI::App app("tactile_probing_node: probe a grid plan over ROS and reconstruct");
     app.add_option("--grid", o.grid, "grid plan JSON")->required();
     app.add_option("-o,--output", o.output, "output folder")->required();
+    app.add_option("--truth", o.truth,
+                   "ground-truth mesh (base frame, mm): the marker shows the signed distance "
+                   "to it instead of the GPIS sigma");
     app.add_option("--hover-z", o.hover_z, "mm")->capture_default_str();
     app.add_option("--lowest-z", o.lowest_z, "mm")->capture_default_str();
     app.add_option("--retries", o.retries, "tries again per point without a contact")

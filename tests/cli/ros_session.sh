@@ -32,6 +32,12 @@ assert s["contacts"] == n, s
 assert s["failures"] == [], s
 assert s["truth"]["mean_unsigned_c2m_mm"] < 2.0, s["truth"]
 assert s["latency_s"]["contact_to_published"]["count"] >= n, s["latency_s"]
+# The marker shows the signed distance to the truth on a diverging map whose range is the
+# largest |distance| of the vertices: the session's own (unsigned) maximum, up to the float
+# rounding of the vertices in surface.stl, which the session measures (1e-5 mm here).
+m = s["marker_colour"]
+assert m["by"] == "signed_distance_mm" and m["map"] == "diverging", m
+assert m["low"] == -m["high"] and abs(m["high"] - s["truth"]["max_unsigned_c2m_mm"]) < 1e-4, (m, s)
 PY
 # Nothing the session started is left running.
 if pgrep -af "tactile_(sensing_node|probing_node|bag_recorder)" | grep -F "$run" >/dev/null; then

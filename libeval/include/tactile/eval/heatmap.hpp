@@ -1,6 +1,7 @@
 #pragma once
 // Top-view heat map of a per-point distance (PNG), with a colour bar in mm.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,5 +23,10 @@ struct HeatmapOptions {
 void write_heatmap_png(const std::string& path, const std::vector<Eigen::Vector3d>& points,
                        const std::vector<double>& values, const std::vector<std::uint8_t>& valid,
                        const HeatmapOptions& options = {});
+
+// The heat map's colour (R, G, B) of t in [0, 1]: diverging blue (0) - white (0.5) - red
+// (1), or sequential dark blue - green - yellow. For other views of the same values (the
+// ROS marker of tactile_probing_node) to read like the PNG.
+std::array<std::uint8_t, 3> heatmap_colour(double t, bool diverging);
 
 }  // namespace tactile::eval
