@@ -27,12 +27,12 @@ struct ActiveProbingOptions {
   double max_tilt_deg = 10.0;      // sense::ReachOptions::max_tilt_rad
   double refit_growth = 1.5;       // hyperparameters refitted when the contacts grew this much
   std::vector<int> checkpoints;    // contact counts (probed approaches) for on_checkpoint
-  // Which contacts the GP uses. extract_contacts flags kArmTouchedFirst when the joint
-  // efforts change between the first and second half of the stretch from the previous
-  // contact to this one; on the grid that stretch is a 20 mm transit, in the active and
-  // random orders a transit of up to the whole footprint at hover height (above the
-  // surface's top), whose change of posture alone trips the flag. false: only that flag is
-  // ignored (every other flag drops the contact); true: every flagged contact is dropped.
+  // Which contacts the GP uses. false: kArmTouchedFirst is ignored (every other flag drops
+  // the contact); true: every flagged contact is dropped. The exception dates from when
+  // extract_contacts' effort test spanned the whole transit from the previous contact, whose
+  // change of posture alone tripped it in the active and random orders; it now looks at the
+  // vertical descent only, and the two settings gave the same contacts and the same
+  // active.json on the default experiment (doc/probing.md, "Flags").
   bool strict_flags = false;
 };
 
