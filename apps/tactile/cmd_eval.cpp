@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -57,7 +58,7 @@ struct EvalOptions {
   bool unsigned_only = false;
   std::string split = "xyz";
   bool compared_vertices = false;
-  double max_sigma = std::numeric_limits<double>::quiet_NaN();  // NaN: no mask
+  std::optional<double> max_sigma;  // unset: no mask
   std::string sigma_field = "sigma";
   std::string c2c_model = "none";
   std::size_t c2c_neighbours = 6;
@@ -202,9 +203,9 @@ eval::Geometry mask_compared(const eval::Geometry& compared, const std::string& 
   std::vector<double> sigma = field->second;
   for (double& v : sigma) v *= o.scale;
   eval::SigmaMaskReport report;
-  eval::Geometry kept = eval::mask_by_sigma(compared, sigma, o.max_sigma, path, &report);
+  eval::Geometry kept = eval::mask_by_sigma(compared, sigma, *o.max_sigma, path, &report);
   *report_json = {{"field", o.sigma_field},
-                  {"max_sigma_mm", o.max_sigma},
+                  {"max_sigma_mm", *o.max_sigma},
                   {"unit", compared.mesh ? "triangles" : "points"},
                   {"kept", report.kept},
                   {"total", report.total}};
@@ -218,13 +219,15 @@ eval::Geometry mask_compared(const eval::Geometry& compared, const std::string& 
       std::snprintf(area, sizeof area, ", %.1f %% of the area",
                     100.0 * report.kept_area / report.total_area);
     std::fprintf(stderr, "  sigma mask: %zu of %zu %s kept (sigma <= %g mm%s)\n", report.kept,
-                 report.total, compared.mesh ? "triangles" : "points", o.max_sigma, area);
+                 report.total, compared.mesh ? "triangles" : "points", *o.max_sigma, area);
   }
   return kept;
 }
 
 PairResult evaluate_pair(const std::string& name, const std::string& reference_path,
                          const std::string& compared_path, const EvalOptions& o) {
+  if (o.max_sigma && !(std::isfinite(*o.max_sigma) && *o.max_sigma >= 0))
+    throw InputError("--max-sigma", "must be a finite number >= 0 (mm)");
   eval::CloudReadOptions reference_read;
   reference_read.scale = o.reference_scale;
   eval::CloudReadOptions compared_read;
@@ -235,7 +238,7 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
   const eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
   eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
   nlohmann::json sigma_mask;
-  if (!std::isnan(o.max_sigma)) compared = mask_compared(compared, compared_path, o, &sigma_mask);
+  if (o.max_sigma) compared = mask_compared(compared, compared_path, o, &sigma_mask);
   eval::EvaluationOptions options = evaluation_options(o);
   ProgressBar bar;
   if (!o.quiet) {
@@ -424,8 +427,7 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--max-sigma", o->max_sigma,
                   "evaluate only where the compared geometry's sigma field is <= this (mm): a "
                   "mesh keeps the triangles whose three vertices are within it (GPIS "
-                  "reconstructions store sigma per vertex)")
-      ->check(CLI::NonNegativeNumber);
+                  "reconstructions store sigma per vertex)");
   app->add_option("--sigma-field", o->sigma_field,
                   "the per-vertex field --max-sigma reads (PLY scalar_<name>)")
       ->capture_default_str();

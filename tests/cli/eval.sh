@@ -135,6 +135,10 @@ expect_error "truth1.stl: no per-vertex field 'sigma' for --max-sigma (of the me
   eval --reference "$tmp/g1.ply" --compared "$tmp/truth1.stl" --max-sigma 0.1 --json "$tmp/out.json"
 expect_error "g1.ply: no triangle has sigma <= 0.001 mm" \
   eval --reference "$tmp/truth1.stl" --compared "$tmp/g1.ply" --max-sigma 0.001 --json "$tmp/out.json"
+for bad in nan -1; do
+  expect_error "--max-sigma: must be a finite number >= 0 (mm)" \
+    eval --reference "$tmp/truth1.stl" --compared "$tmp/g1.ply" --max-sigma "$bad" --json "$tmp/out.json"
+done
 printf 'x y z\n0 0 0\n1 0 0\n' >"$tmp/plain.xyz"
 expect_error "plain.xyz: no per-vertex field 'sigma' for --max-sigma (fields: none)" \
   eval --reference "$tmp/truth1.stl" --compared "$tmp/plain.xyz" --max-sigma 0.1 --json "$tmp/out.json"
