@@ -1,9 +1,7 @@
 // tactile eval: compared cloud/mesh vs reference mesh/cloud -> alignment, C2M, C2C,
 // Hausdorff, thesis octree metrics; JSON, PLY with scalar fields, heat map, thesis table.
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -24,6 +22,7 @@
 #include "tactile/eval/thesis_table.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_extension.hpp"
 
 namespace tactile::cli {
 namespace {
@@ -185,9 +184,7 @@ struct PairResult {
 // the mesh only); sigma is a length, so it is scaled with the coordinates (--scale).
 eval::Geometry mask_compared(const eval::Geometry& compared, const std::string& path,
                              const EvalOptions& o, nlohmann::json* report_json) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (compared.mesh && extension != ".ply") {
+  if (compared.mesh && geom::lowercase_extension(path) != ".ply") {
     throw InputError(path, "no per-vertex field '" + o.sigma_field +
                                "' for --max-sigma (of the mesh formats, only PLY has such fields)");
   }

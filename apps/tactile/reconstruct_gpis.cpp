@@ -9,6 +9,7 @@
 #include "tactile/eval/heatmap.hpp"
 #include "tactile/geom/cad_export.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_extension.hpp"
 #include "tactile/geom/gp_implicit_surface.hpp"
 #include "tactile/geom/gpis_reconstruction.hpp"
 #include "tactile/geom/mesh_io.hpp"
@@ -19,14 +20,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinGradientNoise = 1e-3;  // keeps K well conditioned with exact normals
-
-std::string lowercase_extension(const std::string& path) {
-  const std::size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos) return "";
-  std::string e = path.substr(dot);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 nlohmann::json deviation(const geom::Mesh& mesh, const std::string& path) {
   const geom::Mesh reference = geom::read_mesh(path);
@@ -61,7 +54,7 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
                          const GpisOutputs& out, const GpisCliOptions& options,
                          const std::function<void(geom::StagedOutputs&, nlohmann::json&)>& extra) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string extension = lowercase_extension(out.mesh);
+  const std::string extension = geom::lowercase_extension(out.mesh);
   if (extension != ".stl" && extension != ".ply" && extension != ".obj") {
     throw InputError(out.mesh,
                      "unknown mesh format '" + extension + "' (write .stl, .ply or .obj)");

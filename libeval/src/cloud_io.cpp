@@ -12,18 +12,12 @@
 #include "cloud_io_common.hpp"
 #include "ply_header.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_extension.hpp"
 #include "tactile/geom/file_view.hpp"
 #include "tactile/geom/mesh_io.hpp"
 
 namespace tactile::eval {
 namespace detail {
-
-std::string lower_case_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 void check_cloud_for_writing(const geom::PointCloud& cloud, const std::string& path) {
   if (cloud.empty()) throw InputError(path, "no points to write");
@@ -134,7 +128,7 @@ Geometry::Geometry(geom::PointCloud c) : cloud(std::move(c)) {}
 geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& options,
                             CloudReadReport* report) {
   check_scale(options.scale, path);
-  const std::string ext = detail::lower_case_extension(path);
+  const std::string ext = geom::lowercase_extension(path);
   geom::PointCloud cloud;
   if (ext == ".ply") {
     cloud = parse_ply_cloud(geom::FileView(path).bytes(), path);
@@ -153,7 +147,7 @@ geom::PointCloud read_cloud(const std::string& path, const CloudReadOptions& opt
 
 Geometry read_geometry(const std::string& path, const CloudReadOptions& options) {
   check_scale(options.scale, path);
-  const std::string ext = detail::lower_case_extension(path);
+  const std::string ext = geom::lowercase_extension(path);
   if (ext == ".stl" || ext == ".obj" || ext == ".off") {
     return mesh_geometry(geom::read_mesh(path), path, options.scale);
   }

@@ -12,9 +12,6 @@
 
 namespace tactile::eval::detail {
 
-// Lower-case extension with its dot (".ply"), or "" when there is none.
-std::string lower_case_extension(const std::string& path);
-
 // One double property of a PLY vertex element, read in place: value i is values[i * stride]
 // (stride 3 for one coordinate of a std::vector<Eigen::Vector3d>), or NaN where `valid` is
 // given and valid[i] is 0 (CloudCompare shows NaN as "no value").

@@ -45,6 +45,7 @@
 #include "file_bytes.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_extension.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -292,7 +293,7 @@ TopoDS_Shape read_shape(Reader& reader, const std::string& path, const char* for
 }
 
 TopoDS_Shape read_cad_shape(const std::string& path) {
-  const std::string extension = detail::lowercase_extension(path);
+  const std::string extension = lowercase_extension(path);
   Interface_Static::SetCVal("xstep.cascade.unit", "MM");
   if (extension == ".igs" || extension == ".iges") {
     IGESControl_Controller::Init();

@@ -1,7 +1,5 @@
 #include "file_bytes.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -43,12 +41,5 @@ void check_readable_file(const std::string& path) {
 }
 
 void check_is_file(const std::string& path) { status_of_file(path); }
-
-std::string lowercase_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 }  // namespace tactile::geom::detail

@@ -12,7 +12,6 @@ void check_is_file(const std::string& path);
 // empty, without reading it.
 void check_readable_file(const std::string& path);
 
-// Lower-case extension of `path` including the dot (".stl"), or "" when there is none.
-std::string lowercase_extension(const std::string& path);
+// The extension rule: tactile/geom/file_extension.hpp.
 
 }  // namespace tactile::geom::detail

@@ -16,6 +16,7 @@
 #include "ply_io.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/file_extension.hpp"
 #include "tactile/geom/file_view.hpp"
 #include "tactile/geom/stl_io.hpp"
 #include "vertex_index.hpp"
@@ -206,7 +207,7 @@ void write_bytes_atomically(const std::string& path, const std::string& bytes) {
 }  // namespace
 
 Mesh read_mesh(const std::string& path) {
-  const std::string extension = detail::lowercase_extension(path);
+  const std::string extension = lowercase_extension(path);
   if (extension == ".stl") return read_stl(path);
   if (extension == ".ply") return detail::parse_ply(FileView(path).bytes(), path);
   return read_with_assimp(path, extension);
@@ -217,7 +218,7 @@ Mesh parse_ply_mesh(std::string_view bytes, const std::string& name) {
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
-  const std::string extension = detail::lowercase_extension(path);
+  const std::string extension = lowercase_extension(path);
   if (extension == ".stl") {
     write_stl(path, mesh, StlFormat::Binary);
     return;
@@ -236,7 +237,7 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
 
 void write_mesh_ply(const std::string& path, const Mesh& mesh,
                     const std::map<std::string, std::vector<double>>& vertex_scalars) {
-  if (detail::lowercase_extension(path) != ".ply") {
+  if (lowercase_extension(path) != ".ply") {
     throw InputError(path, "scalar fields are written to .ply only");
   }
   check_writable(mesh, path);
