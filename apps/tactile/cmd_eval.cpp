@@ -317,7 +317,7 @@ int run_manifest(const EvalOptions& o) {
   nlohmann::json document{{"pairs", all}};
   if (!o.shard.empty()) {
     // What `tactile eval merge` needs to rebuild the serial outputs.
-    document["shard"] = {{"index", shard.index}, {"count", shard.count}};
+    document["shard"] = shard_json(shard);
     document["manifest_pairs"] = pairs.size();
     document["layout"] = layout;
     document["first_column"] = first_column;

@@ -12,7 +12,6 @@
 #include "report_util.hpp"
 #include "tactile/eval/eval_shard.hpp"
 #include "tactile/eval/heatmap.hpp"
-#include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/json_integer.hpp"
 
@@ -218,11 +217,7 @@ MergedShards merge_shard_outputs(const std::vector<std::string>& parts) {
     nlohmann::json j;
     try {
       in >> j;
-      const nlohmann::json& s = j.at("shard");
-      shards.push_back({json_integer_at<std::size_t>(s, "index", part),
-                        json_integer_at<std::size_t>(s, "count", part)});
-      if (shards.back().index < 1 || shards.back().index > shards.back().count)
-        throw InputError(part, "shard index out of range");
+      shards.push_back(shard_from_json(j.at("shard"), part));
       const std::size_t n = json_integer_at<std::size_t>(j, "manifest_pairs", part);
       const std::string l = j.at("layout").get<std::string>();
       const std::string f = j.at("first_column").get<std::string>();
@@ -289,10 +284,6 @@ void write_distance_heatmap(const std::string& path, const eval::EvaluationResul
   } else {
     throw InputError(path, "a heat map needs the c2m or c2c metric");
   }
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  geom::write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 void print_evaluation(const eval::EvaluationResult& r) {

@@ -43,7 +43,6 @@ MergedShards merge_shard_outputs(const std::vector<std::string>& parts);
 // Signed C2M when computed, else the C2C z component (a height error), as a heat map.
 void write_distance_heatmap(const std::string& path, const eval::EvaluationResult& r);
 
-void write_text(const std::string& path, const std::string& text);
 void print_evaluation(const eval::EvaluationResult& r);
 
 }  // namespace tactile::cli

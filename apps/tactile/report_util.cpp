@@ -4,6 +4,8 @@
 #include <cstdio>
 
 #include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/error.hpp"
+#include "tactile/geom/json_integer.hpp"
 
 namespace tactile::cli {
 nlohmann::json summarize_values(const std::vector<double>& values) {
@@ -41,8 +43,23 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) {
 }
 
 void write_json(const std::string& path, const nlohmann::json& value) {
-  const std::string text = value.dump(2) + "\n";
+  write_text(path, value.dump(2) + "\n");
+}
+
+void write_text(const std::string& path, const std::string& text) {
   geom::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
+nlohmann::json shard_json(const eval::Shard& shard) {
+  return {{"index", shard.index}, {"count", shard.count}};
+}
+
+eval::Shard shard_from_json(const nlohmann::json& j, const std::string& where) {
+  const eval::Shard shard{json_integer_at<std::size_t>(j, "index", where),
+                          json_integer_at<std::size_t>(j, "count", where)};
+  if (shard.index < 1 || shard.index > shard.count)
+    throw InputError(where, "shard index out of range");
+  return shard;
 }
 
 void print_reconstruct_summary(const nlohmann::json& s) {

@@ -161,11 +161,7 @@ MergedStudy merge_parts(const std::vector<nlohmann::json>& parts,
         throw InputError(where, "a part of another study than " + names.front() +
                                     " (other command, options or seeds)");
       }
-      const nlohmann::json& s = part.at("shard");
-      shards.push_back({json_integer_at<std::size_t>(s, "index", where),
-                        json_integer_at<std::size_t>(s, "count", where)});
-      if (shards.back().index < 1 || shards.back().index > shards.back().count)
-        throw InputError(where, "shard index out of range");
+      shards.push_back(shard_from_json(part.at("shard"), where));
       for (const nlohmann::json& r : part.at("runs")) {
         runs.push_back(run_from_json(r, where));
         indices.push_back(runs.back().index);
@@ -186,11 +182,7 @@ void stage_merged(geom::StagedOutputs& outputs, const MergedStudy& m, const std:
                   const std::string& table) {
   if (!json.empty()) outputs.stage(json, [&](const std::string& tmp) { write_json(tmp, m.json); });
   if (!table.empty()) {
-    outputs.stage(table, [&](const std::string& tmp) {
-      std::ofstream out(tmp);
-      out << m.markdown;
-      if (!out) throw Error(table, "cannot write");
-    });
+    outputs.stage(table, [&](const std::string& tmp) { write_text(tmp, m.markdown); });
   }
 }
 
@@ -232,9 +224,8 @@ int run_seed_study(
   study["first_seed"] = first_seed;
   study["seeds"] = o.seeds;
   std::filesystem::create_directories(output);
-  nlohmann::json part = {{"study", study},
-                         {"shard", {{"index", shard.index}, {"count", shard.count}}},
-                         {"runs", nlohmann::json::array()}};
+  nlohmann::json part = {
+      {"study", study}, {"shard", shard_json(shard)}, {"runs", nlohmann::json::array()}};
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const std::uint64_t seed = first_seed + indices[k];
