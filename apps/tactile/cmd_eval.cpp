@@ -232,7 +232,7 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
   if (!o.quiet)
     std::fprintf(stderr, "%s: %s vs %s\n", name.c_str(), compared_path.c_str(),
                  reference_path.c_str());
-  const eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
+  eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
   eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
   nlohmann::json sigma_mask;
   if (o.max_sigma) compared = mask_compared(compared, compared_path, o, &sigma_mask);
@@ -243,10 +243,11 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
       bar.update(step, done, total);
     };
   }
-  // Moved in: the evaluation keeps the compared points without a copy (10M points: 240 MB).
+  // Both moved in: the evaluation keeps the compared points without a copy (10M points:
+  // 240 MB) and frees a reference mesh once it is indexed (2M triangles: 72 MB).
   PairResult pair{
       name, reference_path, compared_path,
-      eval::evaluate(reference, std::move(compared), options, progress_printer(o.quiet)),
+      eval::evaluate(std::move(reference), std::move(compared), options, progress_printer(o.quiet)),
       sigma_mask};
   for (const std::string& w : pair.result.warnings) {
     std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());

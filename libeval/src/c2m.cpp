@@ -102,22 +102,33 @@ std::vector<std::uint32_t> position_ids(const std::vector<Vector3d>& vertices) {
   return id;
 }
 
-std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+// Which face normals sum to the pseudo-normal of a triangle's side (edge), for the common
+// cases without storing a normal per edge (3M edges of a 2M-triangle mesh: 72 MB): the
+// edge's contributing triangles are this one alone (kSideAlone) or this one and one other
+// (that triangle's index). Every other case (no contributing triangle, only others, three
+// or more) stores its normalised sum in a table, flagged by kSideInTable.
+constexpr std::uint32_t kSideAlone = 0xffffffffu;
+constexpr std::uint32_t kSideInTable = 0x80000000u;
+
+Vector3d face_normal_of(const std::array<Vector3d, 3>& corner) {
+  return unit_or_zero((corner[1] - corner[0]).cross(corner[2] - corner[0]), 0.0);
 }
 
 }  // namespace
 
+// Face normals are not stored (2M triangles: 48 MB): each is recomputed, bit for bit the
+// same, from the corners MeshQuery keeps anyway.
 struct C2MReference::Impl {
   std::unique_ptr<geom::MeshQuery> query;
-  std::vector<Vector3d> face_normals;  // unit, from the winding (zero if none)
   std::vector<std::uint32_t> primary;  // lowest-index triangle on the same positions
   std::vector<std::array<std::uint32_t, 3>> corner_vertex;  // position id of v0, v1, v2
-  std::vector<std::array<std::uint32_t, 3>> side_edge;      // edge id of edges 0, 1, 2
+  std::vector<std::array<std::uint32_t, 3>> side_mate;      // kSideAlone, a triangle, or table
+  std::vector<Vector3d> edge_table;                         // unit or zero
   std::vector<Vector3d> vertex_normals;                     // unit or zero, by position id
-  std::vector<Vector3d> edge_normals;                       // unit or zero, by edge id
 
-  void build_face_normals(const geom::Mesh& mesh);
+  Vector3d face_normal(std::size_t t) const {
+    return face_normal_of(query->triangle_corners(static_cast<int>(t)));
+  }
   void build_pseudo_normals(const geom::Mesh& mesh);
   void ensure_pseudo_normals() {
     if (!pseudo_normals_allowed) {
@@ -134,21 +145,19 @@ struct C2MReference::Impl {
   geom::Mesh deferred_mesh;            // kept until the pseudo-normals are built, when deferred
   Vector3d edge_pseudo_normal(int t, int side) const;
   Vector3d vertex_pseudo_normal(int t, int corner) const;
+
+ private:
+  void link_edges(const geom::Mesh& mesh, const std::vector<std::uint8_t>& contributes);
 };
 
-void C2MReference::Impl::build_face_normals(const geom::Mesh& mesh) {
-  const std::size_t triangle_count = mesh.triangles.size();
-  geom::detail::assign_on_huge_pages(face_normals, triangle_count, Vector3d::Zero().eval());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangle_count, 4096),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t t = range.begin(); t != range.end(); ++t) {
-                        const Eigen::Vector3i& tri = mesh.triangles[t];
-                        const Vector3d& a = mesh.vertices[tri[0]];
-                        face_normals[t] = unit_or_zero(
-                            (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a), 0.0);
-                      }
-                    });
+namespace {
+
+Vector3d mesh_face_normal(const geom::Mesh& mesh, std::size_t t) {
+  const Eigen::Vector3i& tri = mesh.triangles[t];
+  return face_normal_of({mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]});
 }
+
+}  // namespace
 
 void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
   const std::size_t triangle_count = mesh.triangles.size();
@@ -158,7 +167,6 @@ void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
   // Fresh memory is costly to fault in (see huge_pages.hpp): every array of ~200k+
   // entries goes on huge pages.
   geom::detail::assign_on_huge_pages(corner_vertex, triangle_count, std::array<std::uint32_t, 3>{});
-  geom::detail::assign_on_huge_pages(side_edge, triangle_count, std::array<std::uint32_t, 3>{});
   std::vector<std::uint8_t> contributes(triangle_count, 0);  // to pseudo-normal sums
   std::vector<Vector3d> corner_angles =                      // angle at v0, v1, v2
       geom::detail::huge_vector(triangle_count, Vector3d::Zero().eval());
@@ -209,49 +217,114 @@ void C2MReference::Impl::build_pseudo_normals(const geom::Mesh& mesh) {
     }
   }
 
-  // Edge ids: unordered pairs of position ids.
-  std::vector<detail::MortonCode> sides =
-      geom::detail::huge_vector(3 * triangle_count, detail::MortonCode{});
-  for (std::size_t t = 0; t < triangle_count; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      sides[3 * t + k] = {edge_key(corner_vertex[t][k], corner_vertex[t][(k + 1) % 3]),
-                          static_cast<std::uint32_t>(3 * t + k)};
-    }
-  }
-  detail::radix_sort_by_key(sides);
-  std::uint32_t edge_count = 0;
-  for (std::size_t k = 0; k < sides.size(); ++k) {
-    if (k > 0 && sides[k].first != sides[k - 1].first) ++edge_count;
-    side_edge[sides[k].second / 3][sides[k].second % 3] = edge_count;
-  }
-  if (!sides.empty()) ++edge_count;
-
-  // The sums are normalised in place.
-  geom::detail::assign_on_huge_pages(edge_normals, edge_count, Vector3d::Zero().eval());
+  // The sums are normalised in place. The angles are freed before the edges are linked:
+  // the build runs beside Embree's, and its peak adds to the whole command's.
   geom::detail::assign_on_huge_pages(vertex_normals, vertex_count, Vector3d::Zero().eval());
   for (std::size_t t = 0; t < triangle_count; ++t) {
     if (!contributes[t]) continue;
-    for (int k = 0; k < 3; ++k) {
-      edge_normals[side_edge[t][k]] += face_normals[t];
-      vertex_normals[corner_vertex[t][k]] += corner_angles[t][k] * face_normals[t];
+    const Vector3d normal = mesh_face_normal(mesh, t);
+    for (int k = 0; k < 3; ++k) vertex_normals[corner_vertex[t][k]] += corner_angles[t][k] * normal;
+  }
+  for (Vector3d& n : vertex_normals) n = unit_or_zero(n, kVanishedSum);
+  std::vector<Vector3d>().swap(corner_angles);
+  link_edges(mesh, contributes);
+}
+
+// Edges are unordered pairs of position ids. Each side learns which triangles' normals sum
+// to its edge's pseudo-normal (see kSideAlone); the sum runs over the contributing
+// triangles in ascending index, as one stored sum per edge would. The sides are grouped by
+// a counting sort on the edge's lower position id (ascending side inside each bucket), then
+// a stable sort by the upper one inside each (small) bucket: 28 bytes a triangle, where a
+// radix sort of 16-byte (edge, side) pairs took 96.
+void C2MReference::Impl::link_edges(const geom::Mesh& mesh,
+                                    const std::vector<std::uint8_t>& contributes) {
+  const std::size_t triangle_count = corner_vertex.size();
+  if (3 * triangle_count >= std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("mesh", "too many triangles for the pseudo-normals (3 sides each < 2^32)");
+  }
+  const auto end_of = [&](std::uint32_t side, bool upper) {
+    const std::array<std::uint32_t, 3>& v = corner_vertex[side / 3];
+    const std::uint32_t a = v[side % 3];
+    const std::uint32_t b = v[(side % 3 + 1) % 3];
+    return upper ? std::max(a, b) : std::min(a, b);
+  };
+  std::vector<std::uint32_t> bucket_start(vertex_normals.size() + 1, 0);
+  for (std::uint32_t side = 0; side < 3 * triangle_count; ++side) {
+    ++bucket_start[end_of(side, false) + 1];
+  }
+  for (std::size_t v = 1; v < bucket_start.size(); ++v) bucket_start[v] += bucket_start[v - 1];
+  std::vector<std::uint32_t> sides =
+      geom::detail::huge_vector(3 * triangle_count, std::uint32_t{0});
+  {
+    std::vector<std::uint32_t> cursor(bucket_start.begin(), bucket_start.end() - 1);
+    for (std::uint32_t side = 0; side < 3 * triangle_count; ++side) {
+      sides[cursor[end_of(side, false)]++] = side;
     }
   }
-  for (Vector3d& n : edge_normals) n = unit_or_zero(n, kVanishedSum);
-  for (Vector3d& n : vertex_normals) n = unit_or_zero(n, kVanishedSum);
+  geom::detail::assign_on_huge_pages(side_mate, triangle_count, std::array<std::uint32_t, 3>{});
+  std::vector<std::uint32_t> summed;  // the contributing triangles of one edge
+  for (std::size_t v = 0; v + 1 < bucket_start.size(); ++v) {
+    const auto bucket_begin = sides.begin() + bucket_start[v];
+    const auto bucket_end = sides.begin() + bucket_start[v + 1];
+    std::stable_sort(bucket_begin, bucket_end, [&](std::uint32_t x, std::uint32_t y) {
+      return end_of(x, true) < end_of(y, true);
+    });
+    for (auto begin = bucket_begin; begin != bucket_end;) {
+      auto end = begin + 1;
+      while (end != bucket_end && end_of(*end, true) == end_of(*begin, true)) ++end;
+      summed.clear();
+      for (auto k = begin; k != end; ++k) {
+        const std::uint32_t t = *k / 3;
+        if (contributes[t] && (summed.empty() || summed.back() != t)) summed.push_back(t);
+      }
+      std::uint32_t table_entry = kSideAlone;  // not made yet
+      for (auto k = begin; k != end; ++k) {
+        const std::uint32_t t = *k / 3;
+        std::uint32_t& mate = side_mate[t][*k % 3];
+        if (summed.size() == 1 && summed[0] == t) {
+          mate = kSideAlone;
+        } else if (summed.size() == 2 && (summed[0] == t || summed[1] == t)) {
+          mate = summed[0] == t ? summed[1] : summed[0];
+        } else {
+          if (table_entry == kSideAlone) {
+            if (edge_table.size() >= kSideInTable - 1) {
+              throw Error("c2m", "too many irregular edges");
+            }
+            Vector3d sum = Vector3d::Zero();
+            for (const std::uint32_t u : summed) sum += mesh_face_normal(mesh, u);
+            table_entry = kSideInTable | static_cast<std::uint32_t>(edge_table.size());
+            edge_table.push_back(unit_or_zero(sum, kVanishedSum));
+          }
+          mate = table_entry;
+        }
+      }
+      begin = end;
+    }
+  }
 }
 
 Vector3d C2MReference::Impl::vertex_pseudo_normal(int t, int corner) const {
   const Vector3d& n = vertex_normals[corner_vertex[t][corner]];
-  return n.isZero() ? face_normals[t] : n;
+  return n.isZero() ? face_normal(t) : n;
 }
 
 Vector3d C2MReference::Impl::edge_pseudo_normal(int t, int side) const {
-  const Vector3d& n = edge_normals[side_edge[t][side]];
+  const std::uint32_t mate = side_mate[t][side];
+  Vector3d n;
+  if (mate == kSideAlone) {
+    n = unit_or_zero(Vector3d::Zero() + face_normal(t), kVanishedSum);
+  } else if (mate & kSideInTable) {
+    n = edge_table[mate & ~kSideInTable];
+  } else {
+    const std::uint32_t first = std::min<std::uint32_t>(t, mate);
+    const std::uint32_t second = std::max<std::uint32_t>(t, mate);
+    n = unit_or_zero(Vector3d::Zero() + face_normal(first) + face_normal(second), kVanishedSum);
+  }
   if (!n.isZero()) return n;
   const Vector3d ends = unit_or_zero(
       vertex_normals[corner_vertex[t][side]] + vertex_normals[corner_vertex[t][(side + 1) % 3]],
       kVanishedSum);
-  return ends.isZero() ? face_normals[t] : ends;
+  return ends.isZero() ? face_normal(t) : ends;
 }
 
 // The Embree BVH and the pseudo-normals are independent: built side by side. The mesh is
@@ -270,7 +343,6 @@ C2MReference::C2MReference(const geom::Mesh& mesh, PseudoNormals pseudo_normals)
   }
   tbb::parallel_invoke([&] { impl_->query = std::make_unique<geom::MeshQuery>(mesh); },
                        [&] {
-                         impl_->build_face_normals(mesh);
                          if (pseudo_normals == PseudoNormals::Build) {
                            std::call_once(impl_->pseudo_normals_once,
                                           [&] { impl_->build_pseudo_normals(mesh); });
@@ -290,13 +362,13 @@ C2MReference& C2MReference::operator=(C2MReference&&) noexcept = default;
 
 const geom::MeshQuery& C2MReference::query() const { return *impl_->query; }
 
-std::size_t C2MReference::triangle_count() const { return impl_->face_normals.size(); }
+std::size_t C2MReference::triangle_count() const { return impl_->query->triangle_count(); }
 
 Vector3d C2MReference::face_normal(int triangle) const {
   if (triangle < 0 || static_cast<std::size_t>(triangle) >= triangle_count()) {
     throw InputError("face_normal", "triangle index out of range");
   }
-  return impl_->face_normals[triangle];
+  return impl_->face_normal(static_cast<std::size_t>(triangle));
 }
 
 Vector3d C2MReference::pseudo_normal(int triangle, TriangleFeature feature) const {
@@ -308,7 +380,7 @@ Vector3d C2MReference::pseudo_normal(int triangle, TriangleFeature feature) cons
     case TriangleFeature::Face:
       // A duplicate (e.g. a flipped copy) answers with the normal of its first occurrence,
       // so that which of the coinciding triangles wins a tie cannot change the sign.
-      return impl_->face_normals[impl_->primary[triangle]];
+      return impl_->face_normal(impl_->primary[triangle]);
     case TriangleFeature::Edge0:
     case TriangleFeature::Edge1:
     case TriangleFeature::Edge2:
@@ -320,7 +392,7 @@ Vector3d C2MReference::pseudo_normal(int triangle, TriangleFeature feature) cons
       return impl_->vertex_pseudo_normal(
           triangle, static_cast<int>(feature) - static_cast<int>(TriangleFeature::Vertex0));
   }
-  return impl_->face_normals[triangle];
+  return impl_->face_normal(static_cast<std::size_t>(triangle));
 }
 
 double C2MReference::signed_distance(const Vector3d& p, const geom::ClosestPoint& closest,
@@ -329,9 +401,9 @@ double C2MReference::signed_distance(const Vector3d& p, const geom::ClosestPoint
   if (closest.triangle < 0 || static_cast<std::size_t>(closest.triangle) >= triangle_count()) {
     throw InputError("signed_distance", "the closest point has no triangle of this mesh");
   }
-  const Vector3d& normal = rule == SignRule::Robust
-                               ? pseudo_normal(closest.triangle, closest.feature)
-                               : impl_->face_normals[closest.triangle];
+  const Vector3d normal = rule == SignRule::Robust
+                              ? pseudo_normal(closest.triangle, closest.feature)
+                              : impl_->face_normal(static_cast<std::size_t>(closest.triangle));
   return (p - closest.point).dot(normal) < 0 ? -closest.distance : closest.distance;
 }
 

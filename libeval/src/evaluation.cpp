@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "cloud_io_common.hpp"
@@ -207,8 +208,14 @@ const DistanceStats* EvaluationResult::find_stats(const std::string& name) const
   return find_stats(parse_metric(name));
 }
 
-EvaluationResult evaluate(const Geometry& reference, Geometry compared,
-                          const EvaluationOptions& options, const ProgressCallback& progress) {
+namespace {
+
+// `release_reference` (may be empty) is called once the reference is no longer needed when
+// it is a mesh: after sampling and indexing, before the distances.
+EvaluationResult evaluate_geometry(const Geometry& reference, Geometry compared,
+                                   const EvaluationOptions& options,
+                                   const ProgressCallback& progress,
+                                   const std::function<void()>& release_reference) {
   EvaluationResult result;
   StepTimer timer(result, progress);
   result.reference_is_mesh = reference.mesh.has_value();
@@ -242,7 +249,7 @@ EvaluationResult evaluate(const Geometry& reference, Geometry compared,
   // One index of the reference mesh serves C2M, Hausdorff and the octree metrics.
   std::optional<C2MReference> mesh_index;
   if (reference.mesh && (options.c2m || options.hausdorff || options.thesis_octree)) {
-    // Pseudo-normals (about 75 bytes a triangle) only for the robust sign of C2M and for
+    // Pseudo-normals (about 40 bytes a triangle) only for the robust sign of C2M and for
     // the octree metrics (which sign robustly); Hausdorff needs none.
     const bool robust_sign =
         options.c2m && !options.c2m_unsigned_only && options.sign == SignRule::Robust;
@@ -250,6 +257,8 @@ EvaluationResult evaluate(const Geometry& reference, Geometry compared,
                                             ? PseudoNormals::Build
                                             : PseudoNormals::Never);
   }
+  // From here on a mesh reference is used through mesh_index and sampled_reference only.
+  if (result.reference_is_mesh && release_reference) release_reference();
   if (options.c2m && mesh_index) {
     C2MOptions c2m;
     c2m.sign = options.c2m_unsigned_only ? SignRule::CloudCompare : options.sign;
@@ -333,6 +342,19 @@ EvaluationResult evaluate(const Geometry& reference, Geometry compared,
     timer.done("fits");
   }
   return result;
+}
+
+}  // namespace
+
+EvaluationResult evaluate(const Geometry& reference, Geometry compared,
+                          const EvaluationOptions& options, const ProgressCallback& progress) {
+  return evaluate_geometry(reference, std::move(compared), options, progress, {});
+}
+
+EvaluationResult evaluate(Geometry&& reference, Geometry compared, const EvaluationOptions& options,
+                          const ProgressCallback& progress) {
+  return evaluate_geometry(reference, std::move(compared), options, progress,
+                           [&reference] { reference = Geometry(); });
 }
 
 }  // namespace tactile::eval

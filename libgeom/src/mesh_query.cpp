@@ -560,6 +560,10 @@ MeshQuery& MeshQuery::operator=(MeshQuery&&) noexcept = default;
 
 std::size_t MeshQuery::triangle_count() const { return impl_->corners.size(); }
 
+const std::array<Vector3d, 3>& MeshQuery::triangle_corners(int triangle) const {
+  return impl_->corners[static_cast<std::size_t>(triangle)];
+}
+
 RayHit MeshQuery::cast_ray(const Vector3d& origin, const Vector3d& direction, double t_max) const {
   require_valid_point(origin, "cast_ray", "ray origin");
   if (!(t_max >= 0)) throw InputError("cast_ray", "t_max is negative or NaN");

@@ -239,6 +239,42 @@ TEST(C2M, DegenerateAndDuplicateTrianglesGiveFiniteNormalsAndRightSigns) {
   }
 }
 
+// Edge pseudo-normals are no longer stored per edge for the common cases (one or two
+// contributing faces); every case must still give the normalised sum of the contributing
+// faces' normals: a boundary edge, a manifold edge, a fin (three faces on one edge) and an
+// edge whose only other triangle is degenerate.
+TEST(C2M, EdgePseudoNormalsAreTheSumsOfTheirContributingFaces) {
+  Mesh mesh;
+  mesh.vertices = {{0, 0, 0}, {4, 0, 0}, {2, 3, 0}, {2, -3, 0}, {2, 0, 3}, {2, 0, 0}, {5, 3, 1}};
+  mesh.triangles = {
+      {0, 1, 2},  // 0: +z
+      {1, 0, 3},  // 1: +z, shares edge 0-1 with triangle 0
+      {0, 1, 4},  // 2: a fin on the same edge 0-1
+      {2, 1, 6},  // 3: shares edge 1-2 with triangle 0 only, tilted
+      {0, 5, 1},  // 4: degenerate (collinear), alone on edges 0-5 and 5-1
+  };
+  const C2MReference reference(mesh);
+  const auto face = [&](int t) { return reference.face_normal(t); };
+  const auto expect_near = [](const Vector3d& got, const Vector3d& want, const char* what) {
+    EXPECT_NEAR((got - want).norm(), 0.0, 1e-15) << what << ": " << got.transpose();
+  };
+  const Vector3d fin = (face(0) + face(1) + face(2)).normalized();
+  expect_near(reference.pseudo_normal(0, TriangleFeature::Edge0), fin, "fin, from 0");
+  expect_near(reference.pseudo_normal(1, TriangleFeature::Edge0), fin, "fin, from 1");
+  expect_near(reference.pseudo_normal(2, TriangleFeature::Edge0), fin, "fin, from 2");
+  const Vector3d shared = (face(0) + face(3)).normalized();
+  expect_near(reference.pseudo_normal(0, TriangleFeature::Edge1), shared, "manifold, from 0");
+  expect_near(reference.pseudo_normal(3, TriangleFeature::Edge0), shared, "manifold, from 3");
+  expect_near(reference.pseudo_normal(0, TriangleFeature::Edge2), face(0), "boundary");
+  EXPECT_EQ(reference.face_normal(4), Vector3d::Zero());
+  // The degenerate triangle's edges have no contributing face: the fallback is the sum of
+  // the two vertex pseudo-normals.
+  const Vector3d ends = (reference.pseudo_normal(4, TriangleFeature::Vertex0) +
+                         reference.pseudo_normal(4, TriangleFeature::Vertex1))
+                            .normalized();
+  expect_near(reference.pseudo_normal(4, TriangleFeature::Edge0), ends, "degenerate");
+}
+
 TEST(C2M, TriangleSoupGetsTheSamePseudoNormalsAsTheIndexedMesh) {
   const Mesh sphere = testing::icosphere(20.0, 2);
   std::vector<Vector3d> points;

@@ -85,6 +85,26 @@ TEST(EvaluationStats, TypedLookupMatchesNamedLookup) {
   EXPECT_LT(r.stats(Metric::C2M).mean, 0.1);
 }
 
+// A reference handed over with std::move is freed once it is indexed; the results must
+// not depend on which overload ran.
+TEST(EvaluationStats, MovedReferenceGivesTheSameResultsAsABorrowedOne) {
+  const geom::Mesh mesh = surface3();
+  EvaluationOptions options = quick_options(AlignMethod::None);
+  options.hausdorff = true;
+  options.thesis_octree = true;
+  const Geometry borrowed(mesh);
+  const EvaluationResult a = evaluate(borrowed, Geometry(mesh), options);
+  Geometry owned(mesh);
+  const EvaluationResult b = evaluate(std::move(owned), Geometry(mesh), options);
+  EXPECT_EQ(a.field.c2m_signed, b.field.c2m_signed);
+  EXPECT_EQ(a.field.c2c, b.field.c2c);
+  ASSERT_TRUE(a.hausdorff && b.hausdorff && a.octree && b.octree);
+  EXPECT_EQ(a.hausdorff->symmetric, b.hausdorff->symmetric);
+  for (const Metric m : default_metrics())
+    EXPECT_EQ(a.stats(m).rms, b.stats(m).rms) << to_string(m);
+  EXPECT_TRUE(borrowed.mesh.has_value());
+}
+
 TEST(EvaluationStats, MissingMetricThrowsAClearError) {
   const geom::Mesh mesh = surface3();
   geom::PointCloud cloud;

@@ -53,7 +53,7 @@ struct C2MOptions {
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
-// When a C2MReference builds the pseudo-normals of SignRule::Robust (about 75 bytes a
+// When a C2MReference builds the pseudo-normals of SignRule::Robust (about 40 bytes a
 // triangle): at construction, on first use (keeping a copy of the mesh until then), or
 // never (prepare(Robust) and Robust signs then throw: for callers that know they need
 // none, e.g. a CloudCompare-signed or unsigned C2M of a 10M-point cloud).
@@ -61,8 +61,10 @@ enum class PseudoNormals { Build, OnFirstUse, Never };
 
 // A reference mesh prepared for C2M queries: the closest-point index (geom::MeshQuery)
 // and the pseudo-normals of all faces, edges and vertices, computed once and reusable for
-// any number of compared clouds. Immutable after construction; all member functions may be
-// called from any number of threads at once.
+// any number of compared clouds. Face normals, and the edge normals of edges with one or
+// two contributing faces, are recomputed from MeshQuery's corners when asked for, bit for
+// bit what a stored copy would hold; only vertex normals and irregular edges are stored. Immutable
+// after construction; all member functions may be called from any number of threads at once.
 //
 // Pseudo-normals: edges and vertices are matched by exact vertex POSITION, not index, so a
 // triangle soup (an STL file whose shared vertices are repeated) gets the same

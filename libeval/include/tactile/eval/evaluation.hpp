@@ -144,6 +144,12 @@ struct EvaluationResult {
 // cloud's points become result.compared_points without a copy (10M points: 240 MB).
 EvaluationResult evaluate(const Geometry& reference, Geometry compared,
                           const EvaluationOptions& options, const ProgressCallback& progress = {});
+// The same for a reference the evaluation may own: pass std::move(reference) and a
+// reference mesh (with the copy of its vertices that Geometry keeps) is freed as soon as
+// its index is built, before the distances are computed (2M triangles: 72 MB less at the
+// peak). A reference cloud is kept as it is: C2C searches it in place.
+EvaluationResult evaluate(Geometry&& reference, Geometry compared, const EvaluationOptions& options,
+                          const ProgressCallback& progress = {});
 
 // The compared points with their distances as scalar fields (c2m_signed, c2m, c2c, c2c_x,
 // c2c_y, c2c_z), for write_cloud_ply (CloudCompare opens them as scalar fields).

@@ -5,6 +5,7 @@
 // and cloud-to-mesh distances agree with brute force over all triangles bit for bit.
 // See doc/mesh_query.md.
 #include <Eigen/Core>
+#include <array>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -109,6 +110,11 @@ class MeshQuery {
   bool is_inside(const Eigen::Vector3d& p) const;
 
   std::size_t triangle_count() const;
+
+  // The corners of `triangle` in its winding order: the mesh's vertex positions, exactly.
+  // For callers that need a triangle's geometry (its normal, say) without keeping a copy
+  // of the mesh beside the index. Unchecked: 0 <= triangle < triangle_count().
+  const std::array<Eigen::Vector3d, 3>& triangle_corners(int triangle) const;
 
  private:
   struct Impl;
