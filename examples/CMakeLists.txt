@@ -23,6 +23,7 @@ function(tactile_add_example name)
 endfunction()
 
 tactile_add_example(01_evaluate_reconstruction LIBS tactile::eval)
+tactile_add_example(07_evaluate_in_chunks LIBS tactile::eval)
 if(TACTILE_WITH_CAD)  # writes STEP: the CAD part
   tactile_add_example(02_contacts_to_cad LIBS tactile::geom)
 endif()

@@ -14,6 +14,7 @@
 #include "eval_report.hpp"
 #include "progress_bar.hpp"
 #include "report_util.hpp"
+#include "tactile/eval/chunked_evaluation.hpp"
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/eval_shard.hpp"
 #include "tactile/eval/evaluation.hpp"
@@ -50,7 +51,7 @@ struct EvalOptions {
   std::string icp_loss = "l2";
   double icp_loss_scale = 1.0;
   std::string locks;
-  std::string metrics = "c2c,c2m,hausdorff,octree";
+  std::string metrics;  // empty: kDefaultMetrics, or kChunkedMetrics with --chunk
   std::string sign = "robust";
   double max_distance = std::numeric_limits<double>::infinity();
   std::string max_distance_mode = "apart";
@@ -66,6 +67,7 @@ struct EvalOptions {
   std::string histogram;
   std::string shard;
   int threads = 0;
+  std::optional<std::size_t> chunk;  // unset: the whole compared cloud at once
   std::string json;
   std::string ply;
   std::string png;
@@ -73,6 +75,10 @@ struct EvalOptions {
   std::string layout = "full";
   bool quiet = false;
 };
+
+constexpr const char* kDefaultMetrics = "c2c,c2m,hausdorff,octree";
+// Hausdorff and the octree metrics need the whole compared cloud at once.
+constexpr const char* kChunkedMetrics = "c2c,c2m";
 
 std::vector<std::string> split_list(const std::string& text) {
   std::vector<std::string> out;
@@ -135,7 +141,10 @@ eval::EvaluationOptions evaluation_options(const EvalOptions& o) {
   e.coarse.seed = o.seed;
 
   e.c2c = e.c2m = e.hausdorff = e.thesis_octree = false;
-  for (const std::string& m : split_list(o.metrics)) {
+  const std::string metrics = !o.metrics.empty() ? o.metrics
+                              : o.chunk          ? kChunkedMetrics
+                                                 : kDefaultMetrics;
+  for (const std::string& m : split_list(metrics)) {
     if (m == "c2c") {
       e.c2c = true;
     } else if (m == "c2m") {
@@ -221,8 +230,43 @@ eval::Geometry mask_compared(const eval::Geometry& compared, const std::string& 
   return kept;
 }
 
+// --chunk: the compared cloud streamed from its file; the distances PLY (when chunk_ply is
+// not empty) is written on the way.
+PairResult evaluate_pair_in_chunks(const std::string& name, const std::string& reference_path,
+                                   const std::string& compared_path, const EvalOptions& o,
+                                   const std::string& chunk_ply) {
+  if (o.max_sigma) throw InputError("--max-sigma", "not with --chunk (it masks a cloud in memory)");
+  eval::CloudReadOptions reference_read;
+  reference_read.scale = o.reference_scale;
+  const eval::EvaluationOptions options = evaluation_options(o);
+  eval::check_chunked_options(options, *o.chunk);  // before any file is read
+  if (geom::lowercase_extension(compared_path) != ".ply")
+    throw InputError(compared_path, "--chunk reads binary PLY clouds only");
+  if (!o.quiet)
+    std::fprintf(stderr, "%s: %s vs %s, %zu points a chunk\n", name.c_str(), compared_path.c_str(),
+                 reference_path.c_str(), *o.chunk);
+  eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
+  eval::EvaluationOptions with_bar = options;
+  ProgressBar bar;
+  if (!o.quiet) {
+    with_bar.kernel_progress = [&bar](const std::string& step, std::size_t done,
+                                      std::size_t total) { bar.update(step, done, total); };
+  }
+  const eval::ChunkedInput input{compared_path, o.scale, *o.chunk, chunk_ply};
+  PairResult pair{
+      name, reference_path, compared_path,
+      eval::evaluate_in_chunks(std::move(reference), input, with_bar, progress_printer(o.quiet)),
+      nlohmann::json()};
+  for (const std::string& w : pair.result.warnings) {
+    std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
+  }
+  return pair;
+}
+
 PairResult evaluate_pair(const std::string& name, const std::string& reference_path,
-                         const std::string& compared_path, const EvalOptions& o) {
+                         const std::string& compared_path, const EvalOptions& o,
+                         const std::string& chunk_ply = "") {
+  if (o.chunk) return evaluate_pair_in_chunks(name, reference_path, compared_path, o, chunk_ply);
   if (o.max_sigma && !(std::isfinite(*o.max_sigma) && *o.max_sigma >= 0))
     throw InputError("--max-sigma", "must be a finite number >= 0 (mm)");
   eval::CloudReadOptions reference_read;
@@ -259,15 +303,25 @@ int run_single(const EvalOptions& o) {
   if (o.reference.empty() || o.compared.empty()) {
     throw InputError("eval", "give --reference and --compared, or --manifest");
   }
+  if (o.chunk && !o.png.empty())
+    throw InputError("--png", "not with --chunk (the map needs every point in memory)");
   const std::string name = o.name.empty() ? o.compared : o.name;
-  const PairResult pair = evaluate_pair(name, o.reference, o.compared, o);
+  geom::StagedOutputs outputs;
+  std::optional<PairResult> evaluated;
+  if (o.chunk && !o.ply.empty()) {  // the PLY is written while the chunks go by
+    outputs.stage(o.ply, [&](const std::string& tmp) {
+      evaluated = evaluate_pair(name, o.reference, o.compared, o, tmp);
+    });
+  } else {
+    evaluated = evaluate_pair(name, o.reference, o.compared, o);
+  }
+  const PairResult& pair = *evaluated;
   nlohmann::json json = evaluation_json(pair.result, pair.reference, pair.compared);
   if (!pair.sigma_mask.is_null()) json["sigma_mask"] = pair.sigma_mask;
 
-  geom::StagedOutputs outputs;
   if (!o.json.empty())
     outputs.stage(o.json, [&](const std::string& tmp) { write_json(tmp, json); });
-  if (!o.ply.empty()) {
+  if (!o.ply.empty() && !o.chunk) {
     outputs.stage(o.ply,
                   [&](const std::string& tmp) { eval::write_distances_ply(tmp, pair.result); });
   }
@@ -405,7 +459,9 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--icp-loss-scale", o->icp_loss_scale, "robust loss scale (mm)")
       ->check(CLI::PositiveNumber);
   app->add_option("--lock", o->locks, "comma list of locked parameters: rx,ry,rz,tx,ty,tz");
-  app->add_option("--metrics", o->metrics, "comma list of c2c, c2m, hausdorff, octree");
+  app->add_option("--metrics", o->metrics,
+                  std::string("comma list of c2c, c2m, hausdorff, octree (default: ") +
+                      kDefaultMetrics + "; with --chunk: " + kChunkedMetrics + ")");
   app->add_option("--sign", o->sign, "C2M sign rule: robust (pseudo-normals) | cloudcompare")
       ->check(CLI::IsMember(eval::sign_rule_names()));
   app->add_option("--max-distance", o->max_distance,
@@ -448,6 +504,10 @@ Command add_eval_command(CLI::App& parent) {
   app->add_option("--shard", o->shard,
                   "with --manifest: evaluate pairs K-1, K-1+N, ... only (K/N, 1-based); join the "
                   "--json outputs with `tactile eval merge`");
+  app->add_option("--chunk", o->chunk,
+                  "stream the compared cloud (binary PLY) this many points at a time, for clouds "
+                  "too large to hold: c2m and c2c only, no alignment; same numbers and files "
+                  "(doc/metrics.md)");
   app->add_option("--threads", o->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--json", o->json, "write everything as JSON");

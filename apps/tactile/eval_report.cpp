@@ -92,7 +92,7 @@ nlohmann::json evaluation_json(const eval::EvaluationResult& r, const std::strin
   j["inputs"] = {{"reference", reference},
                  {"compared", compared},
                  {"reference_is_mesh", r.reference_is_mesh},
-                 {"compared_points", r.compared_points.size()},
+                 {"compared_points", r.compared_count},
                  {"reference_points", r.reference_points}};
   j["alignment"] = {{"method", r.alignment.method},
                     {"rms_mm", r.alignment.rms_mm},

@@ -44,20 +44,22 @@ void check_cloud_for_writing(const geom::PointCloud& cloud, const std::string& p
   }
 }
 
-}  // namespace detail
-
-namespace {
-
-bool is_text_cloud_extension(const std::string& ext) {
-  return ext == ".xyz" || ext == ".asc" || ext == ".txt" || ext == ".pts";
-}
-
 void check_scale(double scale, const std::string& path) {
   if (!(std::isfinite(scale) && scale > 0.0)) {
     std::ostringstream reason;
     reason << "bad scale " << scale << ": it must be finite and > 0";
     throw InputError(path, reason.str());
   }
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::check_scale;
+
+bool is_text_cloud_extension(const std::string& ext) {
+  return ext == ".xyz" || ext == ".asc" || ext == ".txt" || ext == ".pts";
 }
 
 // Applies the non-finite policy and the scale in place, keeping the order of the points.

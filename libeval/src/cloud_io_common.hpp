@@ -39,9 +39,23 @@ std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
 // x, y, z, [nx, ny, nz,] then scalar_<name> for each scalar field (sorted by name).
 std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud);
 
-// A PLY file of `count` vertices with these properties (float or double; no checks).
+// A PLY file of `count` vertices with these properties (float or double; no checks):
+// write_ply_header, then write_ply_rows for all of them.
 void write_ply_columns(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
                        bool binary);
+// The header alone, and rows 0 .. count-1 of the columns alone: a file written a block of
+// rows at a time (tactile eval --chunk) is write_ply_columns' file byte for byte.
+void write_ply_header(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
+                      bool binary);
+void write_ply_rows(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
+                    bool binary);
+
+// The coordinate columns of coordinate_columns with the float choice made by the caller.
+std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
+                                          const char* const (&names)[3], bool as_float);
+
+// Throws InputError(path, "bad scale S: it must be finite and > 0") unless it is.
+void check_scale(double scale, const std::string& path);
 
 // Writes the PLY file of write_cloud_ply to `out` (no checks: see check_cloud_for_writing).
 void write_ply_cloud(std::ostream& out, const geom::PointCloud& cloud, bool binary);

@@ -9,20 +9,18 @@
 #include <vector>
 
 #include "cloud_io_common.hpp"
+#include "evaluation_steps.hpp"
 #include "tactile/eval/evaluation.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace tactile::eval {
-namespace {
+namespace detail {
 
-// (field name, its column) of every metric the result holds, sorted by name (the order of
-// PointCloud::scalars). Points without a valid match read NaN: CloudCompare shows them as
-// "no value". c2c_xy is computed into `horizontal`, which must outlive the columns.
-std::vector<std::pair<std::string, detail::PlyColumn>> distance_fields(
-    const EvaluationResult& result, std::vector<double>* horizontal) {
-  const DistanceField& f = result.field;
-  std::vector<std::pair<std::string, detail::PlyColumn>> fields;
+std::vector<std::pair<std::string, PlyColumn>> distance_columns(const DistanceField& f,
+                                                                bool horizontal_split,
+                                                                std::vector<double>* horizontal) {
+  std::vector<std::pair<std::string, PlyColumn>> fields;
   const auto add = [&](const std::string& name, const double* values, std::size_t stride,
                        const std::vector<std::uint8_t>& valid) {
     fields.push_back({name, {"scalar_" + name, values, stride, valid.data()}});
@@ -33,19 +31,29 @@ std::vector<std::pair<std::string, detail::PlyColumn>> distance_fields(
   }
   if (!f.c2c.empty()) {
     add("c2c", f.c2c.data(), 1, f.c2c_valid);
-    if (result.has(Metric::C2CXY)) {
+    if (horizontal_split) {
       *horizontal = c2c_horizontal(f);
       add(to_string(Metric::C2CXY), horizontal->data(), 1, f.c2c_valid);
-      add(to_string(Metric::C2CZ), detail::coordinates(f.c2c_delta, 2), 3, f.c2c_valid);
+      add(to_string(Metric::C2CZ), coordinates(f.c2c_delta, 2), 3, f.c2c_valid);
     } else {
       const Metric metrics[] = {Metric::C2CX, Metric::C2CY, Metric::C2CZ};
       for (int k = 0; k < 3; ++k)
-        add(to_string(metrics[k]), detail::coordinates(f.c2c_delta, k), 3, f.c2c_valid);
+        add(to_string(metrics[k]), coordinates(f.c2c_delta, k), 3, f.c2c_valid);
     }
   }
   std::sort(fields.begin(), fields.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   return fields;
+}
+
+}  // namespace detail
+
+namespace {
+
+// The columns of the result's metrics (c2c split as its statistics were).
+std::vector<std::pair<std::string, detail::PlyColumn>> distance_fields(
+    const EvaluationResult& result, std::vector<double>* horizontal) {
+  return detail::distance_columns(result.field, result.has(Metric::C2CXY), horizontal);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "cloud_io_common.hpp"
+#include "evaluation_steps.hpp"
 #include "tactile/eval/c2c.hpp"
 #include "tactile/eval/nearest_neighbors.hpp"
 #include "tactile/eval/point_pair_alignment.hpp"
@@ -18,26 +19,7 @@
 namespace tactile::eval {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Records each finished step in the result and tells the caller.
-class StepTimer {
- public:
-  StepTimer(EvaluationResult& result, const ProgressCallback& progress)
-      : result_(result), progress_(progress), start_(Clock::now()), last_(start_) {}
-  void done(const std::string& step) {
-    const Clock::time_point now = Clock::now();
-    result_.timings.emplace_back(step, std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-    if (progress_) progress_(step, std::chrono::duration<double>(now - start_).count());
-  }
-
- private:
-  EvaluationResult& result_;
-  const ProgressCallback& progress_;
-  Clock::time_point start_;
-  Clock::time_point last_;
-};
+using detail::StepTimer;
 
 // A cloud geometry's own points; InputError when it has none.
 const geom::PointCloud& own_points(const Geometry& g) {
@@ -176,6 +158,76 @@ std::vector<double> metric_values(const EvaluationResult& r, const std::string& 
 
 }  // namespace
 
+namespace detail {
+
+C2MOptions c2m_options(const EvaluationOptions& options, const std::string& step) {
+  C2MOptions c2m;
+  c2m.sign = options.c2m_unsigned_only ? SignRule::CloudCompare : options.sign;
+  c2m.max_distance = options.max_distance;
+  c2m.threads = options.threads;
+  if (options.kernel_progress) {
+    c2m.progress = [&options, step](std::size_t done, std::size_t total) {
+      options.kernel_progress(step, done, total);
+    };
+  }
+  return c2m;
+}
+
+C2COptions c2c_options(const EvaluationOptions& options, const std::string& step) {
+  C2COptions c2c;
+  c2c.max_distance = options.max_distance;
+  c2c.threads = options.threads;
+  if (options.kernel_progress) {
+    c2c.progress = [&options, step](std::size_t done, std::size_t total) {
+      options.kernel_progress(step, done, total);
+    };
+  }
+  return c2c;
+}
+
+void clamp_c2m(DistanceField& field, const EvaluationOptions& options) {
+  if (options.max_distance_mode != MaxDistanceMode::Clamp) return;
+  std::vector<std::uint8_t> valid = field.c2m_valid;
+  clamp_beyond(field.c2m_signed, valid, options.max_distance);
+  clamp_beyond(field.c2m, field.c2m_valid, options.max_distance);
+}
+
+void clamp_c2c(DistanceField& field, const EvaluationOptions& options) {
+  if (options.max_distance_mode != MaxDistanceMode::Clamp) return;
+  clamp_beyond(field.c2c, field.c2c_valid, options.max_distance);
+}
+
+void finish_c2m(EvaluationResult& result, const EvaluationOptions& options) {
+  clamp_c2m(result.field, options);
+  const DistanceField& f = result.field;
+  std::vector<StatsJob> jobs = {{Metric::C2M, &f.c2m, -1, &f.c2m_valid}};
+  if (!options.c2m_unsigned_only) {
+    jobs.push_back({Metric::C2MSigned, &f.c2m_signed, -1, &f.c2m_valid});
+  }
+  add_stats(result, jobs, options.threads);
+  if (options.c2m_unsigned_only) {
+    result.field.c2m_signed.clear();
+    result.field.c2m_signed.shrink_to_fit();
+  }
+}
+
+void finish_c2c(EvaluationResult& result, const EvaluationOptions& options) {
+  clamp_c2c(result.field, options);
+  add_stats(result, c2c_stats_jobs(result.field, options.c2c_split), options.threads);
+}
+
+void add_distribution_fits(EvaluationResult& result) {
+  for (const auto& [metric, stats] : result.statistics) {
+    if (stats.count < 2) continue;
+    const std::string name = to_string(metric);
+    const std::vector<std::uint8_t>& valid =
+        name.rfind("c2m", 0) == 0 ? result.field.c2m_valid : result.field.c2c_valid;
+    result.fits.emplace_back(name, fit_distributions(metric_values(result, name), valid));
+  }
+}
+
+}  // namespace detail
+
 const DistributionFits* EvaluationResult::find_fits(const std::string& name) const {
   for (const auto& [n, f] : fits) {
     if (n == name) return &f;
@@ -243,6 +295,7 @@ EvaluationResult evaluate_geometry(const Geometry& reference, Geometry compared,
   result.compared_points = options.align == AlignMethod::None
                                ? std::move(compared_cloud.points)  // identity: no copy
                                : transform_points(result.alignment.matrix, compared_cloud.points);
+  result.compared_count = result.compared_points.size();
   timer.done("alignment");
 
   const std::vector<Eigen::Vector3d>& points = result.compared_points;
@@ -260,54 +313,21 @@ EvaluationResult evaluate_geometry(const Geometry& reference, Geometry compared,
   // From here on a mesh reference is used through mesh_index and sampled_reference only.
   if (result.reference_is_mesh && release_reference) release_reference();
   if (options.c2m && mesh_index) {
-    C2MOptions c2m;
-    c2m.sign = options.c2m_unsigned_only ? SignRule::CloudCompare : options.sign;
-    c2m.max_distance = options.max_distance;
-    c2m.threads = options.threads;
-    if (options.kernel_progress) {
-      c2m.progress = [&](std::size_t done, std::size_t total) {
-        options.kernel_progress("c2m", done, total);
-      };
-    }
-    c2m_distances(points, *mesh_index, c2m, result.field);
-    if (options.max_distance_mode == MaxDistanceMode::Clamp) {
-      std::vector<std::uint8_t> valid = result.field.c2m_valid;
-      clamp_beyond(result.field.c2m_signed, valid, options.max_distance);
-      clamp_beyond(result.field.c2m, result.field.c2m_valid, options.max_distance);
-    }
-    const DistanceField& f = result.field;
-    std::vector<StatsJob> jobs = {{Metric::C2M, &f.c2m, -1, &f.c2m_valid}};
-    if (!options.c2m_unsigned_only) {
-      jobs.push_back({Metric::C2MSigned, &f.c2m_signed, -1, &f.c2m_valid});
-    }
-    add_stats(result, jobs, options.threads);
-    if (options.c2m_unsigned_only) {
-      result.field.c2m_signed.clear();
-      result.field.c2m_signed.shrink_to_fit();
-    }
+    c2m_distances(points, *mesh_index, detail::c2m_options(options), result.field);
+    detail::finish_c2m(result, options);
     timer.done("c2m");
   } else if (options.c2m) {
     result.warnings.push_back("C2M skipped: the reference is a cloud, not a mesh");
   }
   if (options.c2c) {
-    C2COptions c2c;
-    c2c.max_distance = options.max_distance;
-    c2c.threads = options.threads;
-    if (options.kernel_progress) {
-      c2c.progress = [&](std::size_t done, std::size_t total) {
-        options.kernel_progress("c2c", done, total);
-      };
-    }
+    const C2COptions c2c = detail::c2c_options(options);
     if (options.c2c_model.model == LocalModel::None) {
       c2c_distances(points, reference_cloud.points, c2c, result.field);
     } else {
       const NearestNeighbors tree(reference_cloud.points);
       c2c_local_model_distances(points, tree, options.c2c_model, c2c, result.field);
     }
-    if (options.max_distance_mode == MaxDistanceMode::Clamp) {
-      clamp_beyond(result.field.c2c, result.field.c2c_valid, options.max_distance);
-    }
-    add_stats(result, c2c_stats_jobs(result.field, options.c2c_split), options.threads);
+    detail::finish_c2c(result, options);
     timer.done("c2c");
   }
   if (options.hausdorff) {
@@ -332,13 +352,7 @@ EvaluationResult evaluate_geometry(const Geometry& reference, Geometry compared,
     timer.done("thesis_octree");
   }
   if (options.fit_distributions) {
-    for (const auto& [metric, stats] : result.statistics) {
-      if (stats.count < 2) continue;
-      const std::string name = to_string(metric);
-      const std::vector<std::uint8_t>& valid =
-          name.rfind("c2m", 0) == 0 ? result.field.c2m_valid : result.field.c2c_valid;
-      result.fits.emplace_back(name, fit_distributions(metric_values(result, name), valid));
-    }
+    detail::add_distribution_fits(result);
     timer.done("fits");
   }
   return result;

@@ -97,14 +97,19 @@ const double* coordinates(const std::vector<Eigen::Vector3d>& v, int axis) {
 }
 
 std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
+                                          const char* const (&names)[3], bool as_float) {
+  std::vector<PlyColumn> columns;
+  for (int k = 0; k < 3; ++k)
+    columns.push_back({names[k], coordinates(v, k), 3, nullptr, as_float});
+  return columns;
+}
+
+std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
                                           const char* const (&names)[3]) {
   const bool exact_floats = std::all_of(v.begin(), v.end(), [](const Eigen::Vector3d& p) {
     return p.cast<float>().cast<double>() == p;
   });
-  std::vector<PlyColumn> columns;
-  for (int k = 0; k < 3; ++k)
-    columns.push_back({names[k], coordinates(v, k), 3, nullptr, exact_floats});
-  return columns;
+  return coordinate_columns(v, names, exact_floats);
 }
 
 std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud) {
@@ -118,10 +123,20 @@ std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud) {
   return columns;
 }
 
-void write_ply_columns(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
-                       bool binary) {
+void write_ply_header(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
+                      bool binary) {
   const std::string header = ply_header(count, columns, binary);
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
+}
+
+void write_ply_columns(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
+                       bool binary) {
+  write_ply_header(out, count, columns, binary);
+  write_ply_rows(out, count, columns, binary);
+}
+
+void write_ply_rows(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
+                    bool binary) {
   if (binary) {
     write_binary_rows(out, count, columns);
     return;

@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <cstring>
 #include <set>
+#include <sstream>
 
+#include "cloud_io_common.hpp"
 #include "ply_header.hpp"
 #include "tactile/eval/cloud_io.hpp"
+#include "tactile/eval/ply_chunk_reader.hpp"
 #include "tactile/geom/byte_order.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/huge_pages.hpp"
@@ -472,6 +475,100 @@ geom::PointCloud parse_ply_cloud(std::string_view bytes, const std::string& name
     }
   }
   return cloud;
+}
+
+// ---- a block at a time ------------------------------------------------------------------
+
+namespace {
+
+// At most this much of the file is read to find the header (comments included).
+constexpr std::size_t kMaxHeaderBytes = std::size_t{1} << 20;
+
+}  // namespace
+
+PlyChunkReader::PlyChunkReader(const std::string& path, double scale)
+    : path_(path), file_(path, std::ios::binary), scale_(scale) {
+  detail::check_scale(scale, path);
+  if (!file_) throw InputError(path, "cannot open the file");
+  file_.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::uint64_t>(file_.tellg());
+  file_.seekg(0);
+  std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(file_size, kMaxHeaderBytes)),
+                   '\0');
+  file_.read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (!file_) throw InputError(path, "cannot read the file");
+  const PlyHeader header = detail::parse_ply_header(head, path);
+  if (header.format == PlyFormat::kAscii) {
+    throw InputError(path, "an ASCII PLY: reading in chunks needs a binary one");
+  }
+  if (header.find("face") != nullptr && header.find("face")->count > 0) {
+    throw InputError(path, "a mesh (it has faces): reading in chunks is for clouds");
+  }
+  const PlyElement* vertex = header.find("vertex");
+  if (vertex == nullptr) throw InputError(path, "bad header: no 'vertex' element");
+  if (vertex->has_lists()) {
+    throw InputError(path,
+                     "the vertex element has list properties: reading in chunks needs "
+                     "fixed-size rows");
+  }
+  const VertexLayout layout = vertex_layout(*vertex, path);
+  std::uint64_t body = header.body_offset;
+  for (const PlyElement& element : header.elements) {
+    if (&element == vertex) break;
+    if (element.has_lists()) {
+      throw InputError(path, "element '" + printable_excerpt(element.name) +
+                                 "' with list properties comes before the vertices");
+    }
+    body += element.count * element.fixed_stride();
+  }
+  stride_ = vertex->fixed_stride();
+  if (body > file_size || vertex->count > (file_size - body) / stride_) {
+    throw_truncated_vertices(*vertex, body > file_size ? 0 : (file_size - body) / stride_, path);
+  }
+  if (vertex->count == 0) throw InputError(path, "no points");
+  body_ = body;
+  count_ = static_cast<std::size_t>(vertex->count);
+  floats_ = scale == 1.0;
+  for (int k = 0; k < 3; ++k) {
+    std::size_t offset = 0;
+    for (std::size_t i = 0; i < layout.xyz[k]; ++i) {
+      offset += detail::ply_type_size(vertex->properties[i].type);
+    }
+    offset_[k] = offset;
+    const PlyType type = vertex->properties[layout.xyz[k]].type;
+    type_[k] = static_cast<int>(type);
+    floats_ = floats_ && type == PlyType::kFloat32;
+  }
+  swap_ = geom::detail::needs_swap(header.format == PlyFormat::kBinaryBigEndian);
+}
+
+std::size_t PlyChunkReader::read(std::size_t max_points, std::vector<Eigen::Vector3d>& points) {
+  const std::size_t n = std::min(max_points, count_ - next_);
+  points.resize(n);
+  if (n == 0) return 0;
+  rows_.resize(n * stride_);
+  file_.clear();
+  file_.seekg(static_cast<std::streamoff>(body_ + static_cast<std::uint64_t>(next_) * stride_));
+  file_.read(reinterpret_cast<char*>(rows_.data()), static_cast<std::streamsize>(rows_.size()));
+  if (!file_) throw InputError(path_, "cannot read the vertices (read error)");
+  for (int k = 0; k < 3; ++k) {
+    gather_column(static_cast<PlyType>(type_[k]), rows_.data() + offset_[k], stride_, n, swap_,
+                  [&](std::size_t v, double x) { points[v][k] = x; });
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    const std::size_t index = next_ + v;
+    if (!points[v].allFinite()) {
+      throw InputError(path_, "point " + std::to_string(index) + " has a non-finite coordinate");
+    }
+    points[v] *= scale_;
+    if (!points[v].allFinite()) {
+      std::ostringstream reason;
+      reason << "point " << index << " overflows when scaled by " << scale_;
+      throw InputError(path_, reason.str());
+    }
+  }
+  next_ += n;
+  return n;
 }
 
 }  // namespace tactile::eval

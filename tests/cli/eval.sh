@@ -142,4 +142,51 @@ done
 printf 'x y z\n0 0 0\n1 0 0\n' >"$tmp/plain.xyz"
 expect_error "plain.xyz: no per-vertex field 'sigma' for --max-sigma (fields: none)" \
   eval --reference "$tmp/truth1.stl" --compared "$tmp/plain.xyz" --max-sigma 0.1 --json "$tmp/out.json"
+# --chunk: the compared cloud streamed a block at a time gives the same files as a whole
+# run (e.ply, written above, is a binary PLY cloud with scalar fields to skip).
+"$tactile" eval --reference "$truth" --compared "$tmp/e.ply" --metrics c2m,c2c --split xy_z \
+  --reference-sample 40000 --ply "$tmp/whole.ply" --json "$tmp/whole.json" --table "$tmp/whole.md" -q >/dev/null
+"$tactile" eval --reference "$truth" --compared "$tmp/e.ply" --metrics c2m,c2c --split xy_z \
+  --reference-sample 40000 --chunk 3001 --ply "$tmp/chunked.ply" --json "$tmp/chunked.json" \
+  --table "$tmp/chunked.md" -q >/dev/null
+cmp "$tmp/whole.ply" "$tmp/chunked.ply"
+cmp "$tmp/whole.md" "$tmp/chunked.md"
+"$tactile" eval --reference "$truth" --compared "$tmp/e.ply" --chunk 5000 --json "$tmp/default.json" -q >/dev/null
+$py - "$tmp/whole.json" "$tmp/chunked.json" "$tmp/default.json" <<'PY'
+import json, sys
+whole, chunked, default = (json.load(open(p)) for p in sys.argv[1:])
+assert whole["metrics"] == chunked["metrics"], (whole["metrics"], chunked["metrics"])
+assert chunked["inputs"] == whole["inputs"] and whole["inputs"]["compared_points"] == 20000, chunked["inputs"]
+# With --chunk the default metrics are c2m and c2c (Hausdorff and octree need the whole cloud).
+assert sorted(default["metrics"]) == ["c2c", "c2c_x", "c2c_y", "c2c_z", "c2m", "c2m_signed"], default["metrics"]
+assert "hausdorff" not in default and "thesis_octree" not in default
+PY
+expect_error "--chunk: needs --align none" \
+  eval --reference "$truth" --compared "$tmp/e.ply" --chunk 100 --align icp --json "$tmp/out.json"
+expect_error "--chunk: computes c2m and c2c only" \
+  eval --reference "$truth" --compared "$tmp/e.ply" --chunk 100 --metrics c2m,hausdorff --json "$tmp/out.json"
+expect_error "--png: not with --chunk" \
+  eval --reference "$truth" --compared "$tmp/e.ply" --chunk 100 --png "$tmp/out.png" --json "$tmp/out.json"
+expect_error "--chunk: must be at least 1 point" \
+  eval --reference "$truth" --compared "$tmp/e.ply" --chunk 0 --json "$tmp/out.json"
+expect_error "rec3.stl: --chunk reads binary PLY clouds only" \
+  eval --reference "$truth" --compared "$tmp/rec3.stl" --chunk 100 --json "$tmp/out.json"
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n' >"$tmp/ascii.ply"
+expect_error "ascii.ply: an ASCII PLY: reading in chunks needs a binary one" \
+  eval --reference "$truth" --compared "$tmp/ascii.ply" --chunk 100 --json "$tmp/out.json"
+# A NaN in the last block: one line naming the point, and neither the JSON nor the PLY
+# (whose first blocks were already written) is left behind.
+$py - "$tmp/nan.ply" <<'PY'
+import struct, sys
+rows = [(float(i), 1.0, 2.0) for i in range(10)] + [(float("nan"), 0.0, 0.0)]
+with open(sys.argv[1], "wb") as f:
+    f.write(b"ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(rows))
+    f.write(b"property float x\nproperty float y\nproperty float z\nend_header\n")
+    for r in rows:
+        f.write(struct.pack("<3f", *r))
+PY
+mkdir "$tmp/partial"
+expect_error "nan.ply: point 10 has a non-finite coordinate" \
+  eval --reference "$truth" --compared "$tmp/nan.ply" --chunk 4 --ply "$tmp/partial/out.ply" --json "$tmp/out.json"
+[ -z "$(ls -A "$tmp/partial")" ] || { echo "--chunk left files behind:"; ls -la "$tmp/partial"; exit 1; }
 echo "eval CLI: all checks passed"

@@ -1,16 +1,22 @@
-// libFuzzer target for libeval's PLY cloud reader (parse_ply_cloud, behind read_cloud and
-// read_geometry). A tactile::Error is the expected answer to bad bytes; any other
-// exception, a sanitizer report or a broken invariant below is a bug.
+// libFuzzer target for libeval's PLY cloud readers: parse_ply_cloud (behind read_cloud and
+// read_geometry) and PlyChunkReader (tactile eval --chunk), which must read the points
+// parse_ply_cloud reads wherever both accept a file. A tactile::Error is the expected
+// answer to bad bytes; any other exception, a sanitizer report or a broken invariant below
+// is a bug.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cloud_io_common.hpp"
+#include "fuzz_temp_file.hpp"
 #include "tactile/eval/cloud_io.hpp"
+#include "tactile/eval/ply_chunk_reader.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace {
@@ -61,14 +67,39 @@ void check_invariants(const PointCloud& cloud) {
   }
 }
 
+// The same file read in blocks of 3 points: nullptr where the chunk reader refuses it.
+std::unique_ptr<std::vector<Eigen::Vector3d>> read_in_blocks(const std::uint8_t* data,
+                                                             std::size_t size) {
+  const tactile::fuzz::TempFile file(data, size, ".ply");
+  try {
+    tactile::eval::PlyChunkReader reader(file.path());
+    auto all = std::make_unique<std::vector<Eigen::Vector3d>>();
+    std::vector<Eigen::Vector3d> block;
+    while (reader.read(3, block) > 0) {
+      require(block.size() <= 3);
+      all->insert(all->end(), block.begin(), block.end());
+    }
+    require(all->size() == reader.size() && reader.position() == reader.size());
+    return all;
+  } catch (const tactile::Error&) {
+    return nullptr;
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // The exact bytes, not a NUL-terminated copy: files are mapped (geom::FileView), and a
   // read past the end of a file whose size is a multiple of the page size would fault.
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  const auto blocks = read_in_blocks(data, size);
   try {
-    check_invariants(tactile::eval::parse_ply_cloud(bytes, "fuzz"));
+    const PointCloud cloud = tactile::eval::parse_ply_cloud(bytes, "fuzz");
+    check_invariants(cloud);
+    if (blocks) {
+      require(blocks->size() == cloud.size());
+      for (std::size_t i = 0; i < cloud.size(); ++i) require(blocks->at(i) == cloud.points[i]);
+    }
   } catch (const tactile::Error&) {
     // Rejected with a reason: fine.
   }

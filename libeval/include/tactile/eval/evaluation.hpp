@@ -113,7 +113,8 @@ using ProgressCallback = std::function<void(const std::string& step, double seco
 struct EvaluationResult {
   AlignmentResult alignment;                     // identity with method "none" when not aligned
   std::vector<Eigen::Vector3d> compared_points;  // after alignment, reference frame
-  std::size_t reference_points = 0;              // points of the reference cloud used
+  std::size_t compared_count = 0;    // points compared (evaluate_in_chunks keeps none of them)
+  std::size_t reference_points = 0;  // points of the reference cloud used
   bool reference_is_mesh = false;
   DistanceField field;
   // Statistics of the metrics computed, in the order computed (C2M needs a mesh
