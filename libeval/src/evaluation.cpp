@@ -160,16 +160,25 @@ std::vector<double> metric_values(const EvaluationResult& r, const std::string& 
 
 namespace detail {
 
+namespace {
+
+// options.kernel_progress under `step`, as a kernel's progress callback (empty when none).
+std::function<void(std::size_t, std::size_t)> kernel_progress(const EvaluationOptions& options,
+                                                              const std::string& step) {
+  if (!options.kernel_progress) return {};
+  return [&options, step](std::size_t done, std::size_t total) {
+    options.kernel_progress(step, done, total);
+  };
+}
+
+}  // namespace
+
 C2MOptions c2m_options(const EvaluationOptions& options, const std::string& step) {
   C2MOptions c2m;
   c2m.sign = options.c2m_unsigned_only ? SignRule::CloudCompare : options.sign;
   c2m.max_distance = options.max_distance;
   c2m.threads = options.threads;
-  if (options.kernel_progress) {
-    c2m.progress = [&options, step](std::size_t done, std::size_t total) {
-      options.kernel_progress(step, done, total);
-    };
-  }
+  c2m.progress = kernel_progress(options, step);
   return c2m;
 }
 
@@ -177,11 +186,7 @@ C2COptions c2c_options(const EvaluationOptions& options, const std::string& step
   C2COptions c2c;
   c2c.max_distance = options.max_distance;
   c2c.threads = options.threads;
-  if (options.kernel_progress) {
-    c2c.progress = [&options, step](std::size_t done, std::size_t total) {
-      options.kernel_progress(step, done, total);
-    };
-  }
+  c2c.progress = kernel_progress(options, step);
   return c2c;
 }
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "eval_test_support.hpp"
 #include "tactile/eval/cloud_io.hpp"
 #include "tactile/eval/ply_chunk_reader.hpp"
 #include "tactile/geom/error.hpp"
@@ -28,37 +29,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
+using testing::reason_of;
 
-class ChunkedTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("tactile_chunked_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(path(name), std::ios::binary) << bytes;
-    return path(name);
-  }
-  fs::path dir_;
-};
+class ChunkedTest : public testing::TempDirTest {};
 
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string reason_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.reason();
-  }
-  return "(no InputError)";
 }
 
 // Points near thesis surface 3 (so that C2M and C2C have work), with a scalar field so

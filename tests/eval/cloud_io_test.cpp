@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "eval_test_support.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/mesh_io.hpp"
 
@@ -24,24 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test, removed afterwards.
-class CloudIoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("tactile_cloud_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(path(name), std::ios::binary) << bytes;
-    return path(name);
-  }
-  fs::path dir_;
-};
+using testing::reason_of;
+
+class CloudIoTest : public testing::TempDirTest {};
 
 // Doubles that a lossy writer would not return unchanged.
 geom::PointCloud awkward_cloud(std::size_t n, bool normals, std::uint64_t seed) {
@@ -75,15 +61,6 @@ void expect_identical(const geom::PointCloud& a, const geom::PointCloud& b) {
     ASSERT_EQ(b.scalars.count(name), 1u) << name;
     EXPECT_EQ(values, b.scalars.at(name)) << name;
   }
-}
-
-std::string reason_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.reason();
-  }
-  return "(no InputError)";
 }
 
 // ---- binary encoding helpers for hand-made files ----

@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "eval_test_support.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace tactile::eval {
@@ -37,20 +38,13 @@ geom::Mesh tetrahedron() {
   return mesh;
 }
 
+using testing::reason_of;
+
 SamplingOptions by_count(std::size_t count, std::uint64_t seed = 1) {
   SamplingOptions o;
   o.count = count;
   o.seed = seed;
   return o;
-}
-
-std::string reason_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.reason();
-  }
-  return "(no InputError)";
 }
 
 // Index of the triangle p lies on (plane distance and barycentric coordinates within
