@@ -48,7 +48,10 @@ struct SessionOptions {
   std::uint64_t seed = 1;
   double speed = 1.0;
   std::string record;
-  int inject_faults = 0;  // --simulated-robot: NaN and out-of-order messages every N frames
+  int inject_faults = 0;   // --simulated-robot: NaN and out-of-order messages every N frames
+  std::string drop_topic;  // --simulated-robot: a sensor topic left silent ...
+  double drop_at = 0.0;    // ... from this simulated time (s)
+  double drop_for = 1.0;   // ... for this long (s)
   std::string output;
   double timeout_s = 600.0;
 };
@@ -298,12 +301,25 @@ int run_session(const SessionOptions& o) {
                   (dir / "live_contacts.csv").string(), "--work-dir", logs},
                  logs + "/sensing_node.log");
   if (o.simulated) {
-    children.start(
-        "sim_robot",
-        {node("sim_robot"), "--surface", o.surface, "--seed", std::to_string(o.seed), "--speed",
-         std::to_string(o.speed), "--subscribers", std::to_string(subscribers), "--module-offset",
-         std::to_string(plan.module_offset), "--inject-faults", std::to_string(o.inject_faults)},
-        logs + "/sim_robot.log");
+    std::vector<std::string> robot = {node("sim_robot"),
+                                      "--surface",
+                                      o.surface,
+                                      "--seed",
+                                      std::to_string(o.seed),
+                                      "--speed",
+                                      std::to_string(o.speed),
+                                      "--subscribers",
+                                      std::to_string(subscribers),
+                                      "--module-offset",
+                                      std::to_string(plan.module_offset),
+                                      "--inject-faults",
+                                      std::to_string(o.inject_faults)};
+    if (!o.drop_topic.empty()) {
+      robot.insert(robot.end(),
+                   {"--drop-topic", o.drop_topic, "--drop-at", std::to_string(o.drop_at),
+                    "--drop-for", std::to_string(o.drop_for)});
+    }
+    children.start("sim_robot", robot, logs + "/sim_robot.log");
   }
   // Simulated: the truth is known, so the marker shows the reconstruction's signed error.
   std::vector<std::string> probing_args = {node("probing_node"), "--grid", plan_path, "-o",
@@ -342,6 +358,7 @@ int run_session(const SessionOptions& o) {
       {"failures", probing_report.at("failures")},
       {"motions", probing_report.at("motions")},
       {"rejected_messages", probing_report.value("rejected_messages", nlohmann::json::object())},
+      {"sensor_gaps", probing_report.value("sensor_gaps", nlohmann::json::array())},
       {"marker_colour", probing_report.value("marker_colour", nlohmann::json())},
       {"latency_s",
        {{"contact_to_published", summarize(latencies)},
@@ -409,6 +426,15 @@ Command add_ros_command(CLI::App& parent) {
                   "with --simulated-robot: every N-th frame also send a NaN IMU and an "
                   "out-of-order barometer message, which the nodes must drop (0: none)")
       ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  app->add_option("--drop-topic", o->drop_topic,
+                  "with --simulated-robot: leave this sensor topic silent (from --drop-at for "
+                  "--drop-for simulated s); the motions it overlaps are probed again");
+  app->add_option("--drop-at", o->drop_at, "simulated s since the first frame")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--drop-for", o->drop_for, "simulated s")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_option("-o,--output", o->output, "output folder")->required();
   app->add_option("--timeout", o->timeout_s, "s for the whole session")

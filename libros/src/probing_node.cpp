@@ -1,7 +1,8 @@
 // tactile_probing_node: drives the arm through a grid plan. For each point (serpentine
 // order, as sense::simulate_probing) it sends a trajectory_msgs/JointTrajectory goal (hover
 // above the point, then the deepest descent, tool straight down) and waits for the sensing
-// node's event of that motion; a point without a contact is tried again (--retries). At the
+// node's event of that motion; a point without a contact, or whose motion the sensing node
+// flags for a silent sensor stream, is tried again (--retries). At the
 // end it reconstructs the surface (Hermite patches, libgeom), writes surface.stl,
 // contacts.csv and probing.json into --output and publishes the mesh as a
 // visualization_msgs/Marker TRIANGLE_LIST (latched), each vertex coloured by its signed
@@ -43,6 +44,7 @@ struct Options {
   double hover_z = 60.0;    // mm, first trajectory point
   double lowest_z = -10.0;  // mm, the descent's end (the arm stops on contact before)
   int retries = 1;
+  int gap_retries = 3;       // more tries for motions a silent sensor stream overlapped
   double timeout_s = 120.0;  // per motion, wall
   double duration_s = 2.0;   // time_from_start of the hover point
 };
@@ -142,6 +144,7 @@ int run(const Options& o) {
   std::vector<double> latencies;
   std::vector<double> processing;
   nlohmann::json failures = nlohmann::json::array();
+  nlohmann::json sensor_gaps = nlohmann::json::array();
   int motions = 0;
   const double start = wall_seconds();
   for (int r = 0; r < plan.rows; ++r) {
@@ -149,7 +152,10 @@ int run(const Options& o) {
       const int c = r % 2 == 0 ? k : plan.cols - 1 - k;
       const Eigen::Vector2d xy = where.at({r, c});
       bool ok = false;
-      for (int attempt = 0; attempt <= o.retries && !ok && ros::ok(); ++attempt) {
+      // Motions flagged for a silent stream are repeated up to --gap-retries times on top of
+      // --retries: a silence at a motion's end also flags the next motion, which starts in it.
+      int misses = 0, gap_repeats = 0;
+      for (int attempt = 0; !ok && misses <= o.retries && ros::ok(); ++attempt) {
         const sense::IkResult hover = arm.inverse({xy.x(), xy.y(), o.hover_z}, M_PI_2);
         const sense::IkResult low = arm.inverse({xy.x(), xy.y(), o.lowest_z}, M_PI_2);
         trajectory_msgs::JointTrajectory goal;
@@ -168,6 +174,21 @@ int run(const Options& o) {
         for (const auto& j : last.at("contacts")) {
           if (j.at("row") == r && j.at("col") == c) ok = true;
         }
+        // A contact found while a stream was silent rests on interpolated or missing data.
+        const nlohmann::json gaps = last.value("sensor_gaps", nlohmann::json::array());
+        if (!gaps.empty()) {
+          ok = false;
+          for (const auto& g : gaps) sensor_gaps.push_back(g);
+        }
+        if (!gaps.empty() && gap_repeats < o.gap_retries) {
+          ++gap_repeats;
+          ROS_WARN(
+              "tactile_probing_node: a sensor stream was silent during the motion to point "
+              "(%d, %d); probing it again",
+              r, c);
+        } else if (!ok) {
+          ++misses;
+        }
         for (const auto& l : last.at("contact_to_published_s"))
           latencies.push_back(l.get<double>());
         processing.push_back(last.at("processing_s").get<double>());
@@ -176,10 +197,20 @@ int run(const Options& o) {
                           {"attempt", attempt},
                           {"contact", ok},
                           {"motion_status", last.at("motion_status")},
+                          {"sensor_gaps", gaps.size()},
                           {"goal_to_event_s", wall_seconds() - sent}});
       }
       if (!ok) failures.push_back({r, c});
     }
+  }
+  // One entry per silence (a gap overlapping two motions is reported by both events), in
+  // its latest state.
+  nlohmann::json distinct_gaps = nlohmann::json::array();
+  for (auto g = sensor_gaps.rbegin(); g != sensor_gaps.rend(); ++g) {
+    const bool seen = std::any_of(distinct_gaps.begin(), distinct_gaps.end(), [&](const auto& d) {
+      return d.at("topic") == g->at("topic") && d.at("from") == g->at("from");
+    });
+    if (!seen) distinct_gaps.insert(distinct_gaps.begin(), *g);
   }
   std::vector<geom::Contact> contacts;
   if (!last.is_null()) {
@@ -197,6 +228,7 @@ int run(const Options& o) {
       {"visits", visits},
       {"contact_to_published_s", latencies},
       {"processing_s", processing},
+      {"sensor_gaps", distinct_gaps},
       {"rejected_messages", last.is_null() ? nlohmann::json::object()
                                            : last.value("rejected", nlohmann::json::object())},
       {"wall_s", wall_seconds() - start}};
@@ -240,6 +272,10 @@ int main(int argc, char** argv) {
     app.add_option("--hover-z", o.hover_z, "mm")->capture_default_str();
     app.add_option("--lowest-z", o.lowest_z, "mm")->capture_default_str();
     app.add_option("--retries", o.retries, "tries again per point without a contact")
+        ->capture_default_str();
+    app.add_option("--gap-retries", o.gap_retries,
+                   "and per point whose motion a silent sensor stream overlapped")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
     try {

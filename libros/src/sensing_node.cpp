@@ -6,7 +6,10 @@
 // contact as geometry_msgs/PoseStamped (metres, normal = z axis) and one JSON event with
 // all contacts on /tactile/contact_events; the contacts CSV is rewritten each time. A
 // message with a non-finite value or an out-of-order stamp is dropped and counted
-// (stream_gate.hpp), so one bad message cannot spoil the rest of the session.
+// (stream_gate.hpp), so one bad message cannot spoil the rest of the session. A stream
+// that falls silent (stream_gaps.hpp) is warned about, and the motions it overlaps are
+// flagged in their events for the probing node to repeat; a stream that has not reached a
+// motion's end after --stall seconds no longer holds that motion's event back.
 #include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <unistd.h>
@@ -15,8 +18,10 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "ros_common.hpp"
+#include "stream_gaps.hpp"
 #include "stream_gate.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
@@ -33,6 +38,8 @@ struct Options {
   std::string grid;
   std::string contacts_out;
   std::string work_dir = std::filesystem::temp_directory_path().string();
+  double max_gap_s = 0.1;  // stamps further apart than this (10 periods at 100 Hz): a gap
+  double stall_s = 2.0;    // wall s to wait for a stream to reach a motion's end
 };
 
 template <class M>
@@ -51,7 +58,10 @@ int run(const Options& o) {
 
   MessageLog log;
   SensorGates gates;
-  std::vector<double> imu_wall;  // arrival of each IMU message
+  GapTracker gaps(o.max_gap_s);
+  double previous_done = 0.0;           // stamp of the last motion processed
+  std::optional<double> waiting_since;  // wall time the oldest pending motion began to wait
+  std::vector<double> imu_wall;         // arrival of each IMU message
   std::deque<std_msgs::Header> pending;
   std::map<std::pair<int, int>, nlohmann::json> published;
   std::uint64_t event_seq = 0;
@@ -100,51 +110,88 @@ int run(const Options& o) {
     }
     if (any && !o.contacts_out.empty())
       geom::write_contact_list_csv(o.contacts_out, result.contacts);
-    nlohmann::json event = {{"seq", event_seq++},
-                            {"motion_seq", done.seq},
-                            {"motion_status", done.frame_id},
-                            {"stamp", done.stamp.toSec()},
-                            {"contacts", contacts},
-                            {"changed", changed},
-                            {"cycles", result.cycles.size()},
-                            {"processing_s", wall_seconds() - trigger_wall},
-                            {"contact_to_published_s", latencies},
-                            {"rejected", gates.counts()}};
+    nlohmann::json event = {
+        {"seq", event_seq++},
+        {"motion_seq", done.seq},
+        {"motion_status", done.frame_id},
+        {"stamp", done.stamp.toSec()},
+        {"contacts", contacts},
+        {"changed", changed},
+        {"cycles", result.cycles.size()},
+        {"processing_s", wall_seconds() - trigger_wall},
+        {"contact_to_published_s", latencies},
+        {"rejected", gates.counts()},
+        {"sensor_gaps", gaps_to_json(gaps.overlapping(previous_done, done.stamp.toSec()))}};
+    previous_done = done.stamp.toSec();
     std_msgs::String msg;
     msg.data = event.dump();
     events_pub.publish(msg);
   };
+  // The topics that have not reached stamp t yet.
+  auto behind = [&](const ros::Time& t) {
+    std::vector<std::string> topics;
+    if (!reached(log.imu, t)) topics.push_back(Topics::imu);
+    if (!reached(log.mag, t)) topics.push_back(Topics::mag);
+    if (!reached(log.joints, t)) topics.push_back(Topics::joints);
+    if (!reached(log.baro, t)) topics.push_back(Topics::baro);
+    return topics;
+  };
   auto try_process = [&] {
     while (!pending.empty()) {
       const ros::Time t = pending.front().stamp;
-      const bool all = reached(log.imu, t) && reached(log.mag, t) && reached(log.joints, t) &&
-                       reached(log.baro, t);
-      if (!all && !(log.imu.empty() && t.toSec() <= kSimulatedEpoch)) return;
+      const std::vector<std::string> missing = behind(t);
+      if (!missing.empty() && !(log.imu.empty() && t.toSec() <= kSimulatedEpoch)) {
+        if (!waiting_since) waiting_since = wall_seconds();
+        const double waited = wall_seconds() - *waiting_since;
+        if (waited < o.stall_s) return;
+        // The plan has been paused long enough: go on without them, the motion flagged.
+        for (const std::string& topic : missing) {
+          gaps.mark_open(topic, previous_done, t.toSec());
+          ROS_WARN(
+              "tactile_sensing_node: %s has not reached the end of motion %u after %.1f s; "
+              "processing without it (the motion is flagged for a retry)",
+              topic.c_str(), pending.front().seq, waited);
+        }
+      }
+      waiting_since.reset();
       const std_msgs::Header h = pending.front();
       pending.pop_front();
       process(h);
+    }
+  };
+  // Every accepted message: a silence of its topic ends here?
+  auto note = [&](const char* topic, const ros::Time& stamp) {
+    if (const auto gap = gaps.on_message(topic, stamp.toSec())) {
+      ROS_WARN(
+          "tactile_sensing_node: %s was silent for %.2f s (stamps %.3f .. %.3f); the "
+          "motions it overlaps are flagged for a retry",
+          topic, gap->to - gap->from, gap->from - kSimulatedEpoch, gap->to - kSimulatedEpoch);
     }
   };
 
   const uint32_t queue = 1000000;
   auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, queue, [&](const auto& m) {
     if (!gates.imu.accept(*m)) return;
+    note(Topics::imu, m->header.stamp);
     log.imu.push_back(*m);
     imu_wall.push_back(wall_seconds());
     try_process();
   });
   auto mag = nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, queue, [&](const auto& m) {
     if (!gates.mag.accept(*m)) return;
+    note(Topics::mag, m->header.stamp);
     log.mag.push_back(*m);
     try_process();
   });
   auto joints = nh.subscribe<sensor_msgs::JointState>(Topics::joints, queue, [&](const auto& m) {
     if (!gates.joints.accept(*m)) return;
+    note(Topics::joints, m->header.stamp);
     log.joints.push_back(*m);
     try_process();
   });
   auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue, [&](const auto& m) {
     if (!gates.baro.accept(*m)) return;
+    note(Topics::baro, m->header.stamp);
     log.baro.push_back(*m);
     try_process();
   });
@@ -152,6 +199,9 @@ int run(const Options& o) {
     pending.push_back(*m);
     try_process();
   });
+  // Checks the stalls when nothing arrives at all (a dead topic at the end of a motion).
+  const ros::WallTimer stall_timer = nh.createWallTimer(
+      ros::WallDuration(0.25), [&](const ros::WallTimerEvent&) { try_process(); });
   ros::spin();
   return 0;
 }
@@ -166,6 +216,14 @@ int main(int argc, char** argv) {
     app.add_option("--grid", o.grid, "grid plan JSON")->required();
     app.add_option("--contacts-out", o.contacts_out, "contacts CSV, rewritten on each change");
     app.add_option("--work-dir", o.work_dir, "folder for the working bag")->capture_default_str();
+    app.add_option("--max-gap", o.max_gap_s,
+                   "s between two stamps of a topic beyond which it counts as silent")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--stall", o.stall_s,
+                   "wall s to wait for a silent topic before a motion is processed without it")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

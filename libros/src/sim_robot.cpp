@@ -4,7 +4,9 @@
 // the simulated arm then moves there at hover height, descends, stops on the barometer
 // trigger after the controller's latency, holds and retreats, publishing every frame at the
 // simulator's rate (scaled by --speed), and finally a std_msgs/Header on motion_done whose
-// stamp is the motion's last frame and whose frame_id is "ok" or "error: ...". doc/ros.md.
+// stamp is the motion's last frame and whose frame_id is "ok" or "error: ...". For the
+// robustness tests it can send bad messages (--inject-faults) or leave a topic silent
+// (--drop-topic). doc/ros.md.
 #include <std_msgs/Header.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -35,8 +37,16 @@ struct Options {
   double speed = 1.0;  // simulated s per wall s; 0 = as fast as possible
   int subscribers = 1;
   double wait_s = 120.0;
-  int inject_faults = 0;  // every N-th frame also sends a NaN IMU and a stale barometer message
+  int inject_faults = 0;   // every N-th frame also sends a NaN IMU and a stale barometer message
+  std::string drop_topic;  // a sensor topic left silent (a driver hanging, a cable) ...
+  double drop_at = 0.0;    // ... from this simulated time (s since the first frame)
+  double drop_for = 1.0;   // ... for this long
 };
+
+// Whether --drop-topic silences `topic` at simulated time t.
+bool silenced(const Options& o, const char* topic, double t) {
+  return o.drop_topic == topic && t >= o.drop_at && t < o.drop_at + o.drop_for;
+}
 
 // The faults of --inject-faults: an IMU message with a NaN acceleration at the frame's
 // stamp and a barometer message stamped one frame late (a flaky driver, a reordering
@@ -72,6 +82,11 @@ Eigen::Vector4d goal_joints(const trajectory_msgs::JointTrajectory& goal) {
 }
 
 int run(const Options& o) {
+  if (!o.drop_topic.empty() && o.drop_topic != Topics::imu && o.drop_topic != Topics::mag &&
+      o.drop_topic != Topics::joints && o.drop_topic != Topics::baro) {
+    throw InputError("--drop-topic", "'" + o.drop_topic + "' is not one of " + Topics::imu + ", " +
+                                         Topics::mag + ", " + Topics::joints + ", " + Topics::baro);
+  }
   geom::Mesh mesh;
   if (o.mesh.empty() == o.surface.empty()) {
     throw InputError("tactile_sim_robot", "give either --surface NAME or --mesh FILE");
@@ -149,10 +164,10 @@ int run(const Options& o) {
         if (wait > 0.0) ros::WallDuration(wait).sleep();
       }
       const ros::Time stamp(kSimulatedEpoch + f.t);
-      imu.publish(to_imu(f, stamp));
-      mag.publish(to_mag(f, stamp));
-      joints.publish(to_joints(f, stamp, efforts));
-      baro.publish(to_baro(f, stamp));
+      if (!silenced(o, Topics::imu, f.t)) imu.publish(to_imu(f, stamp));
+      if (!silenced(o, Topics::mag, f.t)) mag.publish(to_mag(f, stamp));
+      if (!silenced(o, Topics::joints, f.t)) joints.publish(to_joints(f, stamp, efforts));
+      if (!silenced(o, Topics::baro, f.t)) baro.publish(to_baro(f, stamp));
       if (o.inject_faults > 0 && published > 0 && published % o.inject_faults == 0) {
         publish_faults(f, stamp, last_stamp, imu, baro);
       }
@@ -192,6 +207,14 @@ int main(int argc, char** argv) {
                    "every N-th frame also publish a NaN IMU and an out-of-order barometer "
                    "message (robustness tests; 0: none)")
         ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
+    app.add_option("--drop-topic", o.drop_topic,
+                   "leave this sensor topic silent for a while (robustness tests)");
+    app.add_option("--drop-at", o.drop_at, "simulated s since the first frame")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--drop-for", o.drop_for, "simulated s")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     try {
       app.parse(argc, argv);

@@ -4,7 +4,8 @@
 # probing node and the bag recorder, and writes the mesh, contacts, plan and summary; the
 # recorded bag read offline by `tactile reconstruct --recording` gives the same contacts
 # (grid indices, positions within 1e-6 mm); a session whose robot also sends NaN and
-# out-of-order messages drops and counts them and gives the same contacts. Skips when
+# out-of-order messages drops and counts them and gives the same contacts; a session whose
+# robot leaves the barometer silent for 4 s flags and repeats the motions it overlaps. Skips when
 # Debian's rosmaster is absent.
 set -euo pipefail
 tactile=$1
@@ -91,4 +92,45 @@ for other in sys.argv[3:]:
         for k in ("x", "y", "z", "nx", "ny", "nz"):
             assert abs(float(a[k]) - float(b[k])) <= 1e-9, (other, k, a, b)
 print("faults dropped:", json.dumps(rejected))
+PY
+
+# A dropped topic: the robot leaves /barometer silent for 4 simulated seconds, across the
+# end of the second motion. The sensing node warns, stops waiting for it after --stall
+# (2 s wall) and flags the motions the silence overlaps; the probing node probes that point
+# again (twice: the retry starts inside the silence) instead of trusting interpolated
+# pressure. No crash, every contact, and the bag still gives the live contacts offline.
+dropped="$tmp/dropped"
+timeout 300 "$tactile" ros session --simulated-robot --surface 3 --spacing 40 --speed 0 \
+  --drop-topic /barometer --drop-at 16 --drop-for 4 --record "$dropped/session.bag" \
+  -o "$dropped" >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { echo "session with a dropped topic failed:"; cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$dropped"/logs/*.log; exit 1; }
+grep -q "/barometer was silent for 4.0" "$dropped/logs/sensing_node.log" ||
+  { echo "no warning about the silent topic"; cat "$dropped/logs/sensing_node.log"; exit 1; }
+grep -q "/barometer has not reached the end of motion" "$dropped/logs/sensing_node.log" ||
+  { echo "no warning about the stalled motion"; cat "$dropped/logs/sensing_node.log"; exit 1; }
+"$tactile" reconstruct --recording "$dropped/session.bag" --grid "$dropped/plan.json" \
+  --contacts-out "$tmp/dropped_offline.csv" -o "$tmp/dropped_offline.stl" >/dev/null
+/usr/bin/python3 - "$dropped" "$tmp/dropped_offline.csv" <<'PY'
+import csv, json, sys
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+n = s["grid"]["rows"] * s["grid"]["cols"]
+gaps = s["sensor_gaps"]
+assert len(gaps) == 1 and gaps[0]["topic"] == "/barometer" and not gaps[0]["open"], gaps
+assert 3.9 < gaps[0]["silent_s"] < 4.1, gaps
+assert s["contacts"] == n and s["failures"] == [], s
+assert s["motions"] >= n + 1, s["motions"]       # the flagged point was probed again
+visits = json.load(open(run + "/probing.json"))["visits"]
+flagged = [v for v in visits if v["sensor_gaps"] > 0]
+assert flagged and all(not v["contact"] for v in flagged), flagged
+def rows(p):
+    with open(p) as f:
+        return [r for r in csv.DictReader(f)]
+live, off = rows(run + "/contacts.csv"), rows(sys.argv[2])
+assert len(live) == len(off) == n, (len(live), len(off))
+for a, b in zip(live, off):
+    assert (a["row"], a["col"]) == (b["row"], b["col"]), (a, b)
+    for k in ("x", "y", "z"):
+        assert abs(float(a[k]) - float(b[k])) <= 1e-6, (k, a, b)
+print(f"dropped topic: {len(flagged)} flagged motions, {s['motions']} motions for {n} points")
 PY
