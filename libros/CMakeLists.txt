@@ -3,7 +3,8 @@
 # src/. roscpp stays inside these programs: the libraries and `tactile` never link it
 # (`tactile ros session` starts the nodes as child processes).
 find_package(roscpp REQUIRED)
-add_library(tactile_ros STATIC src/ros_common.cpp src/stream_gate.cpp src/stream_gaps.cpp)
+add_library(tactile_ros STATIC src/ros_common.cpp src/stream_gate.cpp src/stream_gaps.cpp
+                               src/master_watch.cpp)
 tactile_warnings(tactile_ros)
 target_include_directories(tactile_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(tactile_ros SYSTEM PUBLIC ${roscpp_INCLUDE_DIRS}

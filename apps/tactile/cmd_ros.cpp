@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -52,6 +53,7 @@ struct SessionOptions {
   std::string drop_topic;  // --simulated-robot: a sensor topic left silent ...
   double drop_at = 0.0;    // ... from this simulated time (s)
   double drop_for = 1.0;   // ... for this long (s)
+  double restart_master_after = 0.0;  // wall s into the probing (own master only; 0: never)
   std::string output;
   double timeout_s = 600.0;
 };
@@ -174,22 +176,20 @@ class Children {
   }
   // Stops the children in the reverse order of their start.
   void stop_all() {
-    for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
-      if (poll(it->pid) >= 0) continue;
-      for (const auto& [sig, wait_s] : {std::pair{SIGINT, 8.0}, std::pair{SIGTERM, 3.0}}) {
-        if (poll(it->pid) >= 0) break;
-        ::kill(-it->pid, sig);
-        const double end = now_s() + wait_s;
-        while (poll(it->pid) < 0 && now_s() < end) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-      }
-      if (poll(it->pid) < 0) {
-        ::kill(-it->pid, SIGKILL);
-        int status = 0;
-        ::waitpid(it->pid, &status, 0);
-        it->done = true;
-      }
+    for (auto it = children_.rbegin(); it != children_.rend(); ++it) stop(*it);
+  }
+  // Makes `name` the first child started, so that stop_all stops it last (the master).
+  void move_to_front(const std::string& name) {
+    std::stable_partition(children_.begin(), children_.end(),
+                          [&](const Child& c) { return c.name == name; });
+  }
+  // Stops one child and forgets it (a restarted master is a new child).
+  void stop_and_forget(const std::string& name) {
+    for (auto it = children_.begin(); it != children_.end(); ++it) {
+      if (it->name != name) continue;
+      stop(*it);
+      children_.erase(it);
+      return;
     }
   }
 
@@ -202,6 +202,24 @@ class Children {
     int status = -1;
   };
   std::vector<Child> children_;
+
+  void stop(Child& c) {
+    if (poll(c.pid) >= 0) return;
+    for (const auto& [sig, wait_s] : {std::pair{SIGINT, 8.0}, std::pair{SIGTERM, 3.0}}) {
+      if (poll(c.pid) >= 0) break;
+      ::kill(-c.pid, sig);
+      const double end = now_s() + wait_s;
+      while (poll(c.pid) < 0 && now_s() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    if (poll(c.pid) < 0) {
+      ::kill(-c.pid, SIGKILL);
+      int status = 0;
+      ::waitpid(c.pid, &status, 0);
+      c.done = true;
+    }
+  }
 };
 
 std::string program_dir() {
@@ -273,8 +291,11 @@ int run_session(const SessionOptions& o) {
     ::setenv("ROS_IP", "127.0.0.1", 1);
     ::setenv("ROS_LOG_DIR", (dir / "logs").c_str(), 1);
     ::setenv("ROS_HOME", (dir / "logs").c_str(), 1);
+  }
+  // Our own master, on `port`; waits until it answers.
+  auto start_master = [&](const std::string& log) {
     children.start("rosmaster", {rosmaster, "--core", "-p", std::to_string(port)},
-                   (dir / "logs" / "rosmaster.log").string());
+                   (dir / "logs" / log).string());
     const double end = now_s() + 30.0;
     while (!port_answers("127.0.0.1", port) && now_s() < end && !g_interrupted) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -283,6 +304,10 @@ int run_session(const SessionOptions& o) {
       throw InputError("ROS master",
                        "rosmaster did not answer on port " + std::to_string(port) + " within 30 s");
     }
+  };
+  if (own_master) start_master("rosmaster.log");
+  if (o.restart_master_after > 0 && !own_master) {
+    throw InputError("--restart-master-after", "only for a master the session starts itself");
   }
   std::printf("ROS master %s%s\n", uri.c_str(), own_master ? " (started)" : "");
 
@@ -329,7 +354,18 @@ int run_session(const SessionOptions& o) {
 
   const double start = now_s();
   int status = -1;
+  int master_restarts = 0;
   while ((status = children.poll(probing)) < 0) {
+    if (o.restart_master_after > 0 && master_restarts == 0 &&
+        now_s() - start > o.restart_master_after) {
+      // The robustness test: the master goes away for a second and comes back empty.
+      std::printf("restarting the ROS master\n");
+      children.stop_and_forget("rosmaster");
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      start_master("rosmaster_restarted.log");
+      children.move_to_front("rosmaster");  // stopped last again, after the nodes
+      ++master_restarts;
+    }
     if (g_interrupted) throw InputError("ros session", "interrupted; stopped every node");
     if (const std::string* name = children.ended_other(probing)) {
       throw InputError("ros session", *name + " exited early (see " + children.log_of(*name) + ")");
@@ -359,6 +395,7 @@ int run_session(const SessionOptions& o) {
       {"motions", probing_report.at("motions")},
       {"rejected_messages", probing_report.value("rejected_messages", nlohmann::json::object())},
       {"sensor_gaps", probing_report.value("sensor_gaps", nlohmann::json::array())},
+      {"master_restarts", master_restarts},
       {"marker_colour", probing_report.value("marker_colour", nlohmann::json())},
       {"latency_s",
        {{"contact_to_published", summarize(latencies)},
@@ -434,6 +471,11 @@ Command add_ros_command(CLI::App& parent) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_option("--drop-for", o->drop_for, "simulated s")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--restart-master-after", o->restart_master_after,
+                  "stop the session's own ROS master this many wall s into the probing and start "
+                  "a fresh one on the same port (robustness tests; 0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_option("-o,--output", o->output, "output folder")->required();

@@ -5,6 +5,7 @@
 // Stops and closes the bag on SIGINT. doc/ros.md.
 #include <rosbag/bag.h>
 
+#include "master_watch.hpp"
 #include "ros_common.hpp"
 #include "stream_gate.hpp"
 
@@ -37,6 +38,10 @@ int main(int argc, char** argv) {
                                                         record(Topics::joints, gates.joints));
     auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue,
                                                          record(Topics::baro, gates.baro));
+    const MasterWatch watch(
+        nh, {subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
+             subscribing<sensor_msgs::JointState>(joints),
+             subscribing<sensor_msgs::FluidPressure>(baro)});
     ros::spin();
     bag.close();
     return 0;

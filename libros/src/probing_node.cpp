@@ -20,6 +20,7 @@
 #include <fstream>
 #include <map>
 
+#include "master_watch.hpp"
 #include "ros_common.hpp"
 #include "tactile/eval/c2m.hpp"
 #include "tactile/eval/heatmap.hpp"
@@ -133,6 +134,9 @@ int run(const Options& o) {
   auto sub = nh.subscribe<std_msgs::String>(Topics::events, 1000, [&](const auto& m) {
     events.push_back(nlohmann::json::parse(m->data));
   });
+  const MasterWatch watch(
+      nh, {publishing<trajectory_msgs::JointTrajectory>(goal_pub),
+           publishing<visualization_msgs::Marker>(marker_pub), subscribing<std_msgs::String>(sub)});
   if (!wait_for([&] { return goal_pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; },
                 o.timeout_s)) {
     throw InputError("ROS", "no robot on " + std::string(Topics::goal) + " or no sensing node on " +

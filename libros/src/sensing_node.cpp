@@ -20,6 +20,7 @@
 #include <map>
 #include <optional>
 
+#include "master_watch.hpp"
 #include "ros_common.hpp"
 #include "stream_gaps.hpp"
 #include "stream_gate.hpp"
@@ -199,6 +200,12 @@ int run(const Options& o) {
     pending.push_back(*m);
     try_process();
   });
+  const MasterWatch watch(
+      nh,
+      {subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
+       subscribing<sensor_msgs::JointState>(joints), subscribing<sensor_msgs::FluidPressure>(baro),
+       subscribing<std_msgs::Header>(done), publishing<geometry_msgs::PoseStamped>(contact_pub),
+       publishing<std_msgs::String>(events_pub)});
   // Checks the stalls when nothing arrives at all (a dead topic at the end of a motion).
   const ros::WallTimer stall_timer = nh.createWallTimer(
       ros::WallDuration(0.25), [&](const ros::WallTimerEvent&) { try_process(); });

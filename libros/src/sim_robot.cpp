@@ -16,6 +16,7 @@
 #include <mutex>
 #include <thread>
 
+#include "master_watch.hpp"
 #include "ros_common.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/mesh_io.hpp"
@@ -120,6 +121,11 @@ int run(const Options& o) {
         goals.push_back(*g);
         cv.notify_one();
       });
+  const MasterWatch watch(
+      nh,
+      {publishing<sensor_msgs::Imu>(imu), publishing<sensor_msgs::MagneticField>(mag),
+       publishing<sensor_msgs::JointState>(joints), publishing<sensor_msgs::FluidPressure>(baro),
+       publishing<std_msgs::Header>(done), subscribing<trajectory_msgs::JointTrajectory>(sub)});
   ros::AsyncSpinner spinner(1);
   spinner.start();
 

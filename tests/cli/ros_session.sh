@@ -5,7 +5,8 @@
 # recorded bag read offline by `tactile reconstruct --recording` gives the same contacts
 # (grid indices, positions within 1e-6 mm); a session whose robot also sends NaN and
 # out-of-order messages drops and counts them and gives the same contacts; a session whose
-# robot leaves the barometer silent for 4 s flags and repeats the motions it overlaps. Skips when
+# robot leaves the barometer silent for 4 s flags and repeats the motions it overlaps; a
+# session whose master is restarted goes on, its nodes registered again. Skips when
 # Debian's rosmaster is absent.
 set -euo pipefail
 tactile=$1
@@ -133,4 +134,38 @@ for a, b in zip(live, off):
     for k in ("x", "y", "z"):
         assert abs(float(a[k]) - float(b[k])) <= 1e-6, (k, a, b)
 print(f"dropped topic: {len(flagged)} flagged motions, {s['motions']} motions for {n} points")
+PY
+
+# A restarted master: the session stops its rosmaster 8 s into the probing and starts an
+# empty one on the same port. The nodes keep their peer connections, notice the master
+# coming back and register their topics again (each log says how many the master took).
+restarted="$tmp/restarted"
+timeout 300 "$tactile" ros session --simulated-robot --surface 3 --spacing 40 --speed 4 \
+  --restart-master-after 8 --record "$restarted/session.bag" -o "$restarted" \
+  >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { echo "session with a restarted master failed:"; cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$restarted"/logs/*.log; exit 1; }
+grep -q "restarting the ROS master" "$tmp/stdout" || { echo "the master was not restarted"; exit 1; }
+for n in sim_robot sensing_node probing_node bag_recorder; do
+  grep -Eq "the ROS master is back: registered ([0-9]+) of \1 topics again" "$restarted/logs/$n.log" ||
+    { echo "$n did not register again:"; cat "$restarted/logs/$n.log"; exit 1; }
+done
+"$tactile" reconstruct --recording "$restarted/session.bag" --grid "$restarted/plan.json" \
+  --contacts-out "$tmp/restarted_offline.csv" -o "$tmp/restarted_offline.stl" >/dev/null
+/usr/bin/python3 - "$restarted" "$tmp/restarted_offline.csv" <<'PY'
+import csv, json, sys
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+n = s["grid"]["rows"] * s["grid"]["cols"]
+assert s["master_restarts"] == 1, s["master_restarts"]
+assert s["contacts"] == n and s["failures"] == [], s
+def rows(p):
+    with open(p) as f:
+        return [r for r in csv.DictReader(f)]
+live, off = rows(run + "/contacts.csv"), rows(sys.argv[2])
+assert len(live) == len(off) == n, (len(live), len(off))
+for a, b in zip(live, off):
+    assert (a["row"], a["col"]) == (b["row"], b["col"]), (a, b)
+    for k in ("x", "y", "z"):
+        assert abs(float(a[k]) - float(b[k])) <= 1e-6, (k, a, b)
+print(f"restarted master: {s['motions']} motions, {len(s['sensor_gaps'])} sensor gaps")
 PY
