@@ -238,6 +238,16 @@ int run_session(const SessionOptions& o) {
   if (!o.simulated && o.grid.empty()) {
     throw InputError("ros session", "the real arm needs --grid PLAN.json (or --simulated-robot)");
   }
+  if (!o.drop_topic.empty()) {
+    const std::vector<std::string> sensors = {"/imu/data_raw", "/imu/mag", "/joint_states",
+                                              "/barometer"};
+    if (!o.simulated) throw InputError("--drop-topic", "needs --simulated-robot");
+    if (std::find(sensors.begin(), sensors.end(), o.drop_topic) == sensors.end()) {
+      throw InputError("--drop-topic", "'" + o.drop_topic +
+                                           "' is not one of /imu/data_raw, /imu/mag, "
+                                           "/joint_states, /barometer");
+    }
+  }
   const std::string rosmaster = find_program("rosmaster");
   const std::filesystem::path dir(o.output);
   std::filesystem::create_directories(dir / "logs");

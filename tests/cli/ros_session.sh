@@ -51,6 +51,15 @@ offline() {
     --contacts-out "$1/offline.csv" -o "$1/offline.stl" >/dev/null
 }
 
+# Bad input before anything starts: one line, exit 2, nothing written.
+set +e
+"$tactile" ros session --simulated-robot --drop-topic /bogus -o "$tmp/bad" 2>"$tmp/err" >/dev/null
+rc=$?
+set -e
+{ [ "$rc" -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && [ ! -e "$tmp/bad" ] &&
+  grep -q "drop-topic: '/bogus' is not one of" "$tmp/err"; } ||
+  { echo "bad --drop-topic: rc $rc"; cat "$tmp/err"; exit 1; }
+
 run="$tmp/run"
 session "$run" --speed 4
 for f in surface.stl contacts.csv plan.json summary.json session.bag; do
