@@ -146,8 +146,11 @@ int run(const Options& o) {
         const double waited = wall_seconds() - *waiting_since;
         if (waited < o.stall_s) return;
         // The plan has been paused long enough: go on without them, the motion flagged.
+        // A topic never heard from is silent since the session began (its first IMU frame).
+        const double session_start =
+            log.imu.empty() ? t.toSec() : log.imu.front().header.stamp.toSec();
         for (const std::string& topic : missing) {
-          gaps.mark_open(topic, previous_done, t.toSec());
+          gaps.mark_open(topic, std::max(previous_done, session_start), t.toSec());
           ROS_WARN(
               "tactile_sensing_node: %s has not reached the end of motion %u after %.1f s; "
               "processing without it (the motion is flagged for a retry)",
