@@ -230,36 +230,47 @@ eval::Geometry mask_compared(const eval::Geometry& compared, const std::string& 
   return kept;
 }
 
+// What both ways of evaluating a pair share: the reference as read, the progress bar on
+// the kernels (none with --quiet), the warnings on stderr.
+eval::Geometry read_reference(const std::string& path, const EvalOptions& o) {
+  eval::CloudReadOptions read;
+  read.scale = o.reference_scale;
+  return eval::read_geometry(path, read);
+}
+
+void show_progress(eval::EvaluationOptions& options, ProgressBar& bar, bool quiet) {
+  if (quiet) return;
+  options.kernel_progress = [&bar](const std::string& step, std::size_t done, std::size_t total) {
+    bar.update(step, done, total);
+  };
+}
+
+void print_warnings(const eval::EvaluationResult& result) {
+  for (const std::string& w : result.warnings)
+    std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
+}
+
 // --chunk: the compared cloud streamed from its file; the distances PLY (when chunk_ply is
 // not empty) is written on the way.
 PairResult evaluate_pair_in_chunks(const std::string& name, const std::string& reference_path,
                                    const std::string& compared_path, const EvalOptions& o,
                                    const std::string& chunk_ply) {
   if (o.max_sigma) throw InputError("--max-sigma", "not with --chunk (it masks a cloud in memory)");
-  eval::CloudReadOptions reference_read;
-  reference_read.scale = o.reference_scale;
-  const eval::EvaluationOptions options = evaluation_options(o);
+  eval::EvaluationOptions options = evaluation_options(o);
   eval::check_chunked_options(options, *o.chunk);  // before any file is read
   if (geom::lowercase_extension(compared_path) != ".ply")
     throw InputError(compared_path, "--chunk reads binary PLY clouds only");
   if (!o.quiet)
     std::fprintf(stderr, "%s: %s vs %s, %zu points a chunk\n", name.c_str(), compared_path.c_str(),
                  reference_path.c_str(), *o.chunk);
-  eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
-  eval::EvaluationOptions with_bar = options;
   ProgressBar bar;
-  if (!o.quiet) {
-    with_bar.kernel_progress = [&bar](const std::string& step, std::size_t done,
-                                      std::size_t total) { bar.update(step, done, total); };
-  }
+  show_progress(options, bar, o.quiet);
   const eval::ChunkedInput input{compared_path, o.scale, *o.chunk, chunk_ply};
-  PairResult pair{
-      name, reference_path, compared_path,
-      eval::evaluate_in_chunks(std::move(reference), input, with_bar, progress_printer(o.quiet)),
-      nlohmann::json()};
-  for (const std::string& w : pair.result.warnings) {
-    std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
-  }
+  PairResult pair{name, reference_path, compared_path,
+                  eval::evaluate_in_chunks(read_reference(reference_path, o), input, options,
+                                           progress_printer(o.quiet)),
+                  nlohmann::json()};
+  print_warnings(pair.result);
   return pair;
 }
 
@@ -269,33 +280,25 @@ PairResult evaluate_pair(const std::string& name, const std::string& reference_p
   if (o.chunk) return evaluate_pair_in_chunks(name, reference_path, compared_path, o, chunk_ply);
   if (o.max_sigma && !(std::isfinite(*o.max_sigma) && *o.max_sigma >= 0))
     throw InputError("--max-sigma", "must be a finite number >= 0 (mm)");
-  eval::CloudReadOptions reference_read;
-  reference_read.scale = o.reference_scale;
   eval::CloudReadOptions compared_read;
   compared_read.scale = o.scale;
   if (!o.quiet)
     std::fprintf(stderr, "%s: %s vs %s\n", name.c_str(), compared_path.c_str(),
                  reference_path.c_str());
-  eval::Geometry reference = eval::read_geometry(reference_path, reference_read);
+  eval::Geometry reference = read_reference(reference_path, o);
   eval::Geometry compared = eval::read_geometry(compared_path, compared_read);
   nlohmann::json sigma_mask;
   if (o.max_sigma) compared = mask_compared(compared, compared_path, o, &sigma_mask);
   eval::EvaluationOptions options = evaluation_options(o);
   ProgressBar bar;
-  if (!o.quiet) {
-    options.kernel_progress = [&bar](const std::string& step, std::size_t done, std::size_t total) {
-      bar.update(step, done, total);
-    };
-  }
+  show_progress(options, bar, o.quiet);
   // Both moved in: the evaluation keeps the compared points without a copy (10M points:
   // 240 MB) and frees a reference mesh once it is indexed (2M triangles: 72 MB).
   PairResult pair{
       name, reference_path, compared_path,
       eval::evaluate(std::move(reference), std::move(compared), options, progress_printer(o.quiet)),
       sigma_mask};
-  for (const std::string& w : pair.result.warnings) {
-    std::fprintf(stderr, "tactile: warning: %s\n", w.c_str());
-  }
+  print_warnings(pair.result);
   return pair;
 }
 

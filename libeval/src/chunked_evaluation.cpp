@@ -43,11 +43,7 @@ bool all_exact_floats(PlyChunkReader& reader, std::size_t chunk_points) {
   if (reader.coordinates_are_float()) return true;
   std::vector<Eigen::Vector3d> block;
   bool exact = true;
-  while (exact && reader.read(chunk_points, block) > 0) {
-    exact = std::all_of(block.begin(), block.end(), [](const Eigen::Vector3d& p) {
-      return p.cast<float>().cast<double>() == p;
-    });
-  }
+  while (exact && reader.read(chunk_points, block) > 0) exact = detail::exactly_floats(block);
   reader.rewind();
   return exact;
 }
@@ -88,20 +84,17 @@ EvaluationResult evaluate_in_chunks(Geometry reference, const ChunkedInput& comp
 
   const bool c2m = options.c2m && reference.mesh;
   ReferenceIndex index;
-  std::optional<geom::BoundingBox> reference_box;
-  if (reference.mesh) reference_box = geom::bounding_box(*reference.mesh);
-  if (options.c2c) {
-    geom::PointCloud cloud = reference.mesh
-                                 ? sample_mesh(*reference.mesh, options.reference_sampling)
-                                 : std::move(reference.cloud);
-    if (cloud.empty()) throw InputError("evaluation", "a cloud without points");
-    if (!reference_box) reference_box = bounding_box(cloud);
+  const geom::BoundingBox reference_box = reference.mesh
+                                              ? geom::bounding_box(*reference.mesh)
+                                              : bounding_box(detail::own_points(reference));
+  if (!reference.mesh) result.reference_points = reference.cloud.size();
+  if (options.c2c) {  // C2C searches the reference cloud, or samples of the mesh
+    const geom::PointCloud samples = reference.mesh
+                                         ? sample_mesh(*reference.mesh, options.reference_sampling)
+                                         : geom::PointCloud{};
+    const geom::PointCloud& cloud = reference.mesh ? samples : reference.cloud;
     result.reference_points = cloud.size();
     index.points.emplace(cloud.points);
-  } else if (!reference.mesh) {
-    if (reference.cloud.empty()) throw InputError("evaluation", "a cloud without points");
-    reference_box = bounding_box(reference.cloud);
-    result.reference_points = reference.cloud.size();
   }
   if (c2m) {
     const bool robust = !options.c2m_unsigned_only && options.sign == SignRule::Robust;
@@ -174,7 +167,7 @@ EvaluationResult evaluate_in_chunks(Geometry reference, const ChunkedInput& comp
     geom::write_file_atomically(compared.distances_ply,
                                 [&](std::ostream& out) { evaluate_blocks(&out); });
   }
-  if (const auto warning = unit_mismatch_warning(*reference_box, compared_box)) {
+  if (const auto warning = unit_mismatch_warning(reference_box, compared_box)) {
     result.warnings.insert(result.warnings.begin(), *warning);
   }
   timer.done("chunks");

@@ -50,6 +50,9 @@ void write_ply_header(std::ostream& out, std::size_t count, const std::vector<Pl
 void write_ply_rows(std::ostream& out, std::size_t count, const std::vector<PlyColumn>& columns,
                     bool binary);
 
+// Whether every coordinate of `v` is exactly a float (writing it as float loses nothing).
+bool exactly_floats(const std::vector<Eigen::Vector3d>& v);
+
 // The coordinate columns of coordinate_columns with the float choice made by the caller.
 std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
                                           const char* const (&names)[3], bool as_float);

@@ -19,13 +19,8 @@
 namespace tactile::eval {
 namespace {
 
+using detail::own_points;
 using detail::StepTimer;
-
-// A cloud geometry's own points; InputError when it has none.
-const geom::PointCloud& own_points(const Geometry& g) {
-  if (g.cloud.empty()) throw InputError("evaluation", "a cloud without points");
-  return g.cloud;
-}
 
 // The cloud a geometry stands for: its own points, or samples of its mesh.
 geom::PointCloud as_cloud(const Geometry& g, const SamplingOptions& sampling,
@@ -159,6 +154,11 @@ std::vector<double> metric_values(const EvaluationResult& r, const std::string& 
 }  // namespace
 
 namespace detail {
+
+const geom::PointCloud& own_points(const Geometry& g) {
+  if (g.cloud.empty()) throw InputError("evaluation", "a cloud without points");
+  return g.cloud;
+}
 
 namespace {
 

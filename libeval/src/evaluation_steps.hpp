@@ -34,6 +34,10 @@ class StepTimer {
   Clock::time_point last_;
 };
 
+// A cloud geometry's own points; InputError("evaluation", "a cloud without points") when it
+// has none.
+const geom::PointCloud& own_points(const Geometry& g);
+
 // The kernels' options as the evaluation's ask; the kernel progress goes to
 // options.kernel_progress under `step`.
 C2MOptions c2m_options(const EvaluationOptions& options, const std::string& step = "c2m");

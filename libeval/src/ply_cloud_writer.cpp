@@ -104,12 +104,14 @@ std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
   return columns;
 }
 
+bool exactly_floats(const std::vector<Eigen::Vector3d>& v) {
+  return std::all_of(v.begin(), v.end(),
+                     [](const Eigen::Vector3d& p) { return p.cast<float>().cast<double>() == p; });
+}
+
 std::vector<PlyColumn> coordinate_columns(const std::vector<Eigen::Vector3d>& v,
                                           const char* const (&names)[3]) {
-  const bool exact_floats = std::all_of(v.begin(), v.end(), [](const Eigen::Vector3d& p) {
-    return p.cast<float>().cast<double>() == p;
-  });
-  return coordinate_columns(v, names, exact_floats);
+  return coordinate_columns(v, names, exactly_floats(v));
 }
 
 std::vector<PlyColumn> cloud_columns(const geom::PointCloud& cloud) {
