@@ -1,6 +1,6 @@
 # libros: live ROS 1 nodes (TACTILE_WITH_ROS; doc/ros.md). The simulated robot, the sensing
-# node, the probing node and a bag recorder, each a small program on the shared code in
-# src/. roscpp stays inside these programs: the libraries and `tactile` never link it
+# node, the probing node, the pressure node (with TACTILE_WITH_ML) and a bag recorder, each
+# a small program on the shared code in src/. roscpp stays inside these programs: the libraries and `tactile` never link it
 # (`tactile ros session` starts the nodes as child processes).
 find_package(roscpp REQUIRED)
 add_library(tactile_ros STATIC src/ros_common.cpp src/stream_gate.cpp src/stream_gaps.cpp
@@ -20,3 +20,12 @@ foreach(node sim_robot sensing_node probing_node bag_recorder)
   tactile_uses_parts(${target})
   install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
 endforeach()
+# The pressure node runs librl's controllers (a saved policy on its Eigen path): only with
+# the ML part. It includes no LibTorch header (librl's public headers are Eigen only).
+if(TACTILE_WITH_ML)
+  add_executable(tactile_pressure_node src/pressure_node.cpp)
+  tactile_warnings(tactile_pressure_node)
+  target_link_libraries(tactile_pressure_node PRIVATE tactile_ros tactile_rl)
+  tactile_uses_parts(tactile_pressure_node)
+  install(TARGETS tactile_pressure_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
+endif()

@@ -54,6 +54,12 @@ struct SessionOptions {
   double drop_at = 0.0;    // ... from this simulated time (s)
   double drop_for = 1.0;   // ... for this long (s)
   double restart_master_after = 0.0;  // wall s into the probing (own master only; 0: never)
+  // After the probing: adjust this many waypoints of a trajectory planned on the live
+  // reconstruction (tactile_pressure_node; 0: no adjustment) with a saved policy or a
+  // baseline controller.
+  int adjust = 0;
+  std::string adjust_policy;
+  std::string adjust_controller = "integral";
   std::string output;
   double timeout_s = 600.0;
 };
@@ -248,6 +254,9 @@ int run_session(const SessionOptions& o) {
                                            "/joint_states, /barometer");
     }
   }
+  if (o.adjust > 0 && !std::filesystem::exists(program_dir() + "/tactile_pressure_node")) {
+    throw InputError("--adjust", "tactile_pressure_node is not built (it needs TACTILE_WITH_ML)");
+  }
   const std::string rosmaster = find_program("rosmaster");
   const std::filesystem::path dir(o.output);
   std::filesystem::create_directories(dir / "logs");
@@ -386,11 +395,47 @@ int run_session(const SessionOptions& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   const double wall = now_s() - start;
-  children.stop_all();  // the recorder closes the bag
   if (status != 0) {
+    children.stop_all();
     throw InputError("ros session", "the probing node failed (exit " + std::to_string(status) +
                                         ", see " + children.log_of("probing_node") + ")");
   }
+  children.stop_and_forget("probing_node");  // it has ended: not an early exit below
+  if (o.adjust > 0) {
+    std::vector<std::string> args = {node("pressure_node"),
+                                     "--contacts",
+                                     (dir / "contacts.csv").string(),
+                                     "--count",
+                                     std::to_string(o.adjust),
+                                     "--module-offset",
+                                     std::to_string(plan.module_offset),
+                                     "-o",
+                                     o.output};
+    if (o.simulated) args.insert(args.end(), {"--truth-surface", o.surface});
+    if (o.adjust_policy.empty()) {
+      args.insert(args.end(), {"--controller", o.adjust_controller});
+    } else {
+      args.insert(args.end(), {"--policy", o.adjust_policy});
+    }
+    const pid_t pressure = children.start("pressure_node", args, logs + "/pressure_node.log");
+    while ((status = children.poll(pressure)) < 0) {
+      if (g_interrupted) throw InputError("ros session", "interrupted; stopped every node");
+      if (const std::string* name = children.ended_other(pressure)) {
+        throw InputError("ros session",
+                         *name + " exited early (see " + children.log_of(*name) + ")");
+      }
+      if (now_s() - start > o.timeout_s) {
+        throw InputError("ros session", "no end within " + std::to_string(o.timeout_s) + " s");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (status != 0) {
+      children.stop_all();
+      throw InputError("ros session", "the pressure node failed (exit " + std::to_string(status) +
+                                          ", see " + children.log_of("pressure_node") + ")");
+    }
+  }
+  children.stop_all();  // the recorder closes the bag
 
   nlohmann::json probing_report;
   std::ifstream((dir / "probing.json").string()) >> probing_report;
@@ -420,6 +465,16 @@ int run_session(const SessionOptions& o) {
         {"contacts", (dir / "contacts.csv").string()},
         {"plan", plan_path},
         {"bag", o.record}}}};
+  if (o.adjust > 0) {
+    nlohmann::json adjusted;
+    std::ifstream((dir / "adjusted.json").string()) >> adjusted;
+    summary["adjustment"] = adjusted.at("summary");
+    summary["adjustment"]["controller"] = adjusted.at("controller");
+    summary["adjustment"]["latency"] = adjusted.at("latency");
+    summary["adjustment"]["wall_s"] = adjusted.at("wall_s");
+    summary["outputs"]["adjusted"] = (dir / "adjusted.json").string();
+    summary["outputs"]["trajectory_plan"] = (dir / "trajectory_plan.json").string();
+  }
   if (o.simulated) {
     const geom::Mesh mesh = geom::read_mesh((dir / "surface.stl").string());
     const geom::MeshQuery query(truth);
@@ -487,6 +542,16 @@ Command add_ros_command(CLI::App& parent) {
                   "stop the session's own ROS master this many wall s into the probing and start "
                   "a fresh one on the same port (robustness tests; 0: never)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--adjust", o->adjust,
+                  "then adjust this many waypoints of a trajectory planned on the live "
+                  "reconstruction (tactile_pressure_node; 0: none)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  app->add_option("--adjust-policy", o->adjust_policy,
+                  "a saved pressure policy for --adjust (default: the tuned integral baseline)");
+  app->add_option("--adjust-controller", o->adjust_controller,
+                  "without --adjust-policy: integral or proportional")
       ->capture_default_str();
   app->add_option("-o,--output", o->output, "output folder")->required();
   app->add_option("--timeout", o->timeout_s, "s for the whole session")

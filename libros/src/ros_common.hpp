@@ -29,9 +29,13 @@ struct Topics {
   static constexpr const char* baro = "/barometer";               // sensor_msgs/FluidPressure
   static constexpr const char* goal = "/arm/joint_trajectory";    // trajectory_msgs/JointTrajectory
   static constexpr const char* motion_done = "/arm/motion_done";  // std_msgs/Header
-  static constexpr const char* contact = "/tactile/contact";      // geometry_msgs/PoseStamped
-  static constexpr const char* events = "/tactile/contact_events";  // std_msgs/String (JSON)
-  static constexpr const char* marker = "/tactile/surface";         // visualization_msgs/Marker
+  static constexpr const char* servo = "/arm/servo_trajectory";   // trajectory_msgs/JointTrajectory
+  static constexpr const char* servo_done = "/arm/servo_done";    // std_msgs/Header
+  static constexpr const char* adjusted = "/tactile/adjusted_pose";  // geometry_msgs/PoseStamped
+  static constexpr const char* adjustment = "/tactile/adjustment";   // std_msgs/String (JSON)
+  static constexpr const char* contact = "/tactile/contact";         // geometry_msgs/PoseStamped
+  static constexpr const char* events = "/tactile/contact_events";   // std_msgs/String (JSON)
+  static constexpr const char* marker = "/tactile/surface";          // visualization_msgs/Marker
 };
 
 constexpr const char* kBaseFrame = "base_link";  // REP-103: x forward, z up

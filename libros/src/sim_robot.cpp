@@ -4,7 +4,10 @@
 // the simulated arm then moves there at hover height, descends, stops on the barometer
 // trigger after the controller's latency, holds and retreats, publishing every frame at the
 // simulator's rate (scaled by --speed), and finally a std_msgs/Header on motion_done whose
-// stamp is the motion's last frame and whose frame_id is "ok" or "error: ...". For the
+// stamp is the motion's last frame and whose frame_id is "ok" or "error: ...". A goal on
+// the servo topic (the pressure node's) is followed as it is, point by point at its
+// time_from_start, pressing wherever it goes (ProbingSession::follow), and answered on
+// servo_done the same way. For the
 // robustness tests it can send bad messages (--inject-faults) or leave a topic silent
 // (--drop-topic). doc/ros.md.
 #include <std_msgs/Header.h>
@@ -60,19 +63,19 @@ void publish_faults(const sense::SensorFrame& f, const ros::Time& stamp, const r
   baro.publish(to_baro(f, previous));
 }
 
-Eigen::Vector4d goal_joints(const trajectory_msgs::JointTrajectory& goal) {
-  if (goal.points.empty()) throw InputError("joint goal", "a trajectory without points");
-  const auto& last = goal.points.back();
-  if (last.positions.size() != goal.joint_names.size()) {
+// Point k of a trajectory as joints 1..4, by the message's joint names.
+Eigen::Vector4d point_joints(const trajectory_msgs::JointTrajectory& goal, std::size_t k) {
+  const auto& point = goal.points.at(k);
+  if (point.positions.size() != goal.joint_names.size()) {
     throw InputError("joint goal", "positions and joint_names differ in size");
   }
   Eigen::Vector4d q;
   for (int i = 0; i < 4; ++i) {
     const std::string name = "joint" + std::to_string(i + 1);
     bool found = false;
-    for (std::size_t k = 0; k < goal.joint_names.size(); ++k) {
-      if (goal.joint_names[k] == name) {
-        q[i] = last.positions[k];
+    for (std::size_t j = 0; j < goal.joint_names.size(); ++j) {
+      if (goal.joint_names[j] == name) {
+        q[i] = point.positions[j];
         found = true;
       }
     }
@@ -81,6 +84,28 @@ Eigen::Vector4d goal_joints(const trajectory_msgs::JointTrajectory& goal) {
   }
   return q;
 }
+
+Eigen::Vector4d goal_joints(const trajectory_msgs::JointTrajectory& goal) {
+  if (goal.points.empty()) throw InputError("joint goal", "a trajectory without points");
+  return point_joints(goal, goal.points.size() - 1);
+}
+
+// A servo trajectory: every point's joints and time_from_start, followed as they are.
+void follow_servo(const trajectory_msgs::JointTrajectory& goal, sense::ProbingSession& session) {
+  std::vector<Eigen::Vector4d> points;
+  std::vector<double> times;
+  for (std::size_t k = 0; k < goal.points.size(); ++k) {
+    points.push_back(point_joints(goal, k));
+    times.push_back(goal.points[k].time_from_start.toSec());
+  }
+  session.follow(points, times);
+}
+
+// A goal from either topic: a probing motion (stop on contact) or a servo path.
+struct Goal {
+  trajectory_msgs::JointTrajectory trajectory;
+  bool servo = false;
+};
 
 int run(const Options& o) {
   if (!o.drop_topic.empty() && o.drop_topic != Topics::imu && o.drop_topic != Topics::mag &&
@@ -111,21 +136,29 @@ int run(const Options& o) {
   ros::Publisher joints = nh.advertise<sensor_msgs::JointState>(Topics::joints, queue);
   ros::Publisher baro = nh.advertise<sensor_msgs::FluidPressure>(Topics::baro, queue);
   ros::Publisher done = nh.advertise<std_msgs::Header>(Topics::motion_done, 100);
+  ros::Publisher servo_done = nh.advertise<std_msgs::Header>(Topics::servo_done, 100);
 
   std::mutex mutex;
   std::condition_variable cv;
-  std::deque<trajectory_msgs::JointTrajectory> goals;
+  std::deque<Goal> goals;
+  auto queue_goal = [&](const trajectory_msgs::JointTrajectory& g, bool servo) {
+    std::lock_guard<std::mutex> lock(mutex);
+    goals.push_back({g, servo});
+    cv.notify_one();
+  };
   auto sub = nh.subscribe<trajectory_msgs::JointTrajectory>(
-      Topics::goal, 100, [&](const trajectory_msgs::JointTrajectory::ConstPtr& g) {
-        std::lock_guard<std::mutex> lock(mutex);
-        goals.push_back(*g);
-        cv.notify_one();
-      });
+      Topics::goal, 100,
+      [&](const trajectory_msgs::JointTrajectory::ConstPtr& g) { queue_goal(*g, false); });
+  auto servo_sub = nh.subscribe<trajectory_msgs::JointTrajectory>(
+      Topics::servo, 100,
+      [&](const trajectory_msgs::JointTrajectory::ConstPtr& g) { queue_goal(*g, true); });
   const MasterWatch watch(
       nh,
       {publishing<sensor_msgs::Imu>(imu), publishing<sensor_msgs::MagneticField>(mag),
        publishing<sensor_msgs::JointState>(joints), publishing<sensor_msgs::FluidPressure>(baro),
-       publishing<std_msgs::Header>(done), subscribing<trajectory_msgs::JointTrajectory>(sub)});
+       publishing<std_msgs::Header>(done), publishing<std_msgs::Header>(servo_done),
+       subscribing<trajectory_msgs::JointTrajectory>(sub),
+       subscribing<trajectory_msgs::JointTrajectory>(servo_sub)});
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
@@ -133,7 +166,7 @@ int run(const Options& o) {
   ros::Time last_stamp(kSimulatedEpoch);
   std::uint32_t seq = 0;
   while (ros::ok()) {
-    trajectory_msgs::JointTrajectory goal;
+    Goal goal;
     {
       std::unique_lock<std::mutex> lock(mutex);
       cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return !goals.empty(); });
@@ -148,13 +181,17 @@ int run(const Options& o) {
             mag.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
             joints.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
             baro.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
-            done.getNumSubscribers() < 1)) {
+            (goal.servo ? servo_done : done).getNumSubscribers() < 1)) {
       ros::WallDuration(0.01).sleep();
     }
     std::string status = "ok";
     try {
-      const Eigen::Vector3d target = arm.forward(goal_joints(goal)).position;
-      session.probe(target.head<2>());
+      if (goal.servo) {
+        follow_servo(goal.trajectory, session);
+      } else {
+        const Eigen::Vector3d target = arm.forward(goal_joints(goal.trajectory)).position;
+        session.probe(target.head<2>());
+      }
     } catch (const InputError& e) {
       status = std::string("error: ") + e.what();
       ROS_WARN("tactile_sim_robot: %s", status.c_str());
@@ -183,7 +220,7 @@ int run(const Options& o) {
     h.seq = seq++;
     h.stamp = last_stamp;
     h.frame_id = status;
-    done.publish(h);
+    (goal.servo ? servo_done : done).publish(h);
   }
   spinner.stop();
   return 0;

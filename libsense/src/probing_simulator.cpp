@@ -133,6 +133,36 @@ class Session {
     return result_.approaches.back();
   }
 
+  // ProbingSession::follow: segment by segment, joints linear in time; `blocked` once the
+  // case has met the surface (the arm stalls there, pressing with the case's force).
+  void follow(const std::vector<Eigen::Vector4d>& points, const std::vector<double>& times) {
+    cache_.invalidate();
+    if (!started_) last_q_ = points.front();  // a session that starts with a servo move
+    started_ = true;
+    Eigen::Vector4d from = last_q_;
+    double t_from = 0.0;
+    bool blocked = false;
+    Eigen::Vector4d held = from;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const int frames = std::max(1, static_cast<int>(std::ceil((times[k] - t_from) / dt_ - 1e-9)));
+      for (int i = 1; i <= frames; ++i) {
+        const Eigen::Vector4d q =
+            blocked ? held : Eigen::Vector4d(from + (points[k] - from) * (double(i) / frames));
+        ModuleState state = module_state(q);
+        if (!blocked && state.case_clearance < 0.0) {
+          blocked = true;
+          held = last_q_;
+          state = module_state(held);
+        }
+        emit(blocked ? held : q, &state, i < frames || k + 1 < points.size(),
+             blocked ? case_force(state) : Eigen::Vector3d::Zero());
+      }
+      from = points[k];
+      t_from = times[k];
+    }
+    at_ = arm_.forward(last_q_).position;
+  }
+
   // Throws InputError("grid plan", ...) when the point is out of reach at hover height or
   // at the deepest descent (as run() checks every planned point first).
   void check_point(const GridPoint& point) const { check_reach({point}); }
@@ -300,6 +330,7 @@ class Session {
     f.mag = m.mag;
     f.baro = barometer_.read(barometer_response_counts(d, module_), f.t);
     f.joints = options_.quantise_joints ? quantise_to_encoder(q) : q;
+    last_q_ = q;
     const Eigen::Vector3d force =
         contact_force_N(d, rate, module_) * (state->pose.axes * s.normal) + extra_force;
     // The servos supply what holds the arm against gravity and the surface.
@@ -331,6 +362,7 @@ class Session {
   Eigen::Matrix3d previous_orientation_ = Eigen::Matrix3d::Identity();
   bool started_ = false;
   Eigen::Vector3d at_ = Eigen::Vector3d::Zero();
+  Eigen::Vector4d last_q_ = Eigen::Vector4d::Zero();  // the joints of the last frame
   ProbingSimulation result_;
 };
 
@@ -386,6 +418,23 @@ const ApproachTruth& ProbingSession::probe(const Eigen::Vector2d& xy) {
   plan.points.push_back(point);
   plan.cols += 1;
   return impl_->session.visit(point);
+}
+
+void ProbingSession::follow(const std::vector<Eigen::Vector4d>& points,
+                            const std::vector<double>& times_s) {
+  if (points.empty()) throw InputError("servo move", "no points");
+  if (points.size() != times_s.size()) {
+    throw InputError("servo move", "points and times differ in number");
+  }
+  double previous = 0.0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!points[k].allFinite()) throw InputError("servo move", "a joint position is not finite");
+    if (!(std::isfinite(times_s[k]) && times_s[k] > previous)) {
+      throw InputError("servo move", "times must be positive and increasing");
+    }
+    previous = times_s[k];
+  }
+  impl_->session.follow(points, times_s);
 }
 
 const ProbingSimulation& ProbingSession::simulation() const { return impl_->session.result(); }

@@ -184,5 +184,37 @@ TEST(ProbingSession, RepeatsSimulateProbingOnTheSameListOfPoints) {
   EXPECT_NEAR(s.approaches[1].face_centre.z(), 20.0, 2.0);  // indented by ~1 mm
 }
 
+// A servo move presses wherever the path takes the module: the barometer reads nothing
+// above the plate and more the deeper the commanded pose, with one frame per 1 / rate.
+TEST(ProbingSession, FollowsAServoPathWithoutStoppingOnContact) {
+  ProbingSimulationOptions options;
+  options.motion.hover_duration_s = 0.2;
+  options.seed = 3;
+  ProbingSession session(plate(), 0.0, options);
+  session.probe({150, 0});
+  const OpenManipulatorX arm;
+  auto at = [&](double z) { return arm.inverse({150, 0, z}, options.motion.pitch_rad).joints; };
+  const auto& frames = session.simulation().recording.frames;
+  const std::size_t before = frames.size();
+  session.follow({at(25.0)}, {0.5});
+  const double air = frames.back().baro;
+  EXPECT_EQ(frames.size() - before, 50u);  // 0.5 s at 100 Hz
+  session.follow({at(19.5), at(19.0)}, {0.5, 0.6});
+  const double light = frames.back().baro;
+  session.follow({at(18.5)}, {0.1});
+  const double firm = frames.back().baro;
+  EXPECT_LT(std::abs(air), 10.0);
+  EXPECT_GT(light, 30.0);
+  EXPECT_GT(firm, light + 20.0);
+  EXPECT_NEAR(frames.back().joints[1], at(18.5)[1], 0.01);  // where commanded (encoder ticks)
+  for (std::size_t i = before + 1; i < frames.size(); ++i) ASSERT_GT(frames[i].t, frames[i - 1].t);
+  const std::size_t n = frames.size();
+  EXPECT_THROW(session.follow({}, {}), InputError);
+  EXPECT_THROW(session.follow({at(20.0)}, {0.0}), InputError);
+  EXPECT_THROW(session.follow({at(20.0), at(21.0)}, {0.2, 0.1}), InputError);
+  EXPECT_THROW(session.follow({Eigen::Vector4d::Constant(NAN)}, {0.1}), InputError);
+  EXPECT_EQ(frames.size(), n);  // nothing recorded
+}
+
 }  // namespace
 }  // namespace tactile::sense

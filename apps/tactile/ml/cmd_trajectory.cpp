@@ -19,12 +19,12 @@
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/patch_grid.hpp"
 #include "tactile/geom/reference_surfaces.hpp"
+#include "tactile/rl/trajectory_plan_file.hpp"
 #include "tactile/rl/trajectory_planner.hpp"
 
 namespace tactile::cli {
 namespace {
 
-constexpr const char* kPlanFormat = "tactile-trajectory-plan";
 constexpr const char* kAdjustedFormat = "tactile-trajectory-adjusted";
 
 // The ground truth: a reference surface or a mesh file, placed in front of the arm.
@@ -87,90 +87,39 @@ int run_plan(PlanOptions o) {
   log_stage("planning on the " + std::to_string(estimate.rows()) + " x " +
             std::to_string(estimate.cols()) + " patch estimate");
   const std::vector<rl::PlannedWaypoint> plan = rl::plan_trajectory(estimate, plan_options);
-
-  nlohmann::json waypoints = nlohmann::json::array();
   int reachable = 0;
-  for (std::size_t k = 0; k < plan.size(); ++k) {
-    const rl::PlannedWaypoint& w = plan[k];
-    reachable += w.reachable;
-    waypoints.push_back(
-        {{"index", k},
-         {"point", vector_json(w.on_estimate.point)},
-         {"normal", vector_json(w.on_estimate.normal)},
-         {"grid", {w.on_estimate.grid_row, w.on_estimate.grid_col}},
-         {"distance_from_previous_mm", w.distance_from_previous_mm},
-         {"reachable", w.reachable},
-         {"exact_pitch", w.exact_pitch},
-         {"pitch_rad", w.reachable ? nlohmann::json(w.pitch_rad) : nlohmann::json()},
-         {"joints", vector_json(w.joints)},
-         {"residual_tilt_deg",
-          w.reachable ? nlohmann::json(w.residual_tilt_rad * 180.0 / M_PI) : nlohmann::json()}});
-  }
-  const nlohmann::json j = {{"format", kPlanFormat},
-                            {"version", 1},
-                            {"truth", o.truth.to_json()},
-                            {"estimate",
-                             {{"probing_spacing_mm", o.settings.spacing},
-                              {"seed", o.settings.seed},
-                              {"noise", o.settings.noise.profile},
-                              {"method", o.method},
-                              {"contacts", probed.contacts.contacts.size()}}},
-                            {"direction", vector_json(plan_options.direction_xy.normalized())},
-                            {"spacing_mm", o.waypoint_spacing_mm},
-                            {"requested_count", o.count},
-                            {"waypoints", waypoints}};
-  write_json(o.output, j);
+  for (const rl::PlannedWaypoint& w : plan) reachable += w.reachable;
+  const nlohmann::json estimate_json = {{"probing_spacing_mm", o.settings.spacing},
+                                        {"seed", o.settings.seed},
+                                        {"noise", o.settings.noise.profile},
+                                        {"method", o.method},
+                                        {"contacts", probed.contacts.contacts.size()}};
+  rl::write_trajectory_plan(o.output, plan, plan_options, o.truth.to_json().dump(),
+                            estimate_json.dump());
   std::printf("%zu waypoints (%d reachable) of %d requested -> %s\n", plan.size(), reachable,
               o.count, o.output.c_str());
   return 0;
 }
 
-// A plan file: the truth and the waypoints' points and normals. Throws InputError(path,
-// ...) for a missing file, invalid JSON, another format or missing fields.
+// A plan file (rl::read_trajectory_plan) with the ground truth it names.
 struct ReadPlan {
   TruthChoice truth;
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Vector3d> normals;
 };
 
-Eigen::Vector3d read_vector3(const nlohmann::json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
-      !j[2].is_number()) {
-    throw InputError(path, "a waypoint's point or normal is not three numbers");
-  }
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
-}
-
 ReadPlan read_plan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the plan file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(path, "not valid JSON");
-  }
-  if (!j.is_object() || j.value("format", "") != kPlanFormat) {
-    throw InputError(path, std::string("not a trajectory plan (format \"") + kPlanFormat + "\")");
-  }
-  ReadPlan plan;
-  try {
-    const nlohmann::json& truth = j.at("truth");
-    plan.truth.surface = truth.value("reference", "");
-    plan.truth.mesh = truth.value("mesh", "");
-    plan.truth.resolution_mm = truth.value("resolution_mm", 1.0);
-    plan.truth.module_offset_mm = truth.value("module_offset_mm", 0.0);
-    for (const nlohmann::json& w : j.at("waypoints")) {
-      plan.points.push_back(read_vector3(w.at("point"), path));
-      plan.normals.push_back(read_vector3(w.at("normal"), path));
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("malformed plan: ") + e.what());
-  }
-  if (plan.points.empty()) throw InputError(path, "the plan has no waypoints");
-  if (plan.truth.surface.empty() == plan.truth.mesh.empty()) {
+  const rl::TrajectoryPlanFile file = rl::read_trajectory_plan(path);
+  if (file.truth_reference.empty() == file.truth_mesh.empty()) {
     throw InputError(path, "the plan names no ground truth (truth.reference or truth.mesh)");
   }
+  ReadPlan plan;
+  plan.truth.surface = file.truth_reference;
+  plan.truth.mesh = file.truth_mesh;
+  plan.truth.resolution_mm = file.truth_resolution_mm;
+  plan.truth.module_offset_mm = file.module_offset_mm;
+  plan.points = file.points;
+  plan.normals = file.normals;
   return plan;
 }
 

@@ -136,6 +136,14 @@ class ProbingSession {
   // point is outside the arm's reach at hover height or at the deepest descent (nothing is
   // recorded then), InputError("probe", ...) for a non-finite point.
   const ApproachTruth& probe(const Eigen::Vector2d& xy);
+  // A servo move (pressure adjustment, doc/ros.md): the arm follows the joint path through
+  // `points` (rad), reaching points[k] at times_s[k] after the last frame, linearly in joint
+  // space between them, without the probing controller's stop on contact; the module
+  // touches wherever the path takes it and the case stalls the arm where it first meets the
+  // surface. Frames at the session's rate, at least one per segment. Throws
+  // InputError("servo move", ...) for no points, sizes that differ, non-finite joints, or
+  // times that are not positive and increasing; nothing is recorded then.
+  void follow(const std::vector<Eigen::Vector4d>& points, const std::vector<double>& times_s);
   // Everything so far: the recording, the 1 x n plan, the approaches.
   const ProbingSimulation& simulation() const;
   double hover_z() const;   // mm: the mesh's top + hover clearance
