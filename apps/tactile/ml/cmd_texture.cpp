@@ -22,6 +22,7 @@
 #include "tactile/classify/metrics.hpp"
 #include "tactile/classify/plots.hpp"
 #include "tactile/classify/texture_model.hpp"
+#include "tactile/classify/texture_stream.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/number_list.hpp"
@@ -567,43 +568,33 @@ std::string result_header(const std::vector<std::string>& classes) {
   return h;
 }
 
-// Streams a series CSV (header `t,<channels...>`) from stdin: each frame that passes the
-// barometer filter advances the classifier; one line per completed window on stdout.
+// Streams a series CSV (header `t,<channels...>`) from stdin through a TextureStream (the
+// model's frame filters, decimation and LSTM): one line per completed window on stdout.
 int run_stream(const ClassifyFlags& f, const TextureModel& texture_model, int stride) {
-  const PreprocessOptions& p = texture_model.preprocess();
-  const FrameFilterOptions& filter = p.filter;
-  if (p.window.center)
-    throw InputError((fs::path(f.model) / "preprocess.json").string(),
-                     "the model was trained on centred windows, which need the window's mean "
-                     "before its first frame: classify a --recording instead of --stdin");
-  if (p.window.normalization != Normalization::Global)
-    throw InputError((fs::path(f.model) / "preprocess.json").string(),
-                     std::string("the model was trained with ") +
-                         to_string(p.window.normalization) +
-                         " normalisation, which needs the whole window or recording: classify "
-                         "a --recording instead of --stdin");
-  if (texture_model.kind() != ModelKind::Lstm)
-    throw InputError(f.model, std::string("--stdin streams through an LSTM; this model is ") +
-                                  to_string(texture_model.kind()) +
-                                  ": classify a --recording instead");
-  const TextureClassifier& model = texture_model.network();
-  StreamingClassifier stream = model.streaming(stride, parse_head(f.head));
   std::string line;
   if (!std::getline(std::cin, line)) throw InputError("stdin", "no header line");
   std::vector<std::string> header;
   std::stringstream hs(line);
   for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
-  std::vector<int> columns;
-  for (const std::string& c : model.channels()) {
-    const auto it = std::find(header.begin(), header.end(), c);
-    if (it == header.end()) throw InputError("stdin", "no column '" + c + "'");
-    columns.push_back(static_cast<int>(it - header.begin()));
-  }
-  const auto baro = std::find(header.begin(), header.end(), filter.baro_channel);
-  std::printf("%s\n", result_header(model.classes()).c_str());
+  if (header.empty() || header.front() != "t")
+    throw InputError("stdin", "the first column is not t");
+  const std::vector<std::string> columns(header.begin() + 1, header.end());
+  // The model's problems name its preprocess.json, a missing column names stdin.
+  for (const std::string& c : texture_model.channels())
+    if (std::find(columns.begin(), columns.end(), c) == columns.end())
+      throw InputError("stdin", "no column '" + c + "'");
+  TextureStream stream(texture_model, columns, (fs::path(f.model) / "preprocess.json").string(),
+                       stride, parse_head(f.head));
+  std::printf("%s\n", result_header(texture_model.classes()).c_str());
+  auto print = [&](const std::optional<TextureStreamResult>& r) {
+    if (!r) return;
+    std::printf("%s\n", result_line(r->first_frame, r->last_frame, r->t_end, r->probabilities,
+                                    texture_model.classes())
+                            .c_str());
+    std::fflush(stdout);
+  };
   std::int64_t row = 0;
-  std::int64_t used = 0;
-  Eigen::VectorXd block = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(columns.size()));
+  Eigen::VectorXd values(static_cast<Eigen::Index>(columns.size()));
   while (std::getline(std::cin, line)) {
     ++row;
     if (line.empty() || line[0] == '#') continue;
@@ -613,23 +604,15 @@ int run_stream(const ClassifyFlags& f, const TextureModel& texture_model, int st
       fields.push_back(geom::parse_finite_number(v, "stdin, line " + std::to_string(row + 1)));
     if (fields.size() != header.size())
       throw InputError("stdin", "line " + std::to_string(row + 1) + ": wrong field count");
-    if (filter.baro_range && baro != header.end()) {
-      const double b = fields[static_cast<std::size_t>(baro - header.begin())];
-      if (b > filter.baro_max || b < filter.baro_min) continue;
-    }
-    for (std::size_t k = 0; k < columns.size(); ++k)
-      block[static_cast<Eigen::Index>(k)] += fields[static_cast<std::size_t>(columns[k])];
-    ++used;
-    if (used % p.decimation != 0) continue;  // the block mean of `decimation` usable frames
-    const Eigen::VectorXd frame = block / static_cast<double>(p.decimation);
-    block.setZero();
-    if (const auto r = stream.push(frame)) {
-      std::printf("%s\n", result_line(used - std::int64_t{model.window_length()} * p.decimation,
-                                      used - 1, fields[0], r->probabilities, model.classes())
-                              .c_str());
-      std::fflush(stdout);
+    for (std::size_t k = 1; k < fields.size(); ++k)
+      values[static_cast<Eigen::Index>(k - 1)] = fields[k];
+    try {
+      print(stream.push(fields[0], values));
+    } catch (const InputError& e) {
+      throw InputError("stdin", "line " + std::to_string(row + 1) + ": " + e.reason());
     }
   }
+  print(stream.finish());
   return 0;
 }
 
