@@ -20,12 +20,19 @@ foreach(node sim_robot sensing_node probing_node bag_recorder)
   tactile_uses_parts(${target})
   install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
 endforeach()
-# The pressure node runs librl's controllers (a saved policy on its Eigen path): only with
-# the ML part. It includes no LibTorch header (librl's public headers are Eigen only).
+# The pressure node runs librl's controllers (a saved policy on its Eigen path) and the
+# sliding node libclassify's texture stream: only with the ML part. It includes no LibTorch header (librl's public headers are Eigen only).
 if(TACTILE_WITH_ML)
   add_executable(tactile_pressure_node src/pressure_node.cpp)
   tactile_warnings(tactile_pressure_node)
   target_link_libraries(tactile_pressure_node PRIVATE tactile_ros tactile_rl)
   tactile_uses_parts(tactile_pressure_node)
   install(TARGETS tactile_pressure_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
+  # The sliding node streams frames through libclassify's TextureStream (LibTorch stays in
+  # libclassify's sources).
+  add_executable(tactile_sliding_node src/sliding_node.cpp)
+  tactile_warnings(tactile_sliding_node)
+  target_link_libraries(tactile_sliding_node PRIVATE tactile_ros tactile_classify)
+  tactile_uses_parts(tactile_sliding_node)
+  install(TARGETS tactile_sliding_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
 endif()

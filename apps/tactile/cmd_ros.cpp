@@ -60,6 +60,9 @@ struct SessionOptions {
   int adjust = 0;
   std::string adjust_policy;
   std::string adjust_controller = "integral";
+  // Then slide through the settled poses and classify the texture with this LSTM
+  // (tactile_sliding_node; needs --adjust).
+  std::string slide_model;
   std::string output;
   double timeout_s = 600.0;
 };
@@ -257,6 +260,13 @@ int run_session(const SessionOptions& o) {
   if (o.adjust > 0 && !std::filesystem::exists(program_dir() + "/tactile_pressure_node")) {
     throw InputError("--adjust", "tactile_pressure_node is not built (it needs TACTILE_WITH_ML)");
   }
+  if (!o.slide_model.empty()) {
+    if (o.adjust < 2)
+      throw InputError("--slide-model", "needs --adjust 2 or more (the poses to slide through)");
+    if (!std::filesystem::is_directory(o.slide_model)) {
+      throw InputError(o.slide_model, "not a texture model directory");
+    }
+  }
   const std::string rosmaster = find_program("rosmaster");
   const std::filesystem::path dir(o.output);
   std::filesystem::create_directories(dir / "logs");
@@ -401,6 +411,31 @@ int run_session(const SessionOptions& o) {
                                         ", see " + children.log_of("probing_node") + ")");
   }
   children.stop_and_forget("probing_node");  // it has ended: not an early exit below
+  // The bag and the sensing node cover the probing: the adjustment's presses and the slide
+  // would be contacts to an offline replay of the bag.
+  children.stop_and_forget("bag_recorder");
+  children.stop_and_forget("sensing_node");
+  // Runs one more node to its end; throws when it fails or another child ends first.
+  auto run_to_end = [&](const std::string& name, const std::vector<std::string>& args) {
+    const pid_t pid = children.start(name, args, logs + "/" + name + ".log");
+    int code = -1;
+    while ((code = children.poll(pid)) < 0) {
+      if (g_interrupted) throw InputError("ros session", "interrupted; stopped every node");
+      if (const std::string* other = children.ended_other(pid)) {
+        throw InputError("ros session",
+                         *other + " exited early (see " + children.log_of(*other) + ")");
+      }
+      if (now_s() - start > o.timeout_s) {
+        throw InputError("ros session", "no end within " + std::to_string(o.timeout_s) + " s");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (code != 0) {
+      throw InputError("ros session", "the " + name + " failed (exit " + std::to_string(code) +
+                                          ", see " + children.log_of(name) + ")");
+    }
+    children.stop_and_forget(name);
+  };
   if (o.adjust > 0) {
     std::vector<std::string> args = {node("pressure_node"),
                                      "--contacts",
@@ -417,23 +452,13 @@ int run_session(const SessionOptions& o) {
     } else {
       args.insert(args.end(), {"--policy", o.adjust_policy});
     }
-    const pid_t pressure = children.start("pressure_node", args, logs + "/pressure_node.log");
-    while ((status = children.poll(pressure)) < 0) {
-      if (g_interrupted) throw InputError("ros session", "interrupted; stopped every node");
-      if (const std::string* name = children.ended_other(pressure)) {
-        throw InputError("ros session",
-                         *name + " exited early (see " + children.log_of(*name) + ")");
-      }
-      if (now_s() - start > o.timeout_s) {
-        throw InputError("ros session", "no end within " + std::to_string(o.timeout_s) + " s");
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    if (status != 0) {
-      children.stop_all();
-      throw InputError("ros session", "the pressure node failed (exit " + std::to_string(status) +
-                                          ", see " + children.log_of("pressure_node") + ")");
-    }
+    run_to_end("pressure_node", args);
+  }
+  if (!o.slide_model.empty()) {
+    run_to_end(
+        "sliding_node",
+        {node("sliding_node"), "--adjusted", (dir / "adjusted.json").string(), "--model",
+         o.slide_model, "--module-offset", std::to_string(plan.module_offset), "-o", o.output});
   }
   children.stop_all();  // the recorder closes the bag
 
@@ -474,6 +499,16 @@ int run_session(const SessionOptions& o) {
     summary["adjustment"]["wall_s"] = adjusted.at("wall_s");
     summary["outputs"]["adjusted"] = (dir / "adjusted.json").string();
     summary["outputs"]["trajectory_plan"] = (dir / "trajectory_plan.json").string();
+  }
+  if (!o.slide_model.empty()) {
+    nlohmann::json sliding;
+    std::ifstream((dir / "sliding.json").string()) >> sliding;
+    summary["texture"] = {{"label", sliding.at("label")},
+                          {"mean_probabilities", sliding.at("mean_probabilities")},
+                          {"windows", sliding.at("windows")},
+                          {"frames", sliding.at("frames")}};
+    if (o.simulated) summary["texture"]["truth"] = o.surface;
+    summary["outputs"]["texture"] = (dir / "texture.csv").string();
   }
   if (o.simulated) {
     const geom::Mesh mesh = geom::read_mesh((dir / "surface.stl").string());
@@ -553,6 +588,9 @@ Command add_ros_command(CLI::App& parent) {
   app->add_option("--adjust-controller", o->adjust_controller,
                   "without --adjust-policy: integral or proportional")
       ->capture_default_str();
+  app->add_option("--slide-model", o->slide_model,
+                  "then slide through the settled poses and classify the texture with this LSTM "
+                  "(tactile texture train; tactile_sliding_node)");
   app->add_option("-o,--output", o->output, "output folder")->required();
   app->add_option("--timeout", o->timeout_s, "s for the whole session")
       ->check(CLI::PositiveNumber)

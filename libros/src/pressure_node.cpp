@@ -61,7 +61,7 @@ struct Options {
   double approach_mm = 15.0;  // the approach starts this far out along N
   double module_offset = 0.0;
   std::string truth_surface;  // recorded in the plan file it writes, never used for control
-  double timeout_s = 60.0;  // per servo goal, wall
+  double timeout_s = 60.0;    // per servo goal, wall
   std::string output;
 };
 
@@ -178,8 +178,12 @@ class Arm {
   }
 
   void wait_for_robot() {
-    if (!wait_for([&] { return goal_.getNumSubscribers() > 0 && done_sub_.getNumPublishers() > 0; },
-                  timeout_s_)) {
+    if (!wait_for(
+            [&] {
+              return goal_.getNumSubscribers() > 0 && done_sub_.getNumPublishers() > 0 &&
+                     joints_sub_.getNumPublishers() > 0 && baro_sub_.getNumPublishers() > 0;
+            },
+            timeout_s_)) {
       throw InputError("ROS", std::string("no robot on ") + Topics::servo + " within " +
                                   std::to_string(timeout_s_) + " s");
     }

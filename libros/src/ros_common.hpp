@@ -31,6 +31,9 @@ struct Topics {
   static constexpr const char* motion_done = "/arm/motion_done";  // std_msgs/Header
   static constexpr const char* servo = "/arm/servo_trajectory";   // trajectory_msgs/JointTrajectory
   static constexpr const char* servo_done = "/arm/servo_done";    // std_msgs/Header
+  static constexpr const char* slide = "/arm/slide_trajectory";   // trajectory_msgs/JointTrajectory
+  static constexpr const char* slide_done = "/arm/slide_done";    // std_msgs/Header
+  static constexpr const char* texture = "/tactile/texture";      // std_msgs/String (JSON)
   static constexpr const char* adjusted = "/tactile/adjusted_pose";  // geometry_msgs/PoseStamped
   static constexpr const char* adjustment = "/tactile/adjustment";   // std_msgs/String (JSON)
   static constexpr const char* contact = "/tactile/contact";         // geometry_msgs/PoseStamped

@@ -7,8 +7,9 @@
 // stamp is the motion's last frame and whose frame_id is "ok" or "error: ...". A goal on
 // the servo topic (the pressure node's) is followed as it is, point by point at its
 // time_from_start, pressing wherever it goes (ProbingSession::follow), and answered on
-// servo_done the same way. For the
-// robustness tests it can send bad messages (--inject-faults) or leave a topic silent
+// servo_done the same way; one on the slide topic (the sliding node's) runs the sliding
+// simulator through its poses (sense::simulate_sliding) and is answered on slide_done. For
+// the robustness tests it can send bad messages (--inject-faults) or leave a topic silent
 // (--drop-topic). doc/ros.md.
 #include <std_msgs/Header.h>
 #include <trajectory_msgs/JointTrajectory.h>
@@ -26,6 +27,7 @@
 #include "tactile/geom/reference_surfaces.hpp"
 #include "tactile/sense/omx_kinematics.hpp"
 #include "tactile/sense/probing_simulator.hpp"
+#include "tactile/sense/sliding_simulator.hpp"
 
 using namespace tactile;
 using namespace tactile::ros_nodes;
@@ -101,11 +103,36 @@ void follow_servo(const trajectory_msgs::JointTrajectory& goal, sense::ProbingSe
   session.follow(points, times);
 }
 
-// A goal from either topic: a probing motion (stop on contact) or a servo path.
+// What a goal asks for, by the topic it came on: a probing motion (stop on contact), a
+// servo path, or a slide.
+enum class GoalKind { probe, servo, slide };
+
 struct Goal {
   trajectory_msgs::JointTrajectory trajectory;
-  bool servo = false;
+  GoalKind kind = GoalKind::probe;
 };
+
+// A slide through the trajectory's poses: the sliding simulator on the named surface (its
+// texture's stick-slip, the arm's drag, the MARG at 120 Hz), its frames placed after the
+// session's last one (t_after, s). The device constants and the noise come from --seed.
+std::vector<sense::SensorFrame> slide_frames(const trajectory_msgs::JointTrajectory& goal,
+                                             const Options& o, double t_after) {
+  if (o.surface.empty()) throw InputError("slide", "the sliding simulator needs --surface");
+  sense::SlidingTrajectory path;
+  path.name = "live";
+  for (std::size_t k = 0; k < goal.points.size(); ++k) {
+    path.joint_waypoints.push_back(point_joints(goal, k));
+  }
+  sense::SlidingSimulationOptions sim;
+  sim.centre_xy_mm = {o.at_x, o.at_y};
+  sim.arm.module_offset_mm = o.module_offset;
+  sim.seed = sim.device_seed = sim.reconstruction_seed = o.seed;
+  std::vector<sense::SensorFrame> frames =
+      sense::simulate_sliding(o.surface, path, sim).recording.frames;
+  const double dt = 1.0 / sim.motion.rate_hz;
+  for (sense::SensorFrame& f : frames) f.t += t_after + dt;
+  return frames;
+}
 
 int run(const Options& o) {
   if (!o.drop_topic.empty() && o.drop_topic != Topics::imu && o.drop_topic != Topics::mag &&
@@ -137,34 +164,68 @@ int run(const Options& o) {
   ros::Publisher baro = nh.advertise<sensor_msgs::FluidPressure>(Topics::baro, queue);
   ros::Publisher done = nh.advertise<std_msgs::Header>(Topics::motion_done, 100);
   ros::Publisher servo_done = nh.advertise<std_msgs::Header>(Topics::servo_done, 100);
+  ros::Publisher slide_done = nh.advertise<std_msgs::Header>(Topics::slide_done, 100);
+  auto done_of = [&](GoalKind kind) -> ros::Publisher& {
+    return kind == GoalKind::probe ? done : kind == GoalKind::servo ? servo_done : slide_done;
+  };
 
   std::mutex mutex;
   std::condition_variable cv;
   std::deque<Goal> goals;
-  auto queue_goal = [&](const trajectory_msgs::JointTrajectory& g, bool servo) {
+  auto queue_goal = [&](const trajectory_msgs::JointTrajectory& g, GoalKind kind) {
     std::lock_guard<std::mutex> lock(mutex);
-    goals.push_back({g, servo});
+    goals.push_back({g, kind});
     cv.notify_one();
   };
-  auto sub = nh.subscribe<trajectory_msgs::JointTrajectory>(
-      Topics::goal, 100,
-      [&](const trajectory_msgs::JointTrajectory::ConstPtr& g) { queue_goal(*g, false); });
-  auto servo_sub = nh.subscribe<trajectory_msgs::JointTrajectory>(
-      Topics::servo, 100,
-      [&](const trajectory_msgs::JointTrajectory::ConstPtr& g) { queue_goal(*g, true); });
+  auto subscribe = [&](const char* topic, GoalKind kind) {
+    return nh.subscribe<trajectory_msgs::JointTrajectory>(
+        topic, 100,
+        [&, kind](const trajectory_msgs::JointTrajectory::ConstPtr& g) { queue_goal(*g, kind); });
+  };
+  auto sub = subscribe(Topics::goal, GoalKind::probe);
+  auto servo_sub = subscribe(Topics::servo, GoalKind::servo);
+  auto slide_sub = subscribe(Topics::slide, GoalKind::slide);
   const MasterWatch watch(
       nh,
       {publishing<sensor_msgs::Imu>(imu), publishing<sensor_msgs::MagneticField>(mag),
        publishing<sensor_msgs::JointState>(joints), publishing<sensor_msgs::FluidPressure>(baro),
        publishing<std_msgs::Header>(done), publishing<std_msgs::Header>(servo_done),
-       subscribing<trajectory_msgs::JointTrajectory>(sub),
-       subscribing<trajectory_msgs::JointTrajectory>(servo_sub)});
+       publishing<std_msgs::Header>(slide_done), subscribing<trajectory_msgs::JointTrajectory>(sub),
+       subscribing<trajectory_msgs::JointTrajectory>(servo_sub),
+       subscribing<trajectory_msgs::JointTrajectory>(slide_sub)});
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
-  std::size_t published = 0;
+  std::size_t published = 0;  // frames of the probing session sent so far
+  std::size_t sent = 0;       // frames sent in all
+  // Simulated s added to the probing session's clock: the slides in between (they come
+  // from another simulator whose frames start at 0).
+  double shift = 0.0;
   ros::Time last_stamp(kSimulatedEpoch);
   std::uint32_t seq = 0;
+  // Publishes frames in real time x --speed, each at its stamp (t + shift).
+  auto publish = [&](const std::vector<sense::SensorFrame>& frames, std::size_t from,
+                     double shift_s, bool with_efforts) {
+    const double wall0 = wall_seconds();
+    const double t0 = from < frames.size() ? frames[from].t : 0.0;
+    for (std::size_t i = from; i < frames.size() && ros::ok(); ++i, ++sent) {
+      const sense::SensorFrame& f = frames[i];
+      if (o.speed > 0.0) {
+        const double wait = wall0 + (f.t - t0) / o.speed - wall_seconds();
+        if (wait > 0.0) ros::WallDuration(wait).sleep();
+      }
+      const double t = f.t + shift_s;
+      const ros::Time stamp(kSimulatedEpoch + t);
+      if (!silenced(o, Topics::imu, t)) imu.publish(to_imu(f, stamp));
+      if (!silenced(o, Topics::mag, t)) mag.publish(to_mag(f, stamp));
+      if (!silenced(o, Topics::joints, t)) joints.publish(to_joints(f, stamp, with_efforts));
+      if (!silenced(o, Topics::baro, t)) baro.publish(to_baro(f, stamp));
+      if (o.inject_faults > 0 && sent > 0 && sent % o.inject_faults == 0) {
+        publish_faults(f, stamp, last_stamp, imu, baro);
+      }
+      last_stamp = stamp;
+    }
+  };
   while (ros::ok()) {
     Goal goal;
     {
@@ -174,19 +235,23 @@ int run(const Options& o) {
       goal = goals.front();
       goals.pop_front();
     }
-    // Every sensor topic reaches all its subscribers before anything is published.
+    // A probing motion's frames reach every sensing subscriber (the sensing node, the
+    // recorder) before anything is published; every goal's end reaches its node.
+    const auto subscribers =
+        static_cast<uint32_t>(goal.kind == GoalKind::probe ? o.subscribers : 0);
     const double end = wall_seconds() + o.wait_s;
     while (ros::ok() && wall_seconds() < end &&
-           (imu.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
-            mag.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
-            joints.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
-            baro.getNumSubscribers() < static_cast<uint32_t>(o.subscribers) ||
-            (goal.servo ? servo_done : done).getNumSubscribers() < 1)) {
+           (imu.getNumSubscribers() < subscribers || mag.getNumSubscribers() < subscribers ||
+            joints.getNumSubscribers() < subscribers || baro.getNumSubscribers() < subscribers ||
+            done_of(goal.kind).getNumSubscribers() < 1)) {
       ros::WallDuration(0.01).sleep();
     }
     std::string status = "ok";
+    std::vector<sense::SensorFrame> slide;
     try {
-      if (goal.servo) {
+      if (goal.kind == GoalKind::slide) {
+        slide = slide_frames(goal.trajectory, o, last_stamp.toSec() - kSimulatedEpoch);
+      } else if (goal.kind == GoalKind::servo) {
         follow_servo(goal.trajectory, session);
       } else {
         const Eigen::Vector3d target = arm.forward(goal_joints(goal.trajectory)).position;
@@ -196,31 +261,25 @@ int run(const Options& o) {
       status = std::string("error: ") + e.what();
       ROS_WARN("tactile_sim_robot: %s", status.c_str());
     }
-    const auto& frames = session.simulation().recording.frames;
-    const double wall0 = wall_seconds();
-    const double t0 = published < frames.size() ? frames[published].t : 0.0;
-    for (; published < frames.size() && ros::ok(); ++published) {
-      const sense::SensorFrame& f = frames[published];
-      if (o.speed > 0.0) {
-        const double due = wall0 + (f.t - t0) / o.speed;
-        const double wait = due - wall_seconds();
-        if (wait > 0.0) ros::WallDuration(wait).sleep();
+    if (goal.kind == GoalKind::slide) {
+      // The sliding simulator models no efforts: its joint states carry none.
+      publish(slide, 0, 0.0, false);
+      if (!slide.empty()) {
+        const double dt = slide.size() > 1 ? slide[1].t - slide[0].t : 0.01;
+        const auto& frames = session.simulation().recording.frames;
+        const double session_t = frames.empty() ? 0.0 : frames.back().t;
+        shift = slide.back().t + dt - session_t;  // the session goes on after the slide
       }
-      const ros::Time stamp(kSimulatedEpoch + f.t);
-      if (!silenced(o, Topics::imu, f.t)) imu.publish(to_imu(f, stamp));
-      if (!silenced(o, Topics::mag, f.t)) mag.publish(to_mag(f, stamp));
-      if (!silenced(o, Topics::joints, f.t)) joints.publish(to_joints(f, stamp, efforts));
-      if (!silenced(o, Topics::baro, f.t)) baro.publish(to_baro(f, stamp));
-      if (o.inject_faults > 0 && published > 0 && published % o.inject_faults == 0) {
-        publish_faults(f, stamp, last_stamp, imu, baro);
-      }
-      last_stamp = stamp;
+    } else {
+      const auto& frames = session.simulation().recording.frames;
+      publish(frames, published, shift, efforts);
+      published = frames.size();
     }
     std_msgs::Header h;
     h.seq = seq++;
     h.stamp = last_stamp;
     h.frame_id = status;
-    (goal.servo ? servo_done : done).publish(h);
+    done_of(goal.kind).publish(h);
   }
   spinner.stop();
   return 0;

@@ -1,0 +1,375 @@
+// tactile_sliding_node: slides the module through a trajectory's adjusted poses and
+// recognises the texture on the way (thesis Sections 4.3.2-4.3.5, Figure 4.23 step 3). It
+// reads the poses pose_i of the waypoints that settled (an `adjusted.json` of the pressure
+// node or of `tactile trajectory adjust`), brings the arm onto the first one along its tool
+// axis (servo topic), sends the poses as one slide (slide topic), and streams every frame
+// it receives (IMU, magnetometer, barometer, joints, matched by stamp) through the texture
+// classifier: libclassify's TextureStream, the logic of `tactile texture classify --stdin`.
+// Each completed window's class probabilities go out on /tactile/texture as JSON and into
+// texture.csv; slide.csv holds the frames, sliding.json sums the run up. doc/ros.md, "Sliding
+// node".
+#include <std_msgs/Header.h>
+#include <std_msgs/String.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <deque>
+#include <filesystem>
+#include <fstream>
+
+#include "master_watch.hpp"
+#include "ros_common.hpp"
+#include "stream_gate.hpp"
+#include "tactile/classify/series.hpp"
+#include "tactile/classify/texture_stream.hpp"
+#include "tactile/geom/atomic_file.hpp"
+#include "tactile/geom/error.hpp"
+#include "tactile/sense/omx_kinematics.hpp"
+#include "tactile/sense/probing_simulator.hpp"
+
+using namespace tactile;
+using namespace tactile::ros_nodes;
+
+namespace {
+
+struct Options {
+  std::string adjusted;
+  std::string model;
+  int stride = 0;               // windows: the model's stride when 0
+  double speed_mm_per_s = 6.0;  // the thesis' sliding speed (the sliding simulator's)
+  double approach_mm = 15.0;
+  double module_offset = 0.0;
+  double timeout_s = 120.0;
+  std::string output;
+};
+
+// The settled waypoints' poses, in order. Throws InputError(path, ...) for a file that is
+// not an adjusted trajectory or has fewer than two settled waypoints.
+std::vector<Eigen::Vector4d> settled_poses(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open the adjusted trajectory");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || j.value("format", "") != "tactile-trajectory-adjusted") {
+    throw InputError(path, "not an adjusted trajectory (format \"tactile-trajectory-adjusted\")");
+  }
+  std::vector<Eigen::Vector4d> poses;
+  try {
+    for (const nlohmann::json& w : j.at("waypoints")) {
+      if (!w.value("success", false)) continue;
+      const auto q = w.at("pose_i").get<std::vector<double>>();
+      if (q.size() != 4) throw InputError(path, "a pose_i is not four joint angles");
+      poses.emplace_back(q[0], q[1], q[2], q[3]);
+      if (!poses.back().allFinite()) throw InputError(path, "a pose_i is not finite");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("malformed adjusted trajectory: ") + e.what());
+  }
+  if (poses.size() < 2) {
+    throw InputError(
+        path, std::to_string(poses.size()) + " settled waypoint(s): a slide needs at least two");
+  }
+  return poses;
+}
+
+// The frame columns the node gives the classifier (doc/formats.md's recording names).
+std::vector<std::string> frame_columns() {
+  std::vector<std::string> c = classify::marg_baro_channels();
+  c.insert(c.end(), {"j1", "j2", "j3", "j4"});
+  return c;
+}
+
+// Sensor messages by topic until all four have one of the same stamp: one frame. A message
+// older than the other topics' oldest has lost its partners (dropped elsewhere) and goes.
+class FrameAssembler {
+ public:
+  void add(const sensor_msgs::Imu& m) { imu_.push_back(m); }
+  void add(const sensor_msgs::MagneticField& m) { mag_.push_back(m); }
+  void add(const sensor_msgs::FluidPressure& m) { baro_.push_back(m); }
+  void add(const sensor_msgs::JointState& m) {
+    if (m.position.size() >= 4) joints_.push_back(m);
+  }
+
+  // The next complete frame (t in s of the message stamps, values in frame_columns()).
+  std::optional<std::pair<double, Eigen::VectorXd>> next() {
+    while (!imu_.empty() && !mag_.empty() && !baro_.empty() && !joints_.empty()) {
+      const ros::Time newest = std::max({imu_.front().header.stamp, mag_.front().header.stamp,
+                                         baro_.front().header.stamp, joints_.front().header.stamp});
+      if (drop_older(imu_, newest) + drop_older(mag_, newest) + drop_older(baro_, newest) +
+              drop_older(joints_, newest) >
+          0) {
+        continue;
+      }
+      Eigen::VectorXd v(14);
+      const auto& i = imu_.front();
+      const auto& m = mag_.front();
+      v << i.linear_acceleration.x, i.linear_acceleration.y, i.linear_acceleration.z,
+          i.angular_velocity.x, i.angular_velocity.y, i.angular_velocity.z,
+          m.magnetic_field.x * 1e6, m.magnetic_field.y * 1e6, m.magnetic_field.z * 1e6,
+          baro_.front().fluid_pressure, joints_.front().position[0], joints_.front().position[1],
+          joints_.front().position[2], joints_.front().position[3];
+      const double t = newest.toSec();
+      imu_.pop_front();
+      mag_.pop_front();
+      baro_.pop_front();
+      joints_.pop_front();
+      return std::make_pair(t, v);
+    }
+    return std::nullopt;
+  }
+  std::size_t unmatched() const { return unmatched_; }
+
+ private:
+  template <class Queue>
+  int drop_older(Queue& q, const ros::Time& newest) {
+    if (q.front().header.stamp >= newest) return 0;
+    q.pop_front();
+    ++unmatched_;
+    return 1;
+  }
+  std::deque<sensor_msgs::Imu> imu_;
+  std::deque<sensor_msgs::MagneticField> mag_;
+  std::deque<sensor_msgs::FluidPressure> baro_;
+  std::deque<sensor_msgs::JointState> joints_;
+  std::size_t unmatched_ = 0;
+};
+
+trajectory_msgs::JointTrajectory trajectory(const std::vector<Eigen::Vector4d>& points,
+                                            const std::vector<double>& times) {
+  trajectory_msgs::JointTrajectory goal;
+  goal.header.stamp = ros::Time::now();
+  goal.joint_names = {"joint1", "joint2", "joint3", "joint4"};
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    trajectory_msgs::JointTrajectoryPoint p;
+    for (int i = 0; i < 4; ++i) p.positions.push_back(points[k][i]);
+    p.time_from_start = ros::Duration(times[k]);
+    goal.points.push_back(p);
+  }
+  return goal;
+}
+
+// The slide's times: the straight-line distances between the poses' contact points at the
+// sliding speed (time_from_start for a real arm; the simulator slides at its own 6 mm/s).
+std::vector<double> slide_times(const std::vector<Eigen::Vector4d>& poses,
+                                const sense::OpenManipulatorX& arm, double speed) {
+  std::vector<double> times;
+  double t = 0.0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    if (k > 0) {
+      t += std::max(
+          0.1,
+          (arm.forward(poses[k]).position - arm.forward(poses[k - 1]).position).norm() / speed);
+    }
+    times.push_back(k == 0 ? 0.1 : t);
+  }
+  return times;
+}
+
+// Text that reads back as the same double (17 significant digits).
+std::string number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+nlohmann::json window_json(const classify::TextureStreamResult& r,
+                           const std::vector<std::string>& classes) {
+  nlohmann::json p = nlohmann::json::object();
+  for (std::size_t c = 0; c < classes.size(); ++c) p[classes[c]] = r.probabilities[c];
+  return {{"t_end", r.t_end - kSimulatedEpoch},
+          {"first_frame", r.first_frame},
+          {"last_frame", r.last_frame},
+          {"label", classes[static_cast<std::size_t>(r.label)]},
+          {"probabilities", p}};
+}
+
+int run(const Options& o) {
+  const std::vector<Eigen::Vector4d> poses = settled_poses(o.adjusted);
+  const classify::TextureModel model = classify::TextureModel::load(o.model);
+  classify::TextureStream stream(model, frame_columns(),
+                                 (std::filesystem::path(o.model) / "preprocess.json").string(),
+                                 o.stride);
+  sense::OmxGeometry geometry;
+  geometry.module_offset_mm = o.module_offset;
+  const sense::OpenManipulatorX arm(geometry);
+
+  ros::NodeHandle nh;
+  ros::Publisher servo = nh.advertise<trajectory_msgs::JointTrajectory>(Topics::servo, 10);
+  ros::Publisher slide = nh.advertise<trajectory_msgs::JointTrajectory>(Topics::slide, 10);
+  ros::Publisher texture = nh.advertise<std_msgs::String>(Topics::texture, 1000, true);
+  SensorGates gates;
+  FrameAssembler frames;
+  std::deque<std_msgs::Header> servo_done, slide_done;
+  auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, 10000, [&](const auto& m) {
+    if (gates.imu.accept(*m)) frames.add(*m);
+  });
+  auto mag = nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, 10000, [&](const auto& m) {
+    if (gates.mag.accept(*m)) frames.add(*m);
+  });
+  auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, 10000, [&](const auto& m) {
+    if (gates.baro.accept(*m)) frames.add(*m);
+  });
+  auto joints = nh.subscribe<sensor_msgs::JointState>(Topics::joints, 10000, [&](const auto& m) {
+    if (gates.joints.accept(*m)) frames.add(*m);
+  });
+  auto servo_sub = nh.subscribe<std_msgs::Header>(
+      Topics::servo_done, 10,
+      [&](const std_msgs::Header::ConstPtr& h) { servo_done.push_back(*h); });
+  auto slide_sub = nh.subscribe<std_msgs::Header>(
+      Topics::slide_done, 10,
+      [&](const std_msgs::Header::ConstPtr& h) { slide_done.push_back(*h); });
+  const MasterWatch watch(
+      nh,
+      {publishing<trajectory_msgs::JointTrajectory>(servo),
+       publishing<trajectory_msgs::JointTrajectory>(slide), publishing<std_msgs::String>(texture),
+       subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
+       subscribing<sensor_msgs::FluidPressure>(baro), subscribing<sensor_msgs::JointState>(joints),
+       subscribing<std_msgs::Header>(servo_sub), subscribing<std_msgs::Header>(slide_sub)});
+  if (!wait_for(
+          [&] {
+            return servo.getNumSubscribers() > 0 && slide.getNumSubscribers() > 0 &&
+                   imu.getNumPublishers() > 0 && mag.getNumPublishers() > 0 &&
+                   baro.getNumPublishers() > 0 && joints.getNumPublishers() > 0 &&
+                   servo_sub.getNumPublishers() > 0 && slide_sub.getNumPublishers() > 0;
+          },
+          o.timeout_s)) {
+    throw InputError("ROS", std::string("no robot on ") + Topics::slide + " within " +
+                                std::to_string(o.timeout_s) + " s");
+  }
+  auto await = [&](std::deque<std_msgs::Header>& done, const char* what) {
+    if (!wait_for([&] { return !done.empty(); }, o.timeout_s)) {
+      throw InputError("ROS", std::string("the robot did not finish the ") + what + " within " +
+                                  std::to_string(o.timeout_s) + " s");
+    }
+    const std_msgs::Header h = done.front();
+    done.pop_front();
+    if (h.frame_id != "ok") throw InputError("robot", h.frame_id);
+    return h;
+  };
+  // Onto the first pose along the tool axis, from above it.
+  const sense::ToolPose first = arm.forward(poses.front());
+  const Eigen::Vector3d up = sense::module_axes(first).col(2);
+  const Eigen::Vector4d above =
+      arm.inverse(first.position + o.approach_mm * up, first.pitch).joints;
+  servo.publish(trajectory({above, poses.front()}, {1.0, 2.0}));
+  await(servo_done, "approach");
+  wait_for([] { return false; }, 0.2);  // the approach's frames: not part of the slide
+  while (frames.next()) {
+  }
+  const double sent = wall_seconds();
+  slide.publish(trajectory(poses, slide_times(poses, arm, o.speed_mm_per_s)));
+
+  std::string csv = "first_frame,last_frame,t_end,label";
+  for (const std::string& c : stream.classes()) csv += ",p_" + c;
+  csv += "\n";
+  nlohmann::json windows = nlohmann::json::array();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(stream.classes().size()));
+  std::size_t received = 0;
+  double last_t = 0.0;  // stamp of the last frame assembled
+  auto take = [&](const std::optional<classify::TextureStreamResult>& r) {
+    if (!r) return;
+    const nlohmann::json w = window_json(*r, stream.classes());
+    std_msgs::String msg;
+    msg.data = w.dump();
+    texture.publish(msg);
+    windows.push_back(w);
+    sum += r->probabilities.cast<double>();
+    csv += std::to_string(r->first_frame) + "," + std::to_string(r->last_frame) + "," +
+           std::to_string(w.at("t_end").get<double>()) + "," + w.at("label").get<std::string>();
+    for (Eigen::Index c = 0; c < r->probabilities.size(); ++c)
+      csv += "," + std::to_string(r->probabilities[c]);
+    csv += "\n";
+  };
+  // The slide as a series CSV (doc/formats.md): `tactile texture classify --recording` on it
+  // gives texture.csv's windows.
+  std::string series = "t";
+  for (const std::string& c : frame_columns()) series += "," + c;
+  series += "\n";
+  auto drain = [&] {
+    while (auto f = frames.next()) {
+      ++received;
+      last_t = f->first;
+      series += number(f->first - kSimulatedEpoch);
+      for (Eigen::Index k = 0; k < f->second.size(); ++k) series += "," + number(f->second[k]);
+      series += "\n";
+      take(stream.push(f->first, f->second));
+    }
+  };
+  std::optional<std_msgs::Header> end;
+  const double deadline = wall_seconds() + o.timeout_s;
+  while (ros::ok() && wall_seconds() < deadline) {
+    ros::spinOnce();
+    drain();
+    if (!end && !slide_done.empty()) end = await(slide_done, "slide");
+    // Done once the slide has ended and its last frame has come in on every topic.
+    if (end && last_t >= end->stamp.toSec() - 1e-6) break;
+    ros::WallDuration(0.001).sleep();
+  }
+  if (!end) throw InputError("ROS", "the robot did not finish the slide");
+  take(stream.finish());
+  if (windows.empty()) {
+    throw InputError("sliding", std::to_string(received) + " frames, " +
+                                    std::to_string(stream.usable_frames()) +
+                                    " usable: shorter than one window of the model");
+  }
+  Eigen::Index best = 0;
+  const Eigen::VectorXd mean = sum / static_cast<double>(windows.size());
+  mean.maxCoeff(&best);
+  nlohmann::json mean_json = nlohmann::json::object();
+  for (std::size_t c = 0; c < stream.classes().size(); ++c)
+    mean_json[stream.classes()[c]] = mean[static_cast<Eigen::Index>(c)];
+  std::filesystem::create_directories(o.output);
+  const std::filesystem::path dir(o.output);
+  const nlohmann::json report = {{"model", o.model},
+                                 {"adjusted", o.adjusted},
+                                 {"poses", poses.size()},
+                                 {"frames", received},
+                                 {"usable_frames", stream.usable_frames()},
+                                 {"unmatched_messages", frames.unmatched()},
+                                 {"rejected_messages", gates.counts()},
+                                 {"windows", windows.size()},
+                                 {"mean_probabilities", mean_json},
+                                 {"label", stream.classes()[static_cast<std::size_t>(best)]},
+                                 {"wall_s", wall_seconds() - sent}};
+  geom::StagedOutputs outputs;  // both files or neither
+  outputs.stage((dir / "texture.csv").string(),
+                [&](const std::string& tmp) { std::ofstream(tmp) << csv; });
+  outputs.stage((dir / "sliding.json").string(),
+                [&](const std::string& tmp) { std::ofstream(tmp) << report.dump(2) << "\n"; });
+  outputs.stage((dir / "slide.csv").string(),
+                [&](const std::string& tmp) { std::ofstream(tmp) << series; });
+  outputs.commit();
+  std::printf("%zu windows over %zu frames: '%s' (mean probability %.3f) -> %s\n", windows.size(),
+              received, report.at("label").get<std::string>().c_str(), mean[best],
+              (dir / "sliding.json").c_str());
+  ros::WallDuration(0.2).sleep();  // the latched windows go out to present subscribers
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tactile_sliding_node");
+  return run_node("tactile_sliding_node", [&] {
+    Options o;
+    CLI::App app("tactile_sliding_node: slide through adjusted poses and recognise the texture");
+    app.add_option("--adjusted", o.adjusted, "adjusted trajectory JSON (the pressure node's)")
+        ->required();
+    app.add_option("--model", o.model, "texture model directory (tactile texture train, LSTM)")
+        ->required();
+    app.add_option("--stride", o.stride, "frames between windows (0: the model's)")
+        ->capture_default_str();
+    app.add_option("--slide-speed", o.speed_mm_per_s, "mm/s, the slide's time_from_start")
+        ->capture_default_str();
+    app.add_option("--approach", o.approach_mm, "mm along the tool axis onto the first pose")
+        ->capture_default_str();
+    app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
+    app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
+    app.add_option("-o,--output", o.output, "output folder (texture.csv, slide.csv, sliding.json)")
+        ->required();
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    return run(o);
+  });
+}
