@@ -98,8 +98,10 @@ if(TACTILE_BUILD_TESTS)
   # The scripts of a part run when it is built (a core build runs the core's).
   file(GLOB TACTILE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
   set(TACTILE_CLI_NEEDS_ML pipeline report_browser rl rl_defaults rl_pressure ros_pressure
-                           section55 section55_learning texture texture_realdata trajectory)
-  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare ros_pressure ros_session salvage)
+                           ros_sliding section55 section55_learning texture texture_realdata
+                           trajectory)
+  set(TACTILE_CLI_NEEDS_ROS kinect kinect_compare ros_pressure ros_session ros_sliding
+                             salvage)
   set(TACTILE_CLI_NEEDS_PCL experiment kinect)  # Tables 5.2-5.3: the Kinect ROI
   set(TACTILE_CLI_NEEDS_FREENECT kinect)
   set(TACTILE_CLI_NEEDS_CAD reconstruct reconstruct_gpis)
@@ -128,9 +130,11 @@ if(TACTILE_BUILD_TESTS)
   if(TEST cli.ros_session)
     set_tests_properties(cli.ros_session PROPERTIES LABELS "cli;ros" TIMEOUT 300)
   endif()
-  if(TEST cli.ros_pressure)
-    set_tests_properties(cli.ros_pressure PROPERTIES LABELS "cli;ros" TIMEOUT 300)
-  endif()
+  foreach(live ros_pressure ros_sliding)
+    if(TEST cli.${live})
+      set_tests_properties(cli.${live} PROPERTIES LABELS "cli;ros" TIMEOUT 300)
+    endif()
+  endforeach()
   # Four reduced pipeline runs (about 1 min alone); headroom for a loaded CI machine.
   if(TEST cli.pipeline)
     set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)

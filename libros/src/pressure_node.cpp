@@ -62,6 +62,8 @@ struct Options {
   double module_offset = 0.0;
   std::string truth_surface;  // recorded in the plan file it writes, never used for control
   double timeout_s = 60.0;    // per servo goal, wall
+  double grace_s = 0.5;       // wall s a sensor topic may lag a goal's end before it is silent
+  double max_pause_s = 5.0;   // simulated s of holding for a silent topic before giving up
   std::string output;
 };
 
@@ -148,12 +150,16 @@ struct Reading {
   Eigen::Vector4d efforts = Eigen::Vector4d::Zero();
   double baro = 0.0;
   ros::Time stamp;
+  // Both topics reached the goal's end; else the topic that did not (a silent stream).
+  bool complete = true;
+  std::string missing;
 };
 
 class Arm {
  public:
-  Arm(ros::NodeHandle& nh, double timeout_s)
+  Arm(ros::NodeHandle& nh, double timeout_s, double grace_s)
       : timeout_s_(timeout_s),
+        grace_s_(grace_s),
         goal_(nh.advertise<trajectory_msgs::JointTrajectory>(Topics::servo, 10)),
         joints_sub_(nh.subscribe<sensor_msgs::JointState>(
             Topics::joints, 1000,
@@ -208,14 +214,15 @@ class Arm {
     const std_msgs::Header done = done_.front();
     done_.pop_front();
     if (done.frame_id != "ok") throw InputError("robot", done.frame_id);
-    if (!wait_for(
-            [&] { return joints_.header.stamp >= done.stamp && baro_.header.stamp >= done.stamp; },
-            timeout_s_)) {
-      throw InputError("ROS",
-                       "the joint states or the barometer did not reach the end of a "
-                       "servo goal");
-    }
+    // A topic that has not reached the goal's end within the grace is silent: the reading
+    // is incomplete (the caller holds the pose until it is back).
     Reading r;
+    wait_for([&] { return joints_.header.stamp >= done.stamp && baro_.header.stamp >= done.stamp; },
+             grace_s_);
+    if (joints_.header.stamp < done.stamp || baro_.header.stamp < done.stamp) {
+      r.complete = false;
+      r.missing = joints_.header.stamp < done.stamp ? Topics::joints : Topics::baro;
+    }
     for (int i = 0; i < 4; ++i) {
       r.joints[i] = joints_.position[static_cast<std::size_t>(i)];
       r.efforts[i] = joints_.effort[static_cast<std::size_t>(i)];
@@ -229,6 +236,7 @@ class Arm {
 
  private:
   double timeout_s_;
+  double grace_s_;
   SensorGates gates_;
   sensor_msgs::JointState joints_;
   sensor_msgs::FluidPressure baro_;
@@ -277,7 +285,7 @@ int run(const Options& o) {
   const sense::OpenManipulatorX arm(geometry);
 
   ros::NodeHandle nh;
-  Arm robot(nh, o.timeout_s);
+  Arm robot(nh, o.timeout_s, o.grace_s);
   ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>(Topics::adjusted, 100);
   ros::Publisher log_pub = nh.advertise<std_msgs::String>(Topics::adjustment, 100, true);
   std::vector<Registration> topics = robot.registrations();
@@ -290,6 +298,7 @@ int run(const Options& o) {
   std::vector<double> act_us, step_wall_s;
   int settled = 0;
   double total_steps = 0.0;
+  int total_paused = 0;
   const double start = wall_seconds();
   std::optional<Eigen::Vector4d> at;  // the arm's joints after the last goal
   for (std::size_t k = 0; k < plan.points.size() && ros::ok(); ++k) {
@@ -308,12 +317,24 @@ int run(const Options& o) {
     // Algorithm 2: to the waypoint along its normal, the arm standing at p_i.
     const Eigen::Vector4d from = at.value_or(above);
     const double t_above = at ? move_time(from, above) : 0.5;
-    Reading r = robot.move({above, on}, {t_above, t_above + move_time(above, on)});
+    // A silent sensor topic pauses the plan: the arm holds the pose (the same goal again)
+    // until both topics are back, for at most --max-pause.
+    int paused = 0;
+    auto read_at = [&](const Eigen::Vector4d& q, Reading r) {
+      while (!r.complete && paused * o.period_s < o.max_pause_s && ros::ok()) {
+        ROS_WARN_THROTTLE(1.0, "tactile_pressure_node: %s is silent; holding waypoint %zu",
+                          r.missing.c_str(), k);
+        ++paused;
+        r = robot.move({q}, {o.period_s});
+      }
+      return r;
+    };
+    Reading r = read_at(on, robot.move({above, on}, {t_above, t_above + move_time(above, on)}));
     double command = 0.0;
     int steps = 0, in_band = 0;
     std::string end = "step cap";
     nlohmann::json log = nlohmann::json::array();
-    while (steps < o.max_steps && ros::ok()) {
+    while (steps < o.max_steps && r.complete && ros::ok()) {
       const rl::Obs obs = observe(r, command, o, controller, arm);
       const auto t0 = std::chrono::steady_clock::now();
       const double a = std::clamp(controller.act(obs)(0), -1.0, 1.0);
@@ -326,6 +347,8 @@ int run(const Options& o) {
       const double sent = wall_seconds();
       r = robot.move({pose_at(command)}, {o.period_s});
       step_wall_s.push_back(wall_seconds() - sent);
+      r = read_at(pose_at(command), r);
+      if (!r.complete) break;
       ++steps;
       log.push_back({{"t", r.stamp.toSec() - kSimulatedEpoch},
                      {"action", a},
@@ -341,6 +364,12 @@ int run(const Options& o) {
         break;
       }
     }
+    if (!r.complete) {
+      end = "sensor lost";
+      ROS_WARN("tactile_pressure_node: %s stayed silent for %.1f s; waypoint %zu given up",
+               r.missing.c_str(), o.max_pause_s, k);
+    }
+    total_paused += paused;
     const sense::ToolPose tool = arm.forward(r.joints);
     const Eigen::Vector3d axis = sense::module_axes(tool).col(2);
     nlohmann::json w = {
@@ -349,6 +378,7 @@ int run(const Options& o) {
         {"end", end},
         {"success", end == "settled"},
         {"steps", steps},
+        {"paused_steps", paused},
         {"offset_mm", command},
         {"baro", r.baro},
         {"position", {tool.position.x(), tool.position.y(), tool.position.z()}},
@@ -390,7 +420,8 @@ int run(const Options& o) {
        {{"waypoints", plan.points.size()},
         {"adjusted", adjusted},
         {"settled", settled},
-        {"mean_steps", adjusted == 0 ? 0.0 : total_steps / adjusted}}},
+        {"mean_steps", adjusted == 0 ? 0.0 : total_steps / adjusted},
+        {"paused_steps", total_paused}}},
       {"latency",
        {{"act_us_median", percentile(act_us, 0.5)},
         {"act_us_p99", percentile(act_us, 0.99)},
@@ -444,6 +475,12 @@ int main(int argc, char** argv) {
                    "the reference surface a simulated robot stands for: named in the plan it "
                    "writes (for `tactile trajectory adjust`), never used for control");
     app.add_option("--timeout", o.timeout_s, "s per servo goal (wall)")->capture_default_str();
+    app.add_option("--grace", o.grace_s,
+                   "wall s a sensor topic may lag a goal's end before it counts as silent")
+        ->capture_default_str();
+    app.add_option("--max-pause", o.max_pause_s,
+                   "s of holding a waypoint for a silent topic before giving it up")
+        ->capture_default_str();
     app.add_option("-o,--output", o.output, "output folder (adjusted.json)")->required();
     try {
       app.parse(argc, argv);

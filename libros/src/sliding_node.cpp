@@ -39,6 +39,7 @@ struct Options {
   double approach_mm = 15.0;
   double module_offset = 0.0;
   double timeout_s = 120.0;
+  double grace_s = 1.0;  // wall s without a frame after the slide's end before it stops
   std::string output;
 };
 
@@ -264,6 +265,7 @@ int run(const Options& o) {
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(stream.classes().size()));
   std::size_t received = 0;
   double last_t = 0.0;  // stamp of the last frame assembled
+  double last_wall = wall_seconds();
   auto take = [&](const std::optional<classify::TextureStreamResult>& r) {
     if (!r) return;
     const nlohmann::json w = window_json(*r, stream.classes());
@@ -287,6 +289,7 @@ int run(const Options& o) {
     while (auto f = frames.next()) {
       ++received;
       last_t = f->first;
+      last_wall = wall_seconds();
       series += number(f->first - kSimulatedEpoch);
       for (Eigen::Index k = 0; k < f->second.size(); ++k) series += "," + number(f->second[k]);
       series += "\n";
@@ -299,8 +302,16 @@ int run(const Options& o) {
     ros::spinOnce();
     drain();
     if (!end && !slide_done.empty()) end = await(slide_done, "slide");
-    // Done once the slide has ended and its last frame has come in on every topic.
+    // Done once the slide has ended and its last frame has come in on every topic, or
+    // when no frame has come for --grace s after its end (a topic silent at the end).
     if (end && last_t >= end->stamp.toSec() - 1e-6) break;
+    if (end && wall_seconds() - last_wall > o.grace_s) {
+      ROS_WARN(
+          "tactile_sliding_node: no frame for %.1f s after the slide's end; a sensor topic "
+          "is silent (%zu unmatched messages)",
+          o.grace_s, frames.unmatched());
+      break;
+    }
     ros::WallDuration(0.001).sleep();
   }
   if (!end) throw InputError("ROS", "the robot did not finish the slide");
@@ -363,6 +374,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
     app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
+    app.add_option("--grace", o.grace_s,
+                   "wall s without a frame after the slide's end before it stops waiting")
+        ->capture_default_str();
     app.add_option("-o,--output", o.output, "output folder (texture.csv, slide.csv, sliding.json)")
         ->required();
     try {

@@ -4,8 +4,9 @@
 # the live reconstruction and adjusts it with the tuned integral baseline through the
 # simulated robot's servo topic. The waypoints that settle hold the barometer in the band,
 # and `tactile trajectory adjust` on the same plan (the pressure env, offline) settles them
-# at the same offsets along the normal within 0.5 mm. A saved policy runs on its Eigen path
-# in the same loop; a policy for another observation size is refused before anything
+# at the same offsets along the normal within 0.5 mm. A barometer silent for 1 s pauses
+# the plan (the arm holds) and the waypoint still settles. A saved policy runs on its Eigen
+# path in the same loop; a policy for another observation size is refused before anything
 # starts. Skips when Debian's rosmaster is absent.
 set -euo pipefail
 tactile=$1
@@ -62,6 +63,28 @@ PY
 if pgrep -af "tactile_(sim_robot|pressure_node)" | grep -F "$run" >/dev/null; then
   echo "nodes left running"; exit 1
 fi
+
+# A dropped topic: the robot leaves /barometer silent for 1 simulated s from just before the
+# second step of a waypoint of the run above. The node warns, holds the pose (the same goal
+# again) until the barometer is back and settles that waypoint at the clean run's offset.
+at=$(/usr/bin/python3 -c "
+import json, sys
+w = [w for w in json.load(open(sys.argv[1]))['waypoints'] if w.get('steps', 0) >= 4][0]
+print(w['index'], w['log'][1]['t'] - 0.05)" "$run/adjusted.json")
+dropped="$tmp/dropped"
+session "$dropped" --adjust 5 --drop-topic /barometer --drop-at "${at#* }" --drop-for 1
+grep -q "/barometer is silent; holding waypoint ${at% *}" "$dropped/logs/pressure_node.log" ||
+  { echo "no warning about the silent barometer"; cat "$dropped/logs/pressure_node.log"; exit 1; }
+/usr/bin/python3 - "$run/adjusted.json" "$dropped/adjusted.json" "${at% *}" <<'PY'
+import json, sys
+clean, dropped, k = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), int(sys.argv[3])
+a, b = clean["waypoints"][k], dropped["waypoints"][k]
+assert b["success"] and 8 <= b["paused_steps"] <= 11, b
+assert abs(a["offset_mm"] - b["offset_mm"]) < 0.2, (a["offset_mm"], b["offset_mm"])
+assert dropped["summary"]["settled"] == clean["summary"]["settled"], dropped["summary"]
+print(f"dropped barometer: waypoint {k} held {b['paused_steps']} steps, settled at "
+      f"{b['offset_mm']:.2f} mm (clean {a['offset_mm']:.2f})")
+PY
 
 # A saved policy in the same loop (the tiny one controls badly: only the path is checked).
 policy="$tmp/policy"

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Live sliding over ROS 1 (doc/ros.md, "Sliding node"): `tactile ros session
+# --simulated-robot --surface 3a --adjust 4 --slide-model M` probes texture 3a, adjusts four
+# waypoints, slides through the settled poses (the simulated robot's sliding simulator) and
+# classifies the texture frame by frame. The live windows equal `tactile texture classify
+# --recording` on the slide's frames (slide.csv); a model for other channels and a slide
+# without adjustment are refused with one line. Skips when Debian's rosmaster is absent.
+set -euo pipefail
+tactile=$1
+testdata=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/lib/expect_error.bash"
+require_python "check the slide's files"
+command -v rosmaster >/dev/null || skip "rosmaster absent (apt-get install python3-rosmaster)"
+unset ROS_MASTER_URI
+model="$testdata/textures/sliding_lstm"
+
+expect_error "slide-model: needs --adjust 2 or more" "$tmp/bad" ros session --simulated-robot \
+  --surface 3a --slide-model "$model" -o "$tmp/bad"
+# A model for other channels (a, b): refused by the node before it touches ROS.
+echo '{"format": "tactile-trajectory-adjusted", "waypoints": [
+  {"success": true, "pose_i": [0, 0.1, 0.5, 0.9]}, {"success": true, "pose_i": [0, 0.1, 0.5, 1.0]}]}' \
+  >"$tmp/adjusted.json"
+tactile="$(dirname "$tactile")/tactile_sliding_node" expect_error "no column 'a'" "$tmp/none" \
+  --adjusted "$tmp/adjusted.json" --model "$testdata/textures/model" -o "$tmp/none"
+
+run="$tmp/run"
+timeout 240 "$tactile" ros session --simulated-robot --surface 3a --spacing 40 --speed 0 \
+  --adjust 4 --slide-model "$model" -o "$run" >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$run"/logs/*.log; exit 1; }
+for f in adjusted.json slide.csv texture.csv sliding.json summary.json; do
+  [ -s "$run/$f" ] || { echo "missing $f"; ls -l "$run"; exit 1; }
+done
+"$tactile" texture classify --model "$model" --recording "$run/slide.csv" --format series-csv \
+  -o "$tmp/offline.csv" 2>/dev/null
+/usr/bin/python3 - "$run" "$tmp/offline.csv" <<'PY'
+import csv, json, sys
+run, offline = sys.argv[1], sys.argv[2]
+live = list(csv.DictReader(open(run + "/texture.csv")))
+off = list(csv.DictReader(open(offline)))
+assert live and len(live) == len(off), (len(live), len(off))
+for a, b in zip(live, off):
+    assert (a["first_frame"], a["last_frame"], a["label"]) == (b["first_frame"], b["last_frame"], b["label"]), (a, b)
+    for k in a:
+        if k.startswith("p_"):
+            assert abs(float(a[k]) - float(b[k])) < 1e-5, (k, a, b)
+s = json.load(open(run + "/summary.json"))
+t = s["texture"]
+assert t["truth"] == "3a" and t["windows"] == len(live), t
+assert abs(sum(t["mean_probabilities"].values()) - 1.0) < 1e-4, t
+sliding = json.load(open(run + "/sliding.json"))
+assert sliding["poses"] >= 2 and sliding["unmatched_messages"] == 0, sliding
+print(f"{len(live)} live windows equal the offline ones; label {t['label']} (truth 3a), "
+      f"mean p {json.dumps(t['mean_probabilities'])}")
+PY
