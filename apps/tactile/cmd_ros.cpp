@@ -60,6 +60,7 @@ struct SessionOptions {
   int adjust = 0;
   std::string adjust_policy;
   std::string adjust_controller = "integral";
+  double adjust_period_s = 0.1;  // one control step (the env's period)
   // Then slide through the settled poses and classify the texture with this LSTM
   // (tactile_sliding_node; needs --adjust).
   std::string slide_model;
@@ -444,6 +445,8 @@ int run_session(const SessionOptions& o) {
                                      std::to_string(o.adjust),
                                      "--module-offset",
                                      std::to_string(plan.module_offset),
+                                     "--period",
+                                     std::to_string(o.adjust_period_s),
                                      "-o",
                                      o.output};
     if (o.simulated) args.insert(args.end(), {"--truth-surface", o.surface});
@@ -587,6 +590,10 @@ Command add_ros_command(CLI::App& parent) {
                   "a saved pressure policy for --adjust (default: the tuned integral baseline)");
   app->add_option("--adjust-controller", o->adjust_controller,
                   "without --adjust-policy: integral or proportional")
+      ->capture_default_str();
+  app->add_option("--adjust-period", o->adjust_period_s,
+                  "s per control step of --adjust (the pressure env's 0.1 s)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app->add_option("--slide-model", o->slide_model,
                   "then slide through the settled poses and classify the texture with this LSTM "

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   return run_node("tactile_bag_recorder", [&] {
     std::string out;
     CLI::App app("tactile_bag_recorder");
+    add_master_timeout_option(app);
     app.add_option("-o,--output", out, "bag to write")->required();
     try {
       app.parse(argc, argv);
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
       return app.exit(e);
     }
     rosbag::Bag bag(out, rosbag::bagmode::Write);
+    wait_for_master();
     ros::NodeHandle nh;
     const uint32_t queue = 1000000;
     SensorGates gates;

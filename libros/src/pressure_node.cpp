@@ -284,6 +284,7 @@ int run(const Options& o) {
   geometry.module_offset_mm = o.module_offset;
   const sense::OpenManipulatorX arm(geometry);
 
+  wait_for_master();
   ros::NodeHandle nh;
   Arm robot(nh, o.timeout_s, o.grace_s);
   ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>(Topics::adjusted, 100);
@@ -448,6 +449,7 @@ int main(int argc, char** argv) {
   return run_node("tactile_pressure_node", [&] {
     Options o;
     CLI::App app("tactile_pressure_node: adjust a trajectory's waypoints live (Eq 4.24)");
+    add_master_timeout_option(app);
     app.add_option("--plan", o.plan, "trajectory plan JSON (tactile trajectory plan)");
     app.add_option("--contacts", o.contacts, "or plan on these contacts (a session's CSV)");
     app.add_option("--count", o.count, "waypoints to plan")->capture_default_str();

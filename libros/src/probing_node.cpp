@@ -127,6 +127,7 @@ int run(const Options& o) {
   std::map<std::pair<int, int>, Eigen::Vector2d> where;
   for (const auto& p : plan.points) where[{p.row, p.col}] = p.xy;
 
+  wait_for_master();
   ros::NodeHandle nh;
   ros::Publisher goal_pub = nh.advertise<trajectory_msgs::JointTrajectory>(Topics::goal, 10);
   ros::Publisher marker_pub = nh.advertise<visualization_msgs::Marker>(Topics::marker, 1, true);
@@ -268,6 +269,7 @@ int main(int argc, char** argv) {
   return run_node("tactile_probing_node", [&] {
     Options o;
     CLI::App app("tactile_probing_node: probe a grid plan over ROS and reconstruct");
+    add_master_timeout_option(app);
     app.add_option("--grid", o.grid, "grid plan JSON")->required();
     app.add_option("-o,--output", o.output, "output folder")->required();
     app.add_option("--truth", o.truth,

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <sstream>
 
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/json_integer.hpp"
@@ -140,6 +141,29 @@ int run_node(const char* name, const std::function<int()>& body) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", name, e.what());
     return 1;
+  }
+}
+
+namespace {
+double g_master_timeout_s = 30.0;
+}  // namespace
+
+void add_master_timeout_option(CLI::App& app) {
+  app.add_option("--master-timeout", g_master_timeout_s,
+                 "s to wait for the ROS master before giving up")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+void wait_for_master() {
+  const double end = wall_seconds() + g_master_timeout_s;
+  while (!ros::master::check()) {
+    if (wall_seconds() > end) {
+      std::ostringstream s;
+      s << "no master at " << ros::master::getURI() << " within " << g_master_timeout_s << " s";
+      throw InputError("ROS master", s.str());
+    }
+    ros::WallDuration(0.1).sleep();
   }
 }
 

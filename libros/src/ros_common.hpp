@@ -76,6 +76,13 @@ double wall_seconds();  // steady clock, s
 // Runs `body` and turns its errors into one line on stderr (exit 2 for bad input, 1 else).
 int run_node(const char* name, const std::function<int()>& body);
 
+// --master-timeout S on a node's command line (default 30): how long wait_for_master waits.
+void add_master_timeout_option(CLI::App& app);
+// Blocks until the ROS master at ROS_MASTER_URI answers; throws InputError("ROS master",
+// "no master at URI within S s") after the timeout, so that a node started against a wrong
+// or dead master ends with one line instead of waiting for ever (roscpp's NodeHandle does).
+void wait_for_master();
+
 // Waits (spinning) until `ready` holds; false after timeout_s wall seconds or shutdown.
 bool wait_for(const std::function<bool()>& ready, double timeout_s);
 

@@ -67,6 +67,7 @@ int run(const Options& o) {
   std::map<std::pair<int, int>, nlohmann::json> published;
   std::uint64_t event_seq = 0;
 
+  wait_for_master();
   ros::NodeHandle nh;
   ros::Publisher contact_pub = nh.advertise<geometry_msgs::PoseStamped>(Topics::contact, 1000);
   ros::Publisher events_pub = nh.advertise<std_msgs::String>(Topics::events, 1000, true);
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
   return run_node("tactile_sensing_node", [&] {
     Options o;
     CLI::App app("tactile_sensing_node: live contact detection");
+    add_master_timeout_option(app);
     app.add_option("--grid", o.grid, "grid plan JSON")->required();
     app.add_option("--contacts-out", o.contacts_out, "contacts CSV, rewritten on each change");
     app.add_option("--work-dir", o.work_dir, "folder for the working bag")->capture_default_str();

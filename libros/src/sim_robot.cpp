@@ -156,6 +156,7 @@ int run(const Options& o) {
   const sense::OpenManipulatorX arm(geometry);
   const bool efforts = true;
 
+  wait_for_master();
   ros::NodeHandle nh;
   const uint32_t queue = 1000000;
   ros::Publisher imu = nh.advertise<sensor_msgs::Imu>(Topics::imu, queue);
@@ -292,6 +293,7 @@ int main(int argc, char** argv) {
   return run_node("tactile_sim_robot", [&] {
     Options o;
     CLI::App app("tactile_sim_robot: the simulated OMX arm and tactile module over ROS");
+    add_master_timeout_option(app);
     app.add_option("--surface", o.surface, "reference surface (tactile make-surface --list)");
     app.add_option("--mesh", o.mesh, "or a ground-truth mesh (mm)");
     app.add_option("--at-x", o.at_x, "mm: the footprint's centre, base x")->capture_default_str();

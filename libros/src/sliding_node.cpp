@@ -192,6 +192,7 @@ int run(const Options& o) {
   geometry.module_offset_mm = o.module_offset;
   const sense::OpenManipulatorX arm(geometry);
 
+  wait_for_master();
   ros::NodeHandle nh;
   ros::Publisher servo = nh.advertise<trajectory_msgs::JointTrajectory>(Topics::servo, 10);
   ros::Publisher slide = nh.advertise<trajectory_msgs::JointTrajectory>(Topics::slide, 10);
@@ -362,6 +363,7 @@ int main(int argc, char** argv) {
   return run_node("tactile_sliding_node", [&] {
     Options o;
     CLI::App app("tactile_sliding_node: slide through adjusted poses and recognise the texture");
+    add_master_timeout_option(app);
     app.add_option("--adjusted", o.adjusted, "adjusted trajectory JSON (the pressure node's)")
         ->required();
     app.add_option("--model", o.model, "texture model directory (tactile texture train, LSTM)")

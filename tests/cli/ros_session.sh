@@ -60,6 +60,16 @@ set -e
   grep -q "drop-topic: '/bogus' is not one of" "$tmp/err"; } ||
   { echo "bad --drop-topic: rc $rc"; cat "$tmp/err"; exit 1; }
 
+# A node against a master that never answers: one line after --master-timeout, exit 2.
+set +e
+ROS_MASTER_URI=http://127.0.0.1:9/ timeout 20 "$(dirname "$tactile")/tactile_sim_robot" --surface 3 \
+  --master-timeout 1 2>"$tmp/err" >/dev/null
+rc=$?
+set -e
+{ [ "$rc" -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+  grep -q "ROS master: no master at http://127.0.0.1:9/ within 1 s" "$tmp/err"; } ||
+  { echo "unreachable master: rc $rc"; cat "$tmp/err"; exit 1; }
+
 run="$tmp/run"
 session "$run" --speed 4
 for f in surface.stl contacts.csv plan.json summary.json session.bag; do
