@@ -1,8 +1,10 @@
 #include "ros_common.hpp"
 
+#include <ros/callback_queue.h>
 #include <rosbag/bag.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -170,9 +172,12 @@ void wait_for_master() {
 bool wait_for(const std::function<bool()>& ready, double timeout_s) {
   const double end = wall_seconds() + timeout_s;
   while (ros::ok() && wall_seconds() < end) {
-    ros::spinOnce();
     if (ready()) return true;
-    ros::WallDuration(0.01).sleep();
+    // Runs the callbacks that are queued, or waits up to 10 ms for one: the loop wakes
+    // when a message comes rather than on a 10 ms tick (which capped a control loop that
+    // waits for each reading at 100 Hz).
+    ros::getGlobalCallbackQueue()->callAvailable(
+        ros::WallDuration(std::min(0.01, std::max(0.0, end - wall_seconds()))));
   }
   return ready();
 }

@@ -269,12 +269,19 @@ int run(const Options& o) {
   double last_wall = wall_seconds();
   auto take = [&](const std::optional<classify::TextureStreamResult>& r) {
     if (!r) return;
-    const nlohmann::json w = window_json(*r, stream.classes());
+    nlohmann::json w = window_json(*r, stream.classes());
+    sum += r->probabilities.cast<double>();
+    // The running mean over the windows so far: what the slide says up to now.
+    nlohmann::json running = nlohmann::json::object();
+    for (std::size_t c = 0; c < stream.classes().size(); ++c) {
+      running[stream.classes()[c]] =
+          sum[static_cast<Eigen::Index>(c)] / static_cast<double>(windows.size() + 1);
+    }
+    w["running_mean"] = running;
     std_msgs::String msg;
     msg.data = w.dump();
     texture.publish(msg);
     windows.push_back(w);
-    sum += r->probabilities.cast<double>();
     csv += std::to_string(r->first_frame) + "," + std::to_string(r->last_frame) + "," +
            std::to_string(w.at("t_end").get<double>()) + "," + w.at("label").get<std::string>();
     for (Eigen::Index c = 0; c < r->probabilities.size(); ++c)
