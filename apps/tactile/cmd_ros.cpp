@@ -61,9 +61,11 @@ struct SessionOptions {
   std::string adjust_policy;
   std::string adjust_controller = "integral";
   double adjust_period_s = 0.1;  // one control step (the env's period)
+  std::string adjust_start;      // X,Y of the trajectory's first waypoint (empty: centred)
   // Then slide through the settled poses and classify the texture with this LSTM
   // (tactile_sliding_node; needs --adjust).
   std::string slide_model;
+  std::string device_seed;  // the simulated sliding module (empty: --seed)
   std::string output;
   double timeout_s = 600.0;
 };
@@ -369,6 +371,7 @@ int run_session(const SessionOptions& o) {
                                       std::to_string(plan.module_offset),
                                       "--inject-faults",
                                       std::to_string(o.inject_faults)};
+    if (!o.device_seed.empty()) robot.insert(robot.end(), {"--device-seed", o.device_seed});
     if (!o.drop_topic.empty()) {
       robot.insert(robot.end(),
                    {"--drop-topic", o.drop_topic, "--drop-at", std::to_string(o.drop_at),
@@ -450,6 +453,7 @@ int run_session(const SessionOptions& o) {
                                      "-o",
                                      o.output};
     if (o.simulated) args.insert(args.end(), {"--truth-surface", o.surface});
+    if (!o.adjust_start.empty()) args.insert(args.end(), {"--start", o.adjust_start});
     if (o.adjust_policy.empty()) {
       args.insert(args.end(), {"--controller", o.adjust_controller});
     } else {
@@ -595,9 +599,16 @@ Command add_ros_command(CLI::App& parent) {
                   "s per control step of --adjust (the pressure env's 0.1 s)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app->add_option("--adjust-start", o->adjust_start,
+                  "X,Y (mm, base frame) of the trajectory's first waypoint (default: centred on "
+                  "the reconstruction)");
   app->add_option("--slide-model", o->slide_model,
                   "then slide through the settled poses and classify the texture with this LSTM "
                   "(tactile texture train; tactile_sliding_node)");
+  app->add_option("--device-seed", o->device_seed,
+                  "with --simulated-robot: seed of the sliding module's constants (MARG biases, "
+                  "iron; default --seed), texture collect's --device-seed of the slide model")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("-o,--output", o->output, "output folder")->required();
   app->add_option("--timeout", o->timeout_s, "s for the whole session")
       ->check(CLI::PositiveNumber)

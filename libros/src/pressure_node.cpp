@@ -49,7 +49,8 @@ struct Options {
   int count = 5;         // planned waypoints
   double spacing_mm = 10.0;
   std::string direction = "1,0";
-  std::string policy;                   // a `tactile rl train` directory, or ...
+  std::string start;   // X,Y (mm, base frame) of the first planned waypoint; empty: centred
+  std::string policy;  // a `tactile rl train` directory, or ...
   std::string controller = "integral";  // ... a baseline (used when no --policy)
   double gain = 0.15;                   // integral: per 100 counts and step
   double bias = -0.5;                   // proportional
@@ -117,6 +118,21 @@ Controller load_controller(const Options& o) {
   return c;
 }
 
+// "X,Y" as two finite numbers; throws InputError(option, ...) otherwise.
+Eigen::Vector2d parse_xy(const std::string& text, const char* option) {
+  const auto comma = text.find(',');
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (comma == std::string::npos || end != text.c_str() + comma) {
+    throw InputError(option, "'" + text + "' is not X,Y");
+  }
+  const double y = std::strtod(text.c_str() + comma + 1, &end);
+  if (*end != '\0' || !std::isfinite(x) || !std::isfinite(y)) {
+    throw InputError(option, "'" + text + "' is not X,Y");
+  }
+  return {x, y};
+}
+
 // The waypoints: the plan file's, or planned on the contacts' Hermite reconstruction.
 rl::TrajectoryPlanFile waypoints(const Options& o, const std::string& plan_out) {
   if (o.plan.empty() == o.contacts.empty()) {
@@ -130,10 +146,8 @@ rl::TrajectoryPlanFile waypoints(const Options& o, const std::string& plan_out) 
   rl::TrajectoryPlanOptions plan;
   plan.count = o.count;
   plan.spacing_mm = o.spacing_mm;
-  const auto comma = o.direction.find(',');
-  if (comma == std::string::npos) throw InputError("--direction", "expected DX,DY");
-  plan.direction_xy = {std::stod(o.direction.substr(0, comma)),
-                       std::stod(o.direction.substr(comma + 1))};
+  plan.direction_xy = parse_xy(o.direction, "--direction");
+  if (!o.start.empty()) plan.start_xy = parse_xy(o.start, "--start");
   plan.arm.module_offset_mm = o.module_offset;
   plan.validate();
   const std::vector<rl::PlannedWaypoint> planned = rl::plan_trajectory(estimate, plan);
@@ -457,6 +471,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--direction", o.direction, "DX,DY of the planned trajectory")
         ->capture_default_str();
+    app.add_option("--start", o.start, "X,Y (mm) of the first planned waypoint (default: centred)");
     app.add_option("--policy", o.policy, "a saved policy directory (tactile rl train)");
     app.add_option("--controller", o.controller, "without --policy: integral or proportional")
         ->capture_default_str();

@@ -18,6 +18,7 @@
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "master_watch.hpp"
@@ -40,7 +41,8 @@ struct Options {
   double at_x = 150.0, at_y = 0.0;
   double module_offset = 0.0;
   std::uint64_t seed = 1;
-  double speed = 1.0;  // simulated s per wall s; 0 = as fast as possible
+  std::optional<std::uint64_t> device_seed;  // the sliding module's constants (default: seed)
+  double speed = 1.0;                        // simulated s per wall s; 0 = as fast as possible
   int subscribers = 1;
   double wait_s = 120.0;
   int inject_faults = 0;   // every N-th frame also sends a NaN IMU and a stale barometer message
@@ -114,7 +116,8 @@ struct Goal {
 
 // A slide through the trajectory's poses: the sliding simulator on the named surface (its
 // texture's stick-slip, the arm's drag, the MARG at 120 Hz), its frames placed after the
-// session's last one (t_after, s). The device constants and the noise come from --seed.
+// session's last one (t_after, s). The noise comes from --seed, the module's constants from
+// --device-seed (a texture model transfers only to the module it was trained on).
 std::vector<sense::SensorFrame> slide_frames(const trajectory_msgs::JointTrajectory& goal,
                                              const Options& o, double t_after) {
   if (o.surface.empty()) throw InputError("slide", "the sliding simulator needs --surface");
@@ -126,7 +129,8 @@ std::vector<sense::SensorFrame> slide_frames(const trajectory_msgs::JointTraject
   sense::SlidingSimulationOptions sim;
   sim.centre_xy_mm = {o.at_x, o.at_y};
   sim.arm.module_offset_mm = o.module_offset;
-  sim.seed = sim.device_seed = sim.reconstruction_seed = o.seed;
+  sim.seed = sim.reconstruction_seed = o.seed;
+  sim.device_seed = o.device_seed.value_or(o.seed);
   std::vector<sense::SensorFrame> frames =
       sense::simulate_sliding(o.surface, path, sim).recording.frames;
   const double dt = 1.0 / sim.motion.rate_hz;
@@ -300,6 +304,9 @@ int main(int argc, char** argv) {
     app.add_option("--at-y", o.at_y, "mm: base y")->capture_default_str();
     app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
     app.add_option("--seed", o.seed, "seed of the sensor models")->capture_default_str();
+    app.add_option("--device-seed", o.device_seed,
+                   "seed of the sliding module's constants (MARG biases, iron; default --seed): "
+                   "texture collect's --device-seed");
     app.add_option("--speed", o.speed, "simulated s per wall s (0: as fast as possible)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();

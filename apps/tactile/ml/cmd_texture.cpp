@@ -170,6 +170,9 @@ Command add_collect(CLI::App& texture) {
                   "sliding speed (mm/s)")
       ->check(CLI::PositiveNumber);
   app->add_option("--seed", f->options.seed, "seed of the whole data set");
+  app->add_option("--device-seed", f->options.device_seed,
+                  "seed of the module's constants (MARG biases, iron; default: from --seed): "
+                  "the simulated robot's --device-seed for a live session");
   add_waypoint_options(*app, f->options);
   app->add_option("-o,--output", f->output, "data-set folder to write")->required();
   return {app, [f] { return run_collect(*f); }};

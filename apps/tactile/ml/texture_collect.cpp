@@ -98,7 +98,8 @@ classify::DatasetManifest collect_texture_dataset(const std::string& dir, const 
   m.rate_hz = o.simulation.motion.rate_hz;
   m.source = std::string("tactile texture collect (sliding simulator), adjustment ") +
              (o.adjust ? "on" : "off") + ", " + o.waypoints + " waypoints, seed " +
-             std::to_string(o.seed);
+             std::to_string(o.seed) +
+             (o.device_seed ? ", device seed " + std::to_string(*o.device_seed) : "");
   for (const std::string& texture : o.textures) {
     for (int k = 0; k < o.trajectories; ++k) {
       const std::size_t kk = static_cast<std::size_t>(k);
@@ -122,7 +123,7 @@ classify::DatasetManifest collect_texture_dataset(const std::string& dir, const 
           // four times): a per-texture error would let the barometer profile name the texture.
           sim.reconstruction_seed = execution_seed(o.seed, "", k, 9, 0);
           // One module and one session per data set: the MARG biases are shared.
-          sim.device_seed = execution_seed(o.seed, "", 0, 7, 0);
+          sim.device_seed = o.device_seed.value_or(execution_seed(o.seed, "", 0, 7, 0));
           const sense::SlidingSimulation s = sense::simulate_sliding(texture, path, sim);
           char name[96];
           std::snprintf(name, sizeof name, "%s_%s_%s_%02d.csv", texture.c_str(), path.name.c_str(),

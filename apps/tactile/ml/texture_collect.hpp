@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct CollectOptions {
   int trajectories = 3;
   std::vector<std::string> textures{"3a", "3b", "3c", "3d"};
   std::uint64_t seed = 1;
+  // The module (MARG turn-on biases, hard and soft iron) of the whole data set; unset: drawn
+  // from `seed`. A texture model learns these constants with the textures, so a live
+  // session classifies well only with the same module (tactile ros session --device-seed).
+  std::optional<std::uint64_t> device_seed;
   // Where the waypoints come from: "planned" (librl's planner on a probed reconstruction of
   // surface 3, adjusted per texture by `planning.controller` when `adjust`; the thesis'
   // chain) or "ideal" (the simulator's own placement: the band's indentation on the true
