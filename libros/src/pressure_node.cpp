@@ -283,6 +283,132 @@ double move_time(const Eigen::Vector4d& from, const Eigen::Vector4d& to) {
   return std::max(0.3, (to - from).cwiseAbs().maxCoeff() / 0.5);
 }
 
+// One waypoint after another (Algorithms 2-3): approach, control steps until the band
+// holds, retreat. Keeps the latencies of every step.
+class WaypointAdjuster {
+ public:
+  WaypointAdjuster(const Options& o, const Controller& controller,
+                   const sense::OmxGeometry& geometry, Arm& robot)
+      : o_(o), controller_(controller), geometry_(geometry), arm_(geometry), robot_(robot) {}
+
+  // The waypoint's record in adjusted.json.
+  nlohmann::json adjust(std::size_t k, const Eigen::Vector3d& p, const Eigen::Vector3d& normal) {
+    const Eigen::Vector3d n = normal.normalized();
+    const double pitch = rl::aligning_pitch(p, n, geometry_);
+    auto pose_at = [&](double offset_mm) { return arm_.inverse(p + n * offset_mm, pitch).joints; };
+    Eigen::Vector4d above, on;
+    try {
+      above = pose_at(o_.approach_mm);
+      on = pose_at(0.0);
+    } catch (const InputError& e) {
+      return {{"index", k}, {"adjusted", false}, {"reason", e.what()}};
+    }
+    // Algorithm 2: to the waypoint along its normal, the arm standing at p_i.
+    const double t_above = at_ ? move_time(*at_, above) : 0.5;
+    paused_ = 0;
+    Reading r = read_at(k, on, robot_.move({above, on}, {t_above, t_above + move_time(above, on)}));
+    double command = 0.0;
+    int steps = 0, in_band = 0;
+    std::string end = "step cap";
+    nlohmann::json log = nlohmann::json::array();
+    while (steps < o_.max_steps && r.complete && ros::ok()) {
+      const double a = act(observe(r, command, o_, controller_, arm_));
+      // Eq 4.24 (the incremental variant moves from the last command, within two steps).
+      command = controller_.incremental
+                    ? std::clamp(command + o_.step_mm * a, -2.0 * o_.step_mm, 2.0 * o_.step_mm)
+                    : o_.step_mm * a;
+      const double sent = wall_seconds();
+      r = robot_.move({pose_at(command)}, {o_.period_s});
+      step_wall_s_.push_back(wall_seconds() - sent);
+      r = read_at(k, pose_at(command), r);
+      if (!r.complete) break;
+      ++steps;
+      log.push_back({{"t", r.stamp.toSec() - kSimulatedEpoch},
+                     {"action", a},
+                     {"offset_mm", command},
+                     {"baro", r.baro}});
+      if (rl::pressure_terminal(r.baro)) {
+        end = "terminated";
+        break;
+      }
+      in_band = r.baro >= o_.band_min && r.baro <= o_.band_max ? in_band + 1 : 0;
+      if (in_band >= o_.settle) {
+        end = "settled";
+        break;
+      }
+    }
+    if (!r.complete) {
+      end = "sensor lost";
+      ROS_WARN("tactile_pressure_node: %s stayed silent for %.1f s; waypoint %zu given up",
+               r.missing.c_str(), o_.max_pause_s, k);
+    }
+    ROS_INFO("tactile_pressure_node: waypoint %zu %s after %d steps at %.1f counts", k, end.c_str(),
+             steps, r.baro);
+    last_ = r;
+    // Back out along the normal before the next waypoint.
+    robot_.move({above}, {move_time(r.joints, above)});
+    at_ = above;
+    const sense::ToolPose tool = arm_.forward(r.joints);
+    const Eigen::Vector3d axis = sense::module_axes(tool).col(2);
+    return {{"index", k},
+            {"adjusted", true},
+            {"end", end},
+            {"success", end == "settled"},
+            {"steps", steps},
+            {"paused_steps", paused_},
+            {"offset_mm", command},
+            {"baro", r.baro},
+            {"position", {tool.position.x(), tool.position.y(), tool.position.z()}},
+            {"pose_i", {r.joints[0], r.joints[1], r.joints[2], r.joints[3]}},
+            {"pitch_rad", pitch},
+            {"residual_tilt_deg", std::acos(std::clamp(axis.dot(n), -1.0, 1.0)) * 180.0 / M_PI},
+            {"log", log}};
+  }
+
+  const Reading& last_reading() const { return last_; }
+  nlohmann::json latency() const {
+    return {{"act_us_median", percentile(act_us_, 0.5)},
+            {"act_us_p99", percentile(act_us_, 0.99)},
+            {"step_wall_s_median", percentile(step_wall_s_, 0.5)},
+            {"step_wall_s_p99", percentile(step_wall_s_, 0.99)},
+            {"what",
+             "act: the controller's evaluation per step; step_wall: goal sent to its last "
+             "frame's sensor messages received (the robot's motion at --speed included)"}};
+  }
+
+ private:
+  // The controller's action in [-1, 1], timed.
+  double act(const rl::Obs& obs) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double a = std::clamp(controller_.act(obs)(0), -1.0, 1.0);
+    act_us_.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    return a;
+  }
+
+  // A silent sensor topic pauses the plan: the arm holds the pose (the same goal again)
+  // until both topics are back, for at most --max-pause.
+  Reading read_at(std::size_t k, const Eigen::Vector4d& q, Reading r) {
+    while (!r.complete && paused_ * o_.period_s < o_.max_pause_s && ros::ok()) {
+      ROS_WARN_THROTTLE(1.0, "tactile_pressure_node: %s is silent; holding waypoint %zu",
+                        r.missing.c_str(), k);
+      ++paused_;
+      r = robot_.move({q}, {o_.period_s});
+    }
+    return r;
+  }
+
+  const Options& o_;
+  const Controller& controller_;
+  sense::OmxGeometry geometry_;
+  sense::OpenManipulatorX arm_;
+  Arm& robot_;
+  std::optional<Eigen::Vector4d> at_;  // the arm's joints after the last waypoint
+  int paused_ = 0;                     // holds of the current waypoint
+  Reading last_;
+  std::vector<double> act_us_, step_wall_s_;
+};
+
 int run(const Options& o) {
   if (!(o.band_min < o.band_max) || o.settle < 1 || o.max_steps < o.settle || !(o.step_mm > 0.0) ||
       !(o.period_s > 0.0)) {
@@ -296,7 +422,6 @@ int run(const Options& o) {
   const rl::TrajectoryPlanFile plan = waypoints(o, (dir / "trajectory_plan.json").string());
   sense::OmxGeometry geometry;
   geometry.module_offset_mm = o.module_offset;
-  const sense::OpenManipulatorX arm(geometry);
 
   wait_for_master();
   ros::NodeHandle nh;
@@ -309,115 +434,27 @@ int run(const Options& o) {
   const MasterWatch watch(nh, topics);
   robot.wait_for_robot();
 
+  WaypointAdjuster adjuster(o, controller, geometry, robot);
   nlohmann::json out = nlohmann::json::array();
-  std::vector<double> act_us, step_wall_s;
-  int settled = 0;
+  int settled = 0, total_paused = 0;
   double total_steps = 0.0;
-  int total_paused = 0;
   const double start = wall_seconds();
-  std::optional<Eigen::Vector4d> at;  // the arm's joints after the last goal
   for (std::size_t k = 0; k < plan.points.size() && ros::ok(); ++k) {
-    const Eigen::Vector3d p = plan.points[k];
-    const Eigen::Vector3d n = plan.normals[k].normalized();
-    const double pitch = rl::aligning_pitch(p, n, geometry);
-    auto pose_at = [&](double offset_mm) { return arm.inverse(p + n * offset_mm, pitch).joints; };
-    Eigen::Vector4d above, on;
-    try {
-      above = pose_at(o.approach_mm);
-      on = pose_at(0.0);
-    } catch (const InputError& e) {
-      out.push_back({{"index", k}, {"adjusted", false}, {"reason", e.what()}});
-      continue;
-    }
-    // Algorithm 2: to the waypoint along its normal, the arm standing at p_i.
-    const Eigen::Vector4d from = at.value_or(above);
-    const double t_above = at ? move_time(from, above) : 0.5;
-    // A silent sensor topic pauses the plan: the arm holds the pose (the same goal again)
-    // until both topics are back, for at most --max-pause.
-    int paused = 0;
-    auto read_at = [&](const Eigen::Vector4d& q, Reading r) {
-      while (!r.complete && paused * o.period_s < o.max_pause_s && ros::ok()) {
-        ROS_WARN_THROTTLE(1.0, "tactile_pressure_node: %s is silent; holding waypoint %zu",
-                          r.missing.c_str(), k);
-        ++paused;
-        r = robot.move({q}, {o.period_s});
-      }
-      return r;
-    };
-    Reading r = read_at(on, robot.move({above, on}, {t_above, t_above + move_time(above, on)}));
-    double command = 0.0;
-    int steps = 0, in_band = 0;
-    std::string end = "step cap";
-    nlohmann::json log = nlohmann::json::array();
-    while (steps < o.max_steps && r.complete && ros::ok()) {
-      const rl::Obs obs = observe(r, command, o, controller, arm);
-      const auto t0 = std::chrono::steady_clock::now();
-      const double a = std::clamp(controller.act(obs)(0), -1.0, 1.0);
-      act_us.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      // Eq 4.24 (the incremental variant moves from the last command, within two steps).
-      command = controller.incremental
-                    ? std::clamp(command + o.step_mm * a, -2.0 * o.step_mm, 2.0 * o.step_mm)
-                    : o.step_mm * a;
-      const double sent = wall_seconds();
-      r = robot.move({pose_at(command)}, {o.period_s});
-      step_wall_s.push_back(wall_seconds() - sent);
-      r = read_at(pose_at(command), r);
-      if (!r.complete) break;
-      ++steps;
-      log.push_back({{"t", r.stamp.toSec() - kSimulatedEpoch},
-                     {"action", a},
-                     {"offset_mm", command},
-                     {"baro", r.baro}});
-      if (rl::pressure_terminal(r.baro)) {
-        end = "terminated";
-        break;
-      }
-      in_band = r.baro >= o.band_min && r.baro <= o.band_max ? in_band + 1 : 0;
-      if (in_band >= o.settle) {
-        end = "settled";
-        break;
-      }
-    }
-    if (!r.complete) {
-      end = "sensor lost";
-      ROS_WARN("tactile_pressure_node: %s stayed silent for %.1f s; waypoint %zu given up",
-               r.missing.c_str(), o.max_pause_s, k);
-    }
-    total_paused += paused;
-    const sense::ToolPose tool = arm.forward(r.joints);
-    const Eigen::Vector3d axis = sense::module_axes(tool).col(2);
-    nlohmann::json w = {
-        {"index", k},
-        {"adjusted", true},
-        {"end", end},
-        {"success", end == "settled"},
-        {"steps", steps},
-        {"paused_steps", paused},
-        {"offset_mm", command},
-        {"baro", r.baro},
-        {"position", {tool.position.x(), tool.position.y(), tool.position.z()}},
-        {"pose_i", {r.joints[0], r.joints[1], r.joints[2], r.joints[3]}},
-        {"pitch_rad", pitch},
-        {"residual_tilt_deg", std::acos(std::clamp(axis.dot(n), -1.0, 1.0)) * 180.0 / M_PI},
-        {"log", log}};
-    settled += end == "settled";
-    total_steps += steps;
+    const nlohmann::json w = adjuster.adjust(k, plan.points[k], plan.normals[k]);
     out.push_back(w);
+    if (!w.at("adjusted")) continue;
+    settled += w.at("success").get<bool>();
+    total_steps += w.at("steps").get<int>();
+    total_paused += w.at("paused_steps").get<int>();
     std_msgs::String msg;
     msg.data = w.dump();
     log_pub.publish(msg);
-    if (end == "settled") {
+    if (w.at("success")) {
       geom::Contact c;
-      c.position = tool.position;
-      c.normal = n;
-      pose_pub.publish(contact_to_pose(c, r.stamp));
+      c.position = Eigen::Vector3d(w.at("position")[0], w.at("position")[1], w.at("position")[2]);
+      c.normal = plan.normals[k].normalized();
+      pose_pub.publish(contact_to_pose(c, adjuster.last_reading().stamp));
     }
-    ROS_INFO("tactile_pressure_node: waypoint %zu %s after %d steps at %.1f counts", k, end.c_str(),
-             steps, r.baro);
-    // Back out along the normal before the next waypoint.
-    robot.move({above}, {move_time(r.joints, above)});
-    at = above;
   }
   const std::size_t adjusted =
       std::count_if(out.begin(), out.end(), [](const auto& w) { return w.at("adjusted"); });
@@ -437,14 +474,7 @@ int run(const Options& o) {
         {"settled", settled},
         {"mean_steps", adjusted == 0 ? 0.0 : total_steps / adjusted},
         {"paused_steps", total_paused}}},
-      {"latency",
-       {{"act_us_median", percentile(act_us, 0.5)},
-        {"act_us_p99", percentile(act_us, 0.99)},
-        {"step_wall_s_median", percentile(step_wall_s, 0.5)},
-        {"step_wall_s_p99", percentile(step_wall_s, 0.99)},
-        {"what",
-         "act: the controller's evaluation per step; step_wall: goal sent to its last "
-         "frame's sensor messages received (the robot's motion at --speed included)"}}},
+      {"latency", adjuster.latency()},
       {"rejected_messages", robot.rejected()},
       {"wall_s", wall_seconds() - start},
       {"waypoints", out}};
