@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -383,47 +384,16 @@ int run_session(const SessionOptions& o) {
   std::vector<std::string> probing_args = {node("probing_node"), "--grid", plan_path, "-o",
                                            o.output};
   if (o.simulated) probing_args.insert(probing_args.end(), {"--truth", truth_path});
-  const pid_t probing = children.start("probing_node", probing_args, logs + "/probing_node.log");
-
   const double start = now_s();
-  int status = -1;
-  int master_restarts = 0;
-  while ((status = children.poll(probing)) < 0) {
-    if (o.restart_master_after > 0 && master_restarts == 0 &&
-        now_s() - start > o.restart_master_after) {
-      // The robustness test: the master goes away for a second and comes back empty.
-      std::printf("restarting the ROS master\n");
-      children.stop_and_forget("rosmaster");
-      std::this_thread::sleep_for(std::chrono::seconds(1));
-      start_master("rosmaster_restarted.log");
-      children.move_to_front("rosmaster");  // stopped last again, after the nodes
-      ++master_restarts;
-    }
-    if (g_interrupted) throw InputError("ros session", "interrupted; stopped every node");
-    if (const std::string* name = children.ended_other(probing)) {
-      throw InputError("ros session", *name + " exited early (see " + children.log_of(*name) + ")");
-    }
-    if (now_s() - start > o.timeout_s) {
-      throw InputError("ros session", "no end within " + std::to_string(o.timeout_s) + " s");
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  const double wall = now_s() - start;
-  if (status != 0) {
-    children.stop_all();
-    throw InputError("ros session", "the probing node failed (exit " + std::to_string(status) +
-                                        ", see " + children.log_of("probing_node") + ")");
-  }
-  children.stop_and_forget("probing_node");  // it has ended: not an early exit below
-  // The bag and the sensing node cover the probing: the adjustment's presses and the slide
-  // would be contacts to an offline replay of the bag.
-  children.stop_and_forget("bag_recorder");
-  children.stop_and_forget("sensing_node");
-  // Runs one more node to its end; throws when it fails or another child ends first.
-  auto run_to_end = [&](const std::string& name, const std::vector<std::string>& args) {
+  // Runs one node to its end (`tick` on every poll); throws when it fails, another child
+  // ends first, or the session's time is up. Every child stays running (stop_all at the
+  // end or on the way out).
+  auto run_to_end = [&](const std::string& name, const std::vector<std::string>& args,
+                        const std::function<void()>& tick) {
     const pid_t pid = children.start(name, args, logs + "/" + name + ".log");
     int code = -1;
     while ((code = children.poll(pid)) < 0) {
+      if (tick) tick();
       if (g_interrupted) throw InputError("ros session", "interrupted; stopped every node");
       if (const std::string* other = children.ended_other(pid)) {
         throw InputError("ros session",
@@ -438,8 +408,26 @@ int run_session(const SessionOptions& o) {
       throw InputError("ros session", "the " + name + " failed (exit " + std::to_string(code) +
                                           ", see " + children.log_of(name) + ")");
     }
-    children.stop_and_forget(name);
+    children.stop_and_forget(name);  // it has ended: not an early exit of the next one
   };
+  int master_restarts = 0;
+  run_to_end("probing_node", probing_args, [&] {
+    if (o.restart_master_after > 0 && master_restarts == 0 &&
+        now_s() - start > o.restart_master_after) {
+      // The robustness test: the master goes away for a second and comes back empty.
+      std::printf("restarting the ROS master\n");
+      children.stop_and_forget("rosmaster");
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      start_master("rosmaster_restarted.log");
+      children.move_to_front("rosmaster");  // stopped last again, after the nodes
+      ++master_restarts;
+    }
+  });
+  const double wall = now_s() - start;
+  // The bag and the sensing node cover the probing: the adjustment's presses and the slide
+  // would be contacts to an offline replay of the bag.
+  children.stop_and_forget("bag_recorder");
+  children.stop_and_forget("sensing_node");
   if (o.adjust > 0) {
     std::vector<std::string> args = {node("pressure_node"),
                                      "--contacts",
@@ -459,13 +447,14 @@ int run_session(const SessionOptions& o) {
     } else {
       args.insert(args.end(), {"--policy", o.adjust_policy});
     }
-    run_to_end("pressure_node", args);
+    run_to_end("pressure_node", args, {});
   }
   if (!o.slide_model.empty()) {
     run_to_end(
         "sliding_node",
         {node("sliding_node"), "--adjusted", (dir / "adjusted.json").string(), "--model",
-         o.slide_model, "--module-offset", std::to_string(plan.module_offset), "-o", o.output});
+         o.slide_model, "--module-offset", std::to_string(plan.module_offset), "-o", o.output},
+        {});
   }
   children.stop_all();  // the recorder closes the bag
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Live sliding over ROS 1 (doc/ros.md, "Sliding node"): `tactile ros session
-# --simulated-robot --surface 3a --adjust 4 --slide-model M` probes texture 3a, adjusts four
-# waypoints, slides through the settled poses (the simulated robot's sliding simulator) and
-# classifies the texture frame by frame. The live windows equal `tactile texture classify
+# --simulated-robot --surface 3a --adjust 5 --adjust-start 100,-10 --slide-model M` probes
+# texture 3a, adjusts five waypoints from the start of the model's first training path,
+# slides through the settled poses (the simulated robot's sliding simulator) and classifies
+# the texture frame by frame. The live windows equal `tactile texture classify
 # --recording` on the slide's frames (slide.csv); a model for other channels and a slide
 # without adjustment are refused with one line. Skips when Debian's rosmaster is absent.
 set -euo pipefail
@@ -28,7 +29,8 @@ tactile="$(dirname "$tactile")/tactile_sliding_node" expect_error "no column 'a'
 
 run="$tmp/run"
 timeout 240 "$tactile" ros session --simulated-robot --surface 3a --spacing 40 --speed 0 \
-  --adjust 4 --slide-model "$model" -o "$run" >"$tmp/stdout" 2>"$tmp/stderr" ||
+  --adjust 5 --adjust-start 100,-10 --slide-model "$model" -o "$run" \
+  >"$tmp/stdout" 2>"$tmp/stderr" ||
   { cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$run"/logs/*.log; exit 1; }
 for f in adjusted.json slide.csv texture.csv sliding.json summary.json; do
   [ -s "$run/$f" ] || { echo "missing $f"; ls -l "$run"; exit 1; }
