@@ -29,10 +29,10 @@ if(TACTILE_WITH_ML)
   tactile_uses_parts(tactile_pressure_node)
   install(TARGETS tactile_pressure_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
   # The sliding node streams frames through libclassify's TextureStream (LibTorch stays in
-  # libclassify's sources).
+  # libclassify's sources) and reads librl's adjusted-trajectory format.
   add_executable(tactile_sliding_node src/sliding_node.cpp)
   tactile_warnings(tactile_sliding_node)
-  target_link_libraries(tactile_sliding_node PRIVATE tactile_ros tactile_classify)
+  target_link_libraries(tactile_sliding_node PRIVATE tactile_ros tactile_classify tactile_rl)
   tactile_uses_parts(tactile_sliding_node)
   install(TARGETS tactile_sliding_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ros)
 endif()

@@ -459,7 +459,7 @@ int run(const Options& o) {
   const std::size_t adjusted =
       std::count_if(out.begin(), out.end(), [](const auto& w) { return w.at("adjusted"); });
   const nlohmann::json report = {
-      {"format", "tactile-trajectory-adjusted"},
+      {"format", rl::kAdjustedTrajectoryFormat},
       {"version", 1},
       {"live", true},
       {"plan", o.plan.empty() ? (dir / "trajectory_plan.json").string() : o.plan},

@@ -23,6 +23,7 @@
 #include "tactile/classify/texture_stream.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/rl/trajectory_plan_file.hpp"
 #include "tactile/sense/omx_kinematics.hpp"
 #include "tactile/sense/probing_simulator.hpp"
 
@@ -49,8 +50,9 @@ std::vector<Eigen::Vector4d> settled_poses(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open the adjusted trajectory");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (!j.is_object() || j.value("format", "") != "tactile-trajectory-adjusted") {
-    throw InputError(path, "not an adjusted trajectory (format \"tactile-trajectory-adjusted\")");
+  if (!j.is_object() || j.value("format", "") != rl::kAdjustedTrajectoryFormat) {
+    throw InputError(path, std::string("not an adjusted trajectory (format \"") +
+                               rl::kAdjustedTrajectoryFormat + "\")");
   }
   std::vector<Eigen::Vector4d> poses;
   try {

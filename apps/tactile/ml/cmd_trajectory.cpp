@@ -25,8 +25,6 @@
 namespace tactile::cli {
 namespace {
 
-constexpr const char* kAdjustedFormat = "tactile-trajectory-adjusted";
-
 // The ground truth: a reference surface or a mesh file, placed in front of the arm.
 struct TruthChoice {
   std::string surface;
@@ -178,7 +176,7 @@ int run_adjust(const AdjustOptions& o) {
     steps += adjusted[j].steps;
   }
   const rl::AdjustmentOptions& a = controller.adjustment;
-  const nlohmann::json j = {{"format", kAdjustedFormat},
+  const nlohmann::json j = {{"format", rl::kAdjustedTrajectoryFormat},
                             {"version", 1},
                             {"plan", o.plan},
                             {"controller", controller.description},

@@ -13,6 +13,8 @@
 namespace tactile::rl {
 
 constexpr const char* kTrajectoryPlanFormat = "tactile-trajectory-plan";
+// The adjusted trajectory of `tactile trajectory adjust` and the live pressure node.
+constexpr const char* kAdjustedTrajectoryFormat = "tactile-trajectory-adjusted";
 
 struct TrajectoryPlanFile {
   // The ground truth the plan names (a reference surface or a mesh file); both empty when
