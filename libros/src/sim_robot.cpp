@@ -211,15 +211,19 @@ int run(const Options& o) {
   // Publishes frames in real time x --speed, each at its stamp (t + shift).
   auto publish = [&](const std::vector<sense::SensorFrame>& frames, std::size_t from,
                      double shift_s, bool with_efforts) {
+    // Paced from the last frame sent: a motion's first frame comes one frame period after
+    // the goal, as from a servo that starts moving on the next cycle (the very first frame
+    // at once).
     const double wall0 = wall_seconds();
-    const double t0 = from < frames.size() ? frames[from].t : 0.0;
+    const double t0 = sent > 0 ? last_stamp.toSec() - kSimulatedEpoch
+                               : (from < frames.size() ? frames[from].t + shift_s : 0.0);
     for (std::size_t i = from; i < frames.size() && ros::ok(); ++i, ++sent) {
       const sense::SensorFrame& f = frames[i];
+      const double t = f.t + shift_s;
       if (o.speed > 0.0) {
-        const double wait = wall0 + (f.t - t0) / o.speed - wall_seconds();
+        const double wait = wall0 + (t - t0) / o.speed - wall_seconds();
         if (wait > 0.0) ros::WallDuration(wait).sleep();
       }
-      const double t = f.t + shift_s;
       const ros::Time stamp(kSimulatedEpoch + t);
       if (!silenced(o, Topics::imu, t)) imu.publish(to_imu(f, stamp));
       if (!silenced(o, Topics::mag, t)) mag.publish(to_mag(f, stamp));
