@@ -27,6 +27,7 @@
 
 #include "commands.hpp"
 #include "report_util.hpp"
+#include "simulation_options.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/mesh_query.hpp"
@@ -264,6 +265,7 @@ int run_session(const SessionOptions& o) {
   if (o.adjust > 0 && !std::filesystem::exists(program_dir() + "/tactile_pressure_node")) {
     throw InputError("--adjust", "tactile_pressure_node is not built (it needs TACTILE_WITH_ML)");
   }
+  if (!o.adjust_start.empty()) parse_xy(o.adjust_start, "--adjust-start");  // fails early
   if (!o.slide_model.empty()) {
     if (o.adjust < 2)
       throw InputError("--slide-model", "needs --adjust 2 or more (the poses to slide through)");

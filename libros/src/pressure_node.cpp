@@ -29,6 +29,7 @@
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/number_list.hpp"
 #include "tactile/geom/patch_grid.hpp"
 #include "tactile/rl/policy.hpp"
 #include "tactile/rl/pressure_baselines.hpp"
@@ -120,17 +121,9 @@ Controller load_controller(const Options& o) {
 
 // "X,Y" as two finite numbers; throws InputError(option, ...) otherwise.
 Eigen::Vector2d parse_xy(const std::string& text, const char* option) {
-  const auto comma = text.find(',');
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (comma == std::string::npos || end != text.c_str() + comma) {
-    throw InputError(option, "'" + text + "' is not X,Y");
-  }
-  const double y = std::strtod(text.c_str() + comma + 1, &end);
-  if (*end != '\0' || !std::isfinite(x) || !std::isfinite(y)) {
-    throw InputError(option, "'" + text + "' is not X,Y");
-  }
-  return {x, y};
+  const std::vector<double> v = geom::parse_number_list(text, option);
+  if (v.size() != 2) throw InputError(option, "'" + text + "' is not X,Y");
+  return {v[0], v[1]};
 }
 
 // The waypoints: the plan file's, or planned on the contacts' Hermite reconstruction.
@@ -154,6 +147,7 @@ rl::TrajectoryPlanFile waypoints(const Options& o, const std::string& plan_out) 
   nlohmann::json truth = {{"module_offset_mm", o.module_offset}};
   if (!o.truth_surface.empty()) truth["reference"] = o.truth_surface;
   const nlohmann::json source = {{"contacts", o.contacts}, {"method", "hermite"}};
+  std::filesystem::create_directories(std::filesystem::path(plan_out).parent_path());
   rl::write_trajectory_plan(plan_out, planned, plan, truth.dump(), source.dump());
   return rl::read_trajectory_plan(plan_out);
 }
@@ -417,8 +411,7 @@ int run(const Options& o) {
                      "period");
   }
   const Controller controller = load_controller(o);
-  std::filesystem::create_directories(o.output);
-  const std::filesystem::path dir(o.output);
+  const std::filesystem::path dir(o.output);  // created once there is something to write
   const rl::TrajectoryPlanFile plan = waypoints(o, (dir / "trajectory_plan.json").string());
   sense::OmxGeometry geometry;
   geometry.module_offset_mm = o.module_offset;
@@ -478,6 +471,7 @@ int run(const Options& o) {
       {"rejected_messages", robot.rejected()},
       {"wall_s", wall_seconds() - start},
       {"waypoints", out}};
+  std::filesystem::create_directories(dir);
   geom::write_file_atomically((dir / "adjusted.json").string(),
                               [&](std::ostream& s) { s << report.dump(2) << "\n"; });
   std::printf("%d of %zu waypoints settled in the band (%zu adjusted) -> %s\n", settled,
