@@ -67,7 +67,8 @@ struct SessionOptions {
   // Then slide through the settled poses and classify the texture with this LSTM
   // (tactile_sliding_node; needs --adjust).
   std::string slide_model;
-  std::string device_seed;  // the simulated sliding module (empty: --seed)
+  std::string device_seed;                   // the simulated sliding module (empty: --seed)
+  std::string baro_type = "fluid-pressure";  // or float32 (unstamped counts)
   std::string output;
   double timeout_s = 600.0;
 };
@@ -266,6 +267,11 @@ int run_session(const SessionOptions& o) {
     throw InputError("--adjust", "tactile_pressure_node is not built (it needs TACTILE_WITH_ML)");
   }
   if (!o.adjust_start.empty()) parse_xy(o.adjust_start, "--adjust-start");  // fails early
+  if (o.baro_type == "float32" && (!o.record.empty() || o.adjust > 0)) {
+    throw InputError("--baro-type",
+                     "float32 works for the probing alone: the recorder and the "
+                     "pressure and sliding nodes take the stamped FluidPressure");
+  }
   if (!o.slide_model.empty()) {
     if (o.adjust < 2)
       throw InputError("--slide-model", "needs --adjust 2 or more (the poses to slide through)");
@@ -357,8 +363,8 @@ int run_session(const SessionOptions& o) {
     subscribers = 2;
   }
   children.start("sensing_node",
-                 {node("sensing_node"), "--grid", plan_path, "--contacts-out",
-                  (dir / "live_contacts.csv").string(), "--work-dir", logs},
+                 {node("sensing_node"), "--baro-type", o.baro_type, "--grid", plan_path,
+                  "--contacts-out", (dir / "live_contacts.csv").string(), "--work-dir", logs},
                  logs + "/sensing_node.log");
   if (o.simulated) {
     std::vector<std::string> robot = {node("sim_robot"),
@@ -375,6 +381,7 @@ int run_session(const SessionOptions& o) {
                                       "--inject-faults",
                                       std::to_string(o.inject_faults)};
     if (!o.device_seed.empty()) robot.insert(robot.end(), {"--device-seed", o.device_seed});
+    if (o.baro_type == "float32") robot.push_back("--baro-float32");
     if (!o.drop_topic.empty()) {
       robot.insert(robot.end(),
                    {"--drop-topic", o.drop_topic, "--drop-at", std::to_string(o.drop_at),
@@ -600,6 +607,11 @@ Command add_ros_command(CLI::App& parent) {
                   "with --simulated-robot: seed of the sliding module's constants (MARG biases, "
                   "iron; default --seed), texture collect's --device-seed of the slide model")
       ->check(CLI::NonNegativeNumber);
+  app->add_option("--baro-type", o->baro_type,
+                  "the barometer's messages: fluid-pressure (stamped) or float32 (unstamped "
+                  "counts; the simulated robot sends them so, the sensing node stamps them)")
+      ->check(CLI::IsMember({"fluid-pressure", "float32"}))
+      ->capture_default_str();
   app->add_option("-o,--output", o->output, "output folder")->required();
   app->add_option("--timeout", o->timeout_s, "s for the whole session")
       ->check(CLI::PositiveNumber)

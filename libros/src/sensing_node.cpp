@@ -10,6 +10,7 @@
 // that falls silent (stream_gaps.hpp) is warned about, and the motions it overlaps are
 // flagged in their events for the probing node to repeat; a stream that has not reached a
 // motion's end after --stall seconds no longer holds that motion's event back.
+#include <std_msgs/Float32.h>
 #include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <unistd.h>
@@ -41,6 +42,11 @@ struct Options {
   std::string work_dir = std::filesystem::temp_directory_path().string();
   double max_gap_s = 0.1;  // stamps further apart than this (10 periods at 100 Hz): a gap
   double stall_s = 2.0;    // wall s to wait for a stream to reach a motion's end
+  // The barometer's message type: FluidPressure (stamped) or Float32 (unstamped counts,
+  // given the stamp of the last IMU message: the module streams both from one loop), and
+  // counts per unit of its value.
+  std::string baro_type = "fluid-pressure";
+  double baro_scale = 1.0;
 };
 
 template <class M>
@@ -194,22 +200,39 @@ int run(const Options& o) {
     log.joints.push_back(*m);
     try_process();
   });
-  auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue, [&](const auto& m) {
-    if (!gates.baro.accept(*m)) return;
-    note(Topics::baro, m->header.stamp);
-    log.baro.push_back(*m);
+  auto on_baro = [&](sensor_msgs::FluidPressure m) {
+    m.fluid_pressure *= o.baro_scale;
+    if (!gates.baro.accept(m)) return;
+    note(Topics::baro, m.header.stamp);
+    log.baro.push_back(m);
     try_process();
-  });
+  };
+  const bool float32 = o.baro_type == "float32";
+  ros::Subscriber baro =
+      float32 ? nh.subscribe<std_msgs::Float32>(Topics::baro, queue,
+                                                [&](const std_msgs::Float32::ConstPtr& m) {
+                                                  if (log.imu.empty())
+                                                    return;  // no stamp to give it yet
+                                                  sensor_msgs::FluidPressure p;
+                                                  p.header.stamp = log.imu.back().header.stamp;
+                                                  p.header.frame_id = kSensorFrame;
+                                                  p.fluid_pressure = m->data;
+                                                  on_baro(p);
+                                                })
+              : nh.subscribe<sensor_msgs::FluidPressure>(
+                    Topics::baro, queue,
+                    [&](const sensor_msgs::FluidPressure::ConstPtr& m) { on_baro(*m); });
   auto done = nh.subscribe<std_msgs::Header>(Topics::motion_done, 1000, [&](const auto& m) {
     pending.push_back(*m);
     try_process();
   });
   const MasterWatch watch(
-      nh,
-      {subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
-       subscribing<sensor_msgs::JointState>(joints), subscribing<sensor_msgs::FluidPressure>(baro),
-       subscribing<std_msgs::Header>(done), publishing<geometry_msgs::PoseStamped>(contact_pub),
-       publishing<std_msgs::String>(events_pub)});
+      nh, {subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
+           subscribing<sensor_msgs::JointState>(joints),
+           float32 ? subscribing<std_msgs::Float32>(baro)
+                   : subscribing<sensor_msgs::FluidPressure>(baro),
+           subscribing<std_msgs::Header>(done), publishing<geometry_msgs::PoseStamped>(contact_pub),
+           publishing<std_msgs::String>(events_pub)});
   // Checks the stalls when nothing arrives at all (a dead topic at the end of a motion).
   const ros::WallTimer stall_timer = nh.createWallTimer(
       ros::WallDuration(0.25), [&](const ros::WallTimerEvent&) { try_process(); });
@@ -230,6 +253,14 @@ int main(int argc, char** argv) {
     app.add_option("--work-dir", o.work_dir, "folder for the working bag")->capture_default_str();
     app.add_option("--max-gap", o.max_gap_s,
                    "s between two stamps of a topic beyond which it counts as silent")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--baro-type", o.baro_type,
+                   "the barometer's messages: fluid-pressure (stamped) or float32 (counts, "
+                   "stamped with the last IMU message's stamp)")
+        ->check(CLI::IsMember({"fluid-pressure", "float32"}))
+        ->capture_default_str();
+    app.add_option("--baro-scale", o.baro_scale, "counts per unit of the barometer's value")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     app.add_option("--stall", o.stall_s,

@@ -11,6 +11,7 @@
 // simulator through its poses (sense::simulate_sliding) and is answered on slide_done. For
 // the robustness tests it can send bad messages (--inject-faults) or leave a topic silent
 // (--drop-topic). doc/ros.md.
+#include <std_msgs/Float32.h>
 #include <std_msgs/Header.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -45,10 +46,11 @@ struct Options {
   double speed = 1.0;                        // simulated s per wall s; 0 = as fast as possible
   int subscribers = 1;
   double wait_s = 120.0;
-  int inject_faults = 0;   // every N-th frame also sends a NaN IMU and a stale barometer message
-  std::string drop_topic;  // a sensor topic left silent (a driver hanging, a cable) ...
-  double drop_at = 0.0;    // ... from this simulated time (s since the first frame)
-  double drop_for = 1.0;   // ... for this long
+  int inject_faults = 0;      // every N-th frame also sends a NaN IMU and a stale barometer message
+  bool baro_float32 = false;  // --baro-float32: unstamped std_msgs/Float32 counts
+  std::string drop_topic;     // a sensor topic left silent (a driver hanging, a cable) ...
+  double drop_at = 0.0;       // ... from this simulated time (s since the first frame)
+  double drop_for = 1.0;      // ... for this long
 };
 
 // Whether --drop-topic silences `topic` at simulated time t.
@@ -60,11 +62,11 @@ bool silenced(const Options& o, const char* topic, double t) {
 // stamp and a barometer message stamped one frame late (a flaky driver, a reordering
 // transport). The nodes' gates must drop both and count them.
 void publish_faults(const sense::SensorFrame& f, const ros::Time& stamp, const ros::Time& previous,
-                    ros::Publisher& imu, ros::Publisher& baro) {
+                    ros::Publisher& imu, ros::Publisher& baro, bool stamped_baro) {
   sensor_msgs::Imu bad = to_imu(f, stamp);
   bad.linear_acceleration.x = std::numeric_limits<double>::quiet_NaN();
   imu.publish(bad);
-  baro.publish(to_baro(f, previous));
+  if (stamped_baro) baro.publish(to_baro(f, previous));  // a Float32 has no stamp to spoil
 }
 
 // Point k of a trajectory as joints 1..4, by the message's joint names.
@@ -166,7 +168,9 @@ int run(const Options& o) {
   ros::Publisher imu = nh.advertise<sensor_msgs::Imu>(Topics::imu, queue);
   ros::Publisher mag = nh.advertise<sensor_msgs::MagneticField>(Topics::mag, queue);
   ros::Publisher joints = nh.advertise<sensor_msgs::JointState>(Topics::joints, queue);
-  ros::Publisher baro = nh.advertise<sensor_msgs::FluidPressure>(Topics::baro, queue);
+  ros::Publisher baro = o.baro_float32
+                            ? nh.advertise<std_msgs::Float32>(Topics::baro, queue)
+                            : nh.advertise<sensor_msgs::FluidPressure>(Topics::baro, queue);
   ros::Publisher done = nh.advertise<std_msgs::Header>(Topics::motion_done, 100);
   ros::Publisher servo_done = nh.advertise<std_msgs::Header>(Topics::servo_done, 100);
   ros::Publisher slide_done = nh.advertise<std_msgs::Header>(Topics::slide_done, 100);
@@ -193,7 +197,9 @@ int run(const Options& o) {
   const MasterWatch watch(
       nh,
       {publishing<sensor_msgs::Imu>(imu), publishing<sensor_msgs::MagneticField>(mag),
-       publishing<sensor_msgs::JointState>(joints), publishing<sensor_msgs::FluidPressure>(baro),
+       publishing<sensor_msgs::JointState>(joints),
+       o.baro_float32 ? publishing<std_msgs::Float32>(baro)
+                      : publishing<sensor_msgs::FluidPressure>(baro),
        publishing<std_msgs::Header>(done), publishing<std_msgs::Header>(servo_done),
        publishing<std_msgs::Header>(slide_done), subscribing<trajectory_msgs::JointTrajectory>(sub),
        subscribing<trajectory_msgs::JointTrajectory>(servo_sub),
@@ -228,9 +234,17 @@ int run(const Options& o) {
       if (!silenced(o, Topics::imu, t)) imu.publish(to_imu(f, stamp));
       if (!silenced(o, Topics::mag, t)) mag.publish(to_mag(f, stamp));
       if (!silenced(o, Topics::joints, t)) joints.publish(to_joints(f, stamp, with_efforts));
-      if (!silenced(o, Topics::baro, t)) baro.publish(to_baro(f, stamp));
+      if (!silenced(o, Topics::baro, t)) {
+        if (o.baro_float32) {
+          std_msgs::Float32 counts;
+          counts.data = static_cast<float>(f.baro);
+          baro.publish(counts);
+        } else {
+          baro.publish(to_baro(f, stamp));
+        }
+      }
       if (o.inject_faults > 0 && sent > 0 && sent % o.inject_faults == 0) {
-        publish_faults(f, stamp, last_stamp, imu, baro);
+        publish_faults(f, stamp, last_stamp, imu, baro, !o.baro_float32);
       }
       last_stamp = stamp;
     }
@@ -318,6 +332,8 @@ int main(int argc, char** argv) {
                    "wait for this many subscribers on every sensor topic first")
         ->capture_default_str();
     app.add_option("--wait", o.wait_s, "s to wait for them")->capture_default_str();
+    app.add_flag("--baro-float32", o.baro_float32,
+                 "publish the barometer as unstamped std_msgs/Float32 counts");
     app.add_option("--inject-faults", o.inject_faults,
                    "every N-th frame also publish a NaN IMU and an out-of-order barometer "
                    "message (robustness tests; 0: none)")

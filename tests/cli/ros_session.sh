@@ -6,13 +6,14 @@
 # (grid indices, positions within 1e-6 mm); a session whose robot also sends NaN and
 # out-of-order messages drops and counts them and gives the same contacts; a session whose
 # robot leaves the barometer silent for 4 s flags and repeats the motions it overlaps; a
-# session whose master is restarted goes on, its nodes registered again. Skips when
-# Debian's rosmaster is absent.
+# session whose master is restarted goes on, its nodes registered again; an unstamped
+# Float32 barometer gives the same contacts. Skips when Debian's rosmaster is absent.
 set -euo pipefail
 tactile=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/lib/skip.bash"
+source "$(dirname "${BASH_SOURCE[0]}")/lib/expect_error.bash"
 require_python "check the session's files"
 command -v rosmaster >/dev/null || skip "rosmaster absent (apt-get install python3-rosmaster)"
 unset ROS_MASTER_URI  # the session starts its own master on a free port
@@ -100,6 +101,17 @@ fi
 # The offline path on the recorded bag: the same contacts.
 offline "$run"
 /usr/bin/python3 "$tmp/same_contacts.py" 1e-6 "$run/contacts.csv" "$run/offline.csv"
+
+# An unstamped barometer (std_msgs/Float32 counts, --baro-type float32): the sensing node
+# stamps each with the last IMU message's stamp and finds the stamped session's contacts
+# (float rounding of the counts, a frame either way: within 0.05 mm). The recorder takes
+# stamped messages only, so a recorded float32 session is refused.
+expect_error "baro-type: float32 works for the probing alone" "$tmp/f32bad" ros session \
+  --simulated-robot --baro-type float32 --record "$tmp/f32bad/s.bag" -o "$tmp/f32bad"
+timeout 300 "$tactile" ros session --simulated-robot --surface 3 --spacing 40 --speed 4 \
+  --baro-type float32 -o "$tmp/f32" >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$tmp/f32"/logs/*.log; exit 1; }
+/usr/bin/python3 "$tmp/same_contacts.py" 0.05 "$run/contacts.csv" "$tmp/f32/contacts.csv"
 
 # Bad messages: the simulated robot also sends, every 7th frame, an IMU message with a NaN
 # and a barometer message stamped one frame late. The sensing node and the recorder drop
