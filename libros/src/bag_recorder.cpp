@@ -11,41 +11,42 @@
 
 using namespace tactile::ros_nodes;
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "tactile_bag_recorder");
-  return run_node("tactile_bag_recorder", [&] {
-    std::string out;
-    CLI::App app("tactile_bag_recorder");
-    add_master_timeout_option(app);
-    app.add_option("-o,--output", out, "bag to write")->required();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    rosbag::Bag bag(out, rosbag::bagmode::Write);
-    wait_for_master();
-    ros::NodeHandle nh;
-    const uint32_t queue = 1000000;
-    SensorGates gates;
-    auto record = [&bag](const char* topic, StreamGate& gate) {
-      return [&bag, topic, &gate](const auto& m) {
-        if (gate.accept(*m)) bag.write(topic, m->header.stamp, *m);
-      };
+namespace {
+
+int record_bag(const std::string& out) {
+  rosbag::Bag bag(out, rosbag::bagmode::Write);
+  wait_for_master();
+  ros::NodeHandle nh;
+  const uint32_t queue = 1000000;
+  SensorGates gates;
+  auto record = [&bag](const char* topic, StreamGate& gate) {
+    return [&bag, topic, &gate](const auto& m) {
+      if (gate.accept(*m)) bag.write(topic, m->header.stamp, *m);
     };
-    auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, queue, record(Topics::imu, gates.imu));
-    auto mag = nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, queue,
-                                                        record(Topics::mag, gates.mag));
-    auto joints = nh.subscribe<sensor_msgs::JointState>(Topics::joints, queue,
-                                                        record(Topics::joints, gates.joints));
-    auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue,
-                                                         record(Topics::baro, gates.baro));
-    const MasterWatch watch(
-        nh, {subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
-             subscribing<sensor_msgs::JointState>(joints),
-             subscribing<sensor_msgs::FluidPressure>(baro)});
-    ros::spin();
-    bag.close();
-    return 0;
-  });
+  };
+  auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, queue, record(Topics::imu, gates.imu));
+  auto mag =
+      nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, queue, record(Topics::mag, gates.mag));
+  auto joints = nh.subscribe<sensor_msgs::JointState>(Topics::joints, queue,
+                                                      record(Topics::joints, gates.joints));
+  auto baro = nh.subscribe<sensor_msgs::FluidPressure>(Topics::baro, queue,
+                                                       record(Topics::baro, gates.baro));
+  const MasterWatch watch(
+      nh, {subscribing<sensor_msgs::Imu>(imu), subscribing<sensor_msgs::MagneticField>(mag),
+           subscribing<sensor_msgs::JointState>(joints),
+           subscribing<sensor_msgs::FluidPressure>(baro)});
+  ros::spin();
+  bag.close();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out;
+  return node_main(argc, argv, "tactile_bag_recorder", "the sensor topics into a bag",
+                   [&](CLI::App& app) {
+                     app.add_option("-o,--output", out, "bag to write")->required();
+                     return [&] { return record_bag(out); };
+                   });
 }

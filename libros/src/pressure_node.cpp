@@ -483,51 +483,48 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "tactile_pressure_node");
-  return run_node("tactile_pressure_node", [&] {
-    Options o;
-    CLI::App app("tactile_pressure_node: adjust a trajectory's waypoints live (Eq 4.24)");
-    add_master_timeout_option(app);
-    app.add_option("--plan", o.plan, "trajectory plan JSON (tactile trajectory plan)");
-    app.add_option("--contacts", o.contacts, "or plan on these contacts (a session's CSV)");
-    app.add_option("--count", o.count, "waypoints to plan")->capture_default_str();
-    app.add_option("--waypoint-spacing", o.spacing_mm, "mm between planned waypoints")
-        ->capture_default_str();
-    app.add_option("--direction", o.direction, "DX,DY of the planned trajectory")
-        ->capture_default_str();
-    app.add_option("--start", o.start, "X,Y (mm) of the first planned waypoint (default: centred)");
-    app.add_option("--policy", o.policy, "a saved policy directory (tactile rl train)");
-    app.add_option("--controller", o.controller, "without --policy: integral or proportional")
-        ->capture_default_str();
-    app.add_option("--gain", o.gain, "the baseline's gain per 100 counts")->capture_default_str();
-    app.add_option("--bias", o.bias, "the proportional baseline's a0")->capture_default_str();
-    app.add_option("--band-min", o.band_min, "counts")->capture_default_str();
-    app.add_option("--band-max", o.band_max, "counts")->capture_default_str();
-    app.add_option("--settle", o.settle, "readings in the band that end a waypoint")
-        ->capture_default_str();
-    app.add_option("--max-steps", o.max_steps, "control steps per waypoint")->capture_default_str();
-    app.add_option("--step", o.step_mm, "mm, Eq 4.24's step")->capture_default_str();
-    app.add_option("--period", o.period_s, "s per control step (the servo goal's duration)")
-        ->capture_default_str();
-    app.add_option("--approach", o.approach_mm, "mm out along the normal before a waypoint")
-        ->capture_default_str();
-    app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
-    app.add_option("--truth-surface", o.truth_surface,
-                   "the reference surface a simulated robot stands for: named in the plan it "
-                   "writes (for `tactile trajectory adjust`), never used for control");
-    app.add_option("--timeout", o.timeout_s, "s per servo goal (wall)")->capture_default_str();
-    app.add_option("--grace", o.grace_s,
-                   "wall s a sensor topic may lag a goal's end before it counts as silent")
-        ->capture_default_str();
-    app.add_option("--max-pause", o.max_pause_s,
-                   "s of holding a waypoint for a silent topic before giving it up")
-        ->capture_default_str();
-    app.add_option("-o,--output", o.output, "output folder (adjusted.json)")->required();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    return run(o);
-  });
+  Options o;
+  return node_main(
+      argc, argv, "tactile_pressure_node", "adjust a trajectory's waypoints live (Eq 4.24)",
+      [&](CLI::App& app) {
+        app.add_option("--plan", o.plan, "trajectory plan JSON (tactile trajectory plan)");
+        app.add_option("--contacts", o.contacts, "or plan on these contacts (a session's CSV)");
+        app.add_option("--count", o.count, "waypoints to plan")->capture_default_str();
+        app.add_option("--waypoint-spacing", o.spacing_mm, "mm between planned waypoints")
+            ->capture_default_str();
+        app.add_option("--direction", o.direction, "DX,DY of the planned trajectory")
+            ->capture_default_str();
+        app.add_option("--start", o.start,
+                       "X,Y (mm) of the first planned waypoint (default: centred)");
+        app.add_option("--policy", o.policy, "a saved policy directory (tactile rl train)");
+        app.add_option("--controller", o.controller, "without --policy: integral or proportional")
+            ->capture_default_str();
+        app.add_option("--gain", o.gain, "the baseline's gain per 100 counts")
+            ->capture_default_str();
+        app.add_option("--bias", o.bias, "the proportional baseline's a0")->capture_default_str();
+        app.add_option("--band-min", o.band_min, "counts")->capture_default_str();
+        app.add_option("--band-max", o.band_max, "counts")->capture_default_str();
+        app.add_option("--settle", o.settle, "readings in the band that end a waypoint")
+            ->capture_default_str();
+        app.add_option("--max-steps", o.max_steps, "control steps per waypoint")
+            ->capture_default_str();
+        app.add_option("--step", o.step_mm, "mm, Eq 4.24's step")->capture_default_str();
+        app.add_option("--period", o.period_s, "s per control step (the servo goal's duration)")
+            ->capture_default_str();
+        app.add_option("--approach", o.approach_mm, "mm out along the normal before a waypoint")
+            ->capture_default_str();
+        app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
+        app.add_option("--truth-surface", o.truth_surface,
+                       "the reference surface a simulated robot stands for: named in the plan it "
+                       "writes (for `tactile trajectory adjust`), never used for control");
+        app.add_option("--timeout", o.timeout_s, "s per servo goal (wall)")->capture_default_str();
+        app.add_option("--grace", o.grace_s,
+                       "wall s a sensor topic may lag a goal's end before it counts as silent")
+            ->capture_default_str();
+        app.add_option("--max-pause", o.max_pause_s,
+                       "s of holding a waypoint for a silent topic before giving it up")
+            ->capture_default_str();
+        app.add_option("-o,--output", o.output, "output folder (adjusted.json)")->required();
+        return [&] { return run(o); };
+      });
 }

@@ -265,30 +265,24 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "tactile_probing_node");
-  return run_node("tactile_probing_node", [&] {
-    Options o;
-    CLI::App app("tactile_probing_node: probe a grid plan over ROS and reconstruct");
-    add_master_timeout_option(app);
-    app.add_option("--grid", o.grid, "grid plan JSON")->required();
-    app.add_option("-o,--output", o.output, "output folder")->required();
-    app.add_option("--truth", o.truth,
-                   "ground-truth mesh (base frame, mm): the marker shows the signed distance "
-                   "to it instead of the GPIS sigma");
-    app.add_option("--hover-z", o.hover_z, "mm")->capture_default_str();
-    app.add_option("--lowest-z", o.lowest_z, "mm")->capture_default_str();
-    app.add_option("--retries", o.retries, "tries again per point without a contact")
-        ->capture_default_str();
-    app.add_option("--gap-retries", o.gap_retries,
-                   "and per point whose motion a silent sensor stream overlapped")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-    app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    return run(o);
-  });
+  Options o;
+  return node_main(
+      argc, argv, "tactile_probing_node", "probe a grid plan over ROS and reconstruct",
+      [&](CLI::App& app) {
+        app.add_option("--grid", o.grid, "grid plan JSON")->required();
+        app.add_option("-o,--output", o.output, "output folder")->required();
+        app.add_option("--truth", o.truth,
+                       "ground-truth mesh (base frame, mm): the marker shows the signed distance "
+                       "to it instead of the GPIS sigma");
+        app.add_option("--hover-z", o.hover_z, "mm")->capture_default_str();
+        app.add_option("--lowest-z", o.lowest_z, "mm")->capture_default_str();
+        app.add_option("--retries", o.retries, "tries again per point without a contact")
+            ->capture_default_str();
+        app.add_option("--gap-retries", o.gap_retries,
+                       "and per point whose motion a silent sensor stream overlapped")
+            ->check(CLI::NonNegativeNumber)
+            ->capture_default_str();
+        app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
+        return [&] { return run(o); };
+      });
 }

@@ -150,11 +150,23 @@ namespace {
 double g_master_timeout_s = 30.0;
 }  // namespace
 
-void add_master_timeout_option(CLI::App& app) {
-  app.add_option("--master-timeout", g_master_timeout_s,
-                 "s to wait for the ROS master before giving up")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+int node_main(int argc, char** argv, const char* name, const char* description,
+              const std::function<std::function<int()>(CLI::App&)>& options) {
+  ros::init(argc, argv, name);
+  return run_node(name, [&] {
+    CLI::App app(std::string(name) + ": " + description);
+    app.add_option("--master-timeout", g_master_timeout_s,
+                   "s to wait for the ROS master before giving up")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    const std::function<int()> body = options(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    return body();
+  });
 }
 
 void wait_for_master() {

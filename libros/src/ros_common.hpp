@@ -76,9 +76,14 @@ double wall_seconds();  // steady clock, s
 // Runs `body` and turns its errors into one line on stderr (exit 2 for bad input, 1 else).
 int run_node(const char* name, const std::function<int()>& body);
 
-// --master-timeout S on a node's command line (default 30): how long wait_for_master waits.
-void add_master_timeout_option(CLI::App& app);
-// Blocks until the ROS master at ROS_MASTER_URI answers; throws InputError("ROS master",
+// A node's main: ros::init (which takes the ROS remapping arguments out), the command line
+// "NAME: DESCRIPTION" with --master-timeout and the node's own options, which `options`
+// adds to the app before returning the node's body, then the body through run_node.
+int node_main(int argc, char** argv, const char* name, const char* description,
+              const std::function<std::function<int()>(CLI::App&)>& options);
+
+// Blocks until the ROS master at ROS_MASTER_URI answers (node_main's --master-timeout, 30 s
+// by default); throws InputError("ROS master",
 // "no master at URI within S s") after the timeout, so that a node started against a wrong
 // or dead master ends with one line instead of waiting for ever (roscpp's NodeHandle does).
 void wait_for_master();

@@ -43,7 +43,7 @@ struct Options {
   double max_gap_s = 0.1;  // stamps further apart than this (10 periods at 100 Hz): a gap
   double stall_s = 2.0;    // wall s to wait for a stream to reach a motion's end
   // The barometer's message type: FluidPressure (stamped) or Float32 (unstamped counts,
-  // given the stamp of the last IMU message: the module streams both from one loop), and
+  // each given the stamp of its IMU message: the module streams both from one loop), and
   // counts per unit of its value.
   std::string baro_type = "fluid-pressure";
   double baro_scale = 1.0;
@@ -180,12 +180,37 @@ int run(const Options& o) {
     }
   };
 
+  auto on_baro = [&](sensor_msgs::FluidPressure m) {
+    m.fluid_pressure *= o.baro_scale;
+    if (!gates.baro.accept(m)) return;
+    note(Topics::baro, m.header.stamp);
+    log.baro.push_back(m);
+    try_process();
+  };
+  // Unstamped Float32 counts: the k-th gets the k-th accepted IMU message's stamp (the
+  // module sends one barometer reading per MARG sample from one loop), whichever of the
+  // two streams arrives first; so the pairing does not depend on the arrival order.
+  const bool float32 = o.baro_type == "float32";
+  std::deque<float> unstamped;
+  std::size_t stamped = 0;
+  auto pair_baro = [&] {
+    while (!unstamped.empty() && stamped < log.imu.size()) {
+      sensor_msgs::FluidPressure p;
+      p.header.stamp = log.imu[stamped++].header.stamp;
+      p.header.frame_id = kSensorFrame;
+      p.fluid_pressure = unstamped.front();
+      unstamped.pop_front();
+      on_baro(p);
+    }
+  };
+
   const uint32_t queue = 1000000;
   auto imu = nh.subscribe<sensor_msgs::Imu>(Topics::imu, queue, [&](const auto& m) {
     if (!gates.imu.accept(*m)) return;
     note(Topics::imu, m->header.stamp);
     log.imu.push_back(*m);
     imu_wall.push_back(wall_seconds());
+    if (float32) pair_baro();
     try_process();
   });
   auto mag = nh.subscribe<sensor_msgs::MagneticField>(Topics::mag, queue, [&](const auto& m) {
@@ -200,24 +225,11 @@ int run(const Options& o) {
     log.joints.push_back(*m);
     try_process();
   });
-  auto on_baro = [&](sensor_msgs::FluidPressure m) {
-    m.fluid_pressure *= o.baro_scale;
-    if (!gates.baro.accept(m)) return;
-    note(Topics::baro, m.header.stamp);
-    log.baro.push_back(m);
-    try_process();
-  };
-  const bool float32 = o.baro_type == "float32";
   ros::Subscriber baro =
       float32 ? nh.subscribe<std_msgs::Float32>(Topics::baro, queue,
                                                 [&](const std_msgs::Float32::ConstPtr& m) {
-                                                  if (log.imu.empty())
-                                                    return;  // no stamp to give it yet
-                                                  sensor_msgs::FluidPressure p;
-                                                  p.header.stamp = log.imu.back().header.stamp;
-                                                  p.header.frame_id = kSensorFrame;
-                                                  p.fluid_pressure = m->data;
-                                                  on_baro(p);
+                                                  unstamped.push_back(m->data);
+                                                  pair_baro();
                                                 })
               : nh.subscribe<sensor_msgs::FluidPressure>(
                     Topics::baro, queue,
@@ -243,35 +255,29 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "tactile_sensing_node");
-  return run_node("tactile_sensing_node", [&] {
-    Options o;
-    CLI::App app("tactile_sensing_node: live contact detection");
-    add_master_timeout_option(app);
-    app.add_option("--grid", o.grid, "grid plan JSON")->required();
-    app.add_option("--contacts-out", o.contacts_out, "contacts CSV, rewritten on each change");
-    app.add_option("--work-dir", o.work_dir, "folder for the working bag")->capture_default_str();
-    app.add_option("--max-gap", o.max_gap_s,
-                   "s between two stamps of a topic beyond which it counts as silent")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
-    app.add_option("--baro-type", o.baro_type,
-                   "the barometer's messages: fluid-pressure (stamped) or float32 (counts, "
-                   "stamped with the last IMU message's stamp)")
-        ->check(CLI::IsMember({"fluid-pressure", "float32"}))
-        ->capture_default_str();
-    app.add_option("--baro-scale", o.baro_scale, "counts per unit of the barometer's value")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
-    app.add_option("--stall", o.stall_s,
-                   "wall s to wait for a silent topic before a motion is processed without it")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    return run(o);
-  });
+  Options o;
+  return node_main(
+      argc, argv, "tactile_sensing_node", "live contact detection", [&](CLI::App& app) {
+        app.add_option("--grid", o.grid, "grid plan JSON")->required();
+        app.add_option("--contacts-out", o.contacts_out, "contacts CSV, rewritten on each change");
+        app.add_option("--work-dir", o.work_dir, "folder for the working bag")
+            ->capture_default_str();
+        app.add_option("--max-gap", o.max_gap_s,
+                       "s between two stamps of a topic beyond which it counts as silent")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str();
+        app.add_option("--baro-type", o.baro_type,
+                       "the barometer's messages: fluid-pressure (stamped) or float32 (counts; "
+                       "the k-th gets the k-th IMU message's stamp)")
+            ->check(CLI::IsMember({"fluid-pressure", "float32"}))
+            ->capture_default_str();
+        app.add_option("--baro-scale", o.baro_scale, "counts per unit of the barometer's value")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str();
+        app.add_option("--stall", o.stall_s,
+                       "wall s to wait for a silent topic before a motion is processed without it")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str();
+        return [&] { return run(o); };
+      });
 }

@@ -311,47 +311,43 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "tactile_sim_robot");
-  return run_node("tactile_sim_robot", [&] {
-    Options o;
-    CLI::App app("tactile_sim_robot: the simulated OMX arm and tactile module over ROS");
-    add_master_timeout_option(app);
-    app.add_option("--surface", o.surface, "reference surface (tactile make-surface --list)");
-    app.add_option("--mesh", o.mesh, "or a ground-truth mesh (mm)");
-    app.add_option("--at-x", o.at_x, "mm: the footprint's centre, base x")->capture_default_str();
-    app.add_option("--at-y", o.at_y, "mm: base y")->capture_default_str();
-    app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
-    app.add_option("--seed", o.seed, "seed of the sensor models")->capture_default_str();
-    app.add_option("--device-seed", o.device_seed,
-                   "seed of the sliding module's constants (MARG biases, iron; default --seed): "
-                   "texture collect's --device-seed");
-    app.add_option("--speed", o.speed, "simulated s per wall s (0: as fast as possible)")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-    app.add_option("--subscribers", o.subscribers,
-                   "wait for this many subscribers on every sensor topic first")
-        ->capture_default_str();
-    app.add_option("--wait", o.wait_s, "s to wait for them")->capture_default_str();
-    app.add_flag("--baro-float32", o.baro_float32,
-                 "publish the barometer as unstamped std_msgs/Float32 counts");
-    app.add_option("--inject-faults", o.inject_faults,
-                   "every N-th frame also publish a NaN IMU and an out-of-order barometer "
-                   "message (robustness tests; 0: none)")
-        ->check(CLI::Range(0, 1000000))
-        ->capture_default_str();
-    app.add_option("--drop-topic", o.drop_topic,
-                   "leave this sensor topic silent for a while (robustness tests)");
-    app.add_option("--drop-at", o.drop_at, "simulated s since the first frame")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-    app.add_option("--drop-for", o.drop_for, "simulated s")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    return run(o);
-  });
+  Options o;
+  return node_main(
+      argc, argv, "tactile_sim_robot", "the simulated OMX arm and tactile module over ROS",
+      [&](CLI::App& app) {
+        app.add_option("--surface", o.surface, "reference surface (tactile make-surface --list)");
+        app.add_option("--mesh", o.mesh, "or a ground-truth mesh (mm)");
+        app.add_option("--at-x", o.at_x, "mm: the footprint's centre, base x")
+            ->capture_default_str();
+        app.add_option("--at-y", o.at_y, "mm: base y")->capture_default_str();
+        app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
+        app.add_option("--seed", o.seed, "seed of the sensor models")->capture_default_str();
+        app.add_option(
+            "--device-seed", o.device_seed,
+            "seed of the sliding module's constants (MARG biases, iron; default --seed): "
+            "texture collect's --device-seed");
+        app.add_option("--speed", o.speed, "simulated s per wall s (0: as fast as possible)")
+            ->check(CLI::NonNegativeNumber)
+            ->capture_default_str();
+        app.add_option("--subscribers", o.subscribers,
+                       "wait for this many subscribers on every sensor topic first")
+            ->capture_default_str();
+        app.add_option("--wait", o.wait_s, "s to wait for them")->capture_default_str();
+        app.add_flag("--baro-float32", o.baro_float32,
+                     "publish the barometer as unstamped std_msgs/Float32 counts");
+        app.add_option("--inject-faults", o.inject_faults,
+                       "every N-th frame also publish a NaN IMU and an out-of-order barometer "
+                       "message (robustness tests; 0: none)")
+            ->check(CLI::Range(0, 1000000))
+            ->capture_default_str();
+        app.add_option("--drop-topic", o.drop_topic,
+                       "leave this sensor topic silent for a while (robustness tests)");
+        app.add_option("--drop-at", o.drop_at, "simulated s since the first frame")
+            ->check(CLI::NonNegativeNumber)
+            ->capture_default_str();
+        app.add_option("--drop-for", o.drop_for, "simulated s")
+            ->check(CLI::NonNegativeNumber)
+            ->capture_default_str();
+        return [&] { return run(o); };
+      });
 }

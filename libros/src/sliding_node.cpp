@@ -368,33 +368,28 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "tactile_sliding_node");
-  return run_node("tactile_sliding_node", [&] {
-    Options o;
-    CLI::App app("tactile_sliding_node: slide through adjusted poses and recognise the texture");
-    add_master_timeout_option(app);
-    app.add_option("--adjusted", o.adjusted, "adjusted trajectory JSON (the pressure node's)")
-        ->required();
-    app.add_option("--model", o.model, "texture model directory (tactile texture train, LSTM)")
-        ->required();
-    app.add_option("--stride", o.stride, "frames between windows (0: the model's)")
-        ->capture_default_str();
-    app.add_option("--slide-speed", o.speed_mm_per_s, "mm/s, the slide's time_from_start")
-        ->capture_default_str();
-    app.add_option("--approach", o.approach_mm, "mm along the tool axis onto the first pose")
-        ->capture_default_str();
-    app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
-    app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
-    app.add_option("--grace", o.grace_s,
-                   "wall s without a frame after the slide's end before it stops waiting")
-        ->capture_default_str();
-    app.add_option("-o,--output", o.output, "output folder (texture.csv, slide.csv, sliding.json)")
-        ->required();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
-    return run(o);
-  });
+  Options o;
+  return node_main(
+      argc, argv, "tactile_sliding_node", "slide through adjusted poses and recognise the texture",
+      [&](CLI::App& app) {
+        app.add_option("--adjusted", o.adjusted, "adjusted trajectory JSON (the pressure node's)")
+            ->required();
+        app.add_option("--model", o.model, "texture model directory (tactile texture train, LSTM)")
+            ->required();
+        app.add_option("--stride", o.stride, "frames between windows (0: the model's)")
+            ->capture_default_str();
+        app.add_option("--slide-speed", o.speed_mm_per_s, "mm/s, the slide's time_from_start")
+            ->capture_default_str();
+        app.add_option("--approach", o.approach_mm, "mm along the tool axis onto the first pose")
+            ->capture_default_str();
+        app.add_option("--module-offset", o.module_offset, "mm")->capture_default_str();
+        app.add_option("--timeout", o.timeout_s, "s per motion (wall)")->capture_default_str();
+        app.add_option("--grace", o.grace_s,
+                       "wall s without a frame after the slide's end before it stops waiting")
+            ->capture_default_str();
+        app.add_option("-o,--output", o.output,
+                       "output folder (texture.csv, slide.csv, sliding.json)")
+            ->required();
+        return [&] { return run(o); };
+      });
 }

@@ -103,15 +103,15 @@ offline "$run"
 /usr/bin/python3 "$tmp/same_contacts.py" 1e-6 "$run/contacts.csv" "$run/offline.csv"
 
 # An unstamped barometer (std_msgs/Float32 counts, --baro-type float32): the sensing node
-# stamps each with the last IMU message's stamp and finds the stamped session's contacts
-# (float rounding of the counts, a frame either way: within 0.05 mm). The recorder takes
-# stamped messages only, so a recorded float32 session is refused.
+# gives the k-th message the k-th IMU message's stamp and finds the stamped session's
+# contacts exactly, as fast as the nodes go. The recorder takes stamped messages only, so a
+# recorded float32 session is refused.
 expect_error "baro-type: float32 works for the probing alone" "$tmp/f32bad" ros session \
   --simulated-robot --baro-type float32 --record "$tmp/f32bad/s.bag" -o "$tmp/f32bad"
-timeout 300 "$tactile" ros session --simulated-robot --surface 3 --spacing 40 --speed 4 \
+timeout 300 "$tactile" ros session --simulated-robot --surface 3 --spacing 40 --speed 0 \
   --baro-type float32 -o "$tmp/f32" >"$tmp/stdout" 2>"$tmp/stderr" ||
   { cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$tmp/f32"/logs/*.log; exit 1; }
-/usr/bin/python3 "$tmp/same_contacts.py" 0.05 "$run/contacts.csv" "$tmp/f32/contacts.csv"
+/usr/bin/python3 "$tmp/same_contacts.py" 1e-9 "$run/contacts.csv" "$tmp/f32/contacts.csv"
 
 # Bad messages: the simulated robot also sends, every 7th frame, an IMU message with a NaN
 # and a barometer message stamped one frame late. The sensing node and the recorder drop
