@@ -5,7 +5,8 @@
 # simulated robot's servo topic. The waypoints that settle hold the barometer in the band,
 # and `tactile trajectory adjust` on the same plan (the pressure env, offline) settles them
 # at the same offsets along the normal within 0.5 mm. A barometer silent for 1 s pauses
-# the plan (the arm holds) and the waypoint still settles. A saved policy runs on its Eigen
+# the plan (the arm holds) and the waypoint still settles; NaN and out-of-order messages
+# and a restarted master leave the adjustment as it was. A saved policy runs on its Eigen
 # path in the same loop; a policy for another observation size is refused before anything
 # starts. Skips when Debian's rosmaster is absent.
 set -euo pipefail
@@ -84,6 +85,25 @@ assert abs(a["offset_mm"] - b["offset_mm"]) < 0.2, (a["offset_mm"], b["offset_mm
 assert dropped["summary"]["settled"] == clean["summary"]["settled"], dropped["summary"]
 print(f"dropped barometer: waypoint {k} held {b['paused_steps']} steps, settled at "
       f"{b['offset_mm']:.2f} mm (clean {a['offset_mm']:.2f})")
+PY
+
+# Bad messages and a restarted master in one session: the robot also sends a NaN IMU
+# message and a barometer message stamped a frame late after every 7th frame, and the
+# master is stopped 3 s into the probing and started empty. The pressure node's gate drops
+# and counts the stale barometer readings; the robot registers its topics again, so the
+# pressure node, which starts after the probing, still finds them; the adjustment is the
+# clean run's.
+faulty="$tmp/faulty"
+session "$faulty" --adjust 5 --inject-faults 7 --restart-master-after 3
+grep -q "restarting the ROS master" "$tmp/stdout" || { echo "the master was not restarted"; exit 1; }
+/usr/bin/python3 - "$run/adjusted.json" "$faulty/adjusted.json" <<'PY'
+import json, sys
+clean, faulty = (json.load(open(p)) for p in sys.argv[1:])
+assert faulty["rejected_messages"]["/barometer"]["out_of_order"] > 0, faulty["rejected_messages"]
+for a, b in zip(clean["waypoints"], faulty["waypoints"]):
+    assert a["end"] == b["end"] and abs(a["offset_mm"] - b["offset_mm"]) < 1e-9, (a, b)
+print("bad messages (%d stale barometer readings rejected) and a restarted master: the same "
+      "adjustment" % faulty["rejected_messages"]["/barometer"]["out_of_order"])
 PY
 
 # A saved policy in the same loop (the tiny one controls badly: only the path is checked).

@@ -4,8 +4,9 @@
 # texture 3a, adjusts five waypoints from the start of the model's first training path,
 # slides through the settled poses (the simulated robot's sliding simulator) and classifies
 # the texture frame by frame. The live windows equal `tactile texture classify
-# --recording` on the slide's frames (slide.csv); a model for other channels and a slide
-# without adjustment are refused with one line. Skips when Debian's rosmaster is absent.
+# --recording` on the slide's frames (slide.csv), also when the robot sends NaN and
+# out-of-order messages; a model for other channels and a slide without adjustment are
+# refused with one line. Skips when Debian's rosmaster is absent.
 set -euo pipefail
 tactile=$1
 testdata=$2
@@ -56,4 +57,20 @@ sliding = json.load(open(run + "/sliding.json"))
 assert sliding["poses"] >= 2 and sliding["unmatched_messages"] == 0, sliding
 print(f"{len(live)} live windows equal the offline ones; label {t['label']} (truth 3a), "
       f"mean p {json.dumps(t['mean_probabilities'])}")
+PY
+
+# Bad messages (a NaN IMU message and a barometer message a frame late after every 7th
+# frame): the sliding node's gates drop and count them and the windows are the clean run's.
+faulty="$tmp/faulty"
+timeout 240 "$tactile" ros session --simulated-robot --surface 3a --spacing 40 --speed 0 \
+  --adjust 5 --adjust-start 100,-10 --slide-model "$model" --inject-faults 7 -o "$faulty" \
+  >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$faulty"/logs/*.log; exit 1; }
+/usr/bin/python3 - "$run" "$faulty" <<'PY'
+import json, sys
+clean, faulty = sys.argv[1], sys.argv[2]
+r = json.load(open(faulty + "/sliding.json"))["rejected_messages"]
+assert r["/imu/data_raw"]["non_finite"] > 0 and r["/barometer"]["out_of_order"] > 0, r
+assert open(clean + "/texture.csv").read() == open(faulty + "/texture.csv").read()
+print("bad messages:", json.dumps(r), "- the same windows")
 PY
