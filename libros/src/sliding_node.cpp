@@ -126,6 +126,11 @@ class FrameAssembler {
     if (q.front().header.stamp >= newest) return 0;
     q.pop_front();
     ++unmatched_;
+    // A message without partners: another topic lost that frame (a silent stream).
+    ROS_WARN_THROTTLE(1.0,
+                      "tactile_sliding_node: frames lost on a sensor topic (%zu unmatched "
+                      "messages so far); the slide goes on without them",
+                      unmatched_);
     return 1;
   }
   std::deque<sensor_msgs::Imu> imu_;

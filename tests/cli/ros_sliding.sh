@@ -5,8 +5,8 @@
 # slides through the settled poses (the simulated robot's sliding simulator) and classifies
 # the texture frame by frame. The live windows equal `tactile texture classify
 # --recording` on the slide's frames (slide.csv), also when the robot sends NaN and
-# out-of-order messages; a model for other channels and a slide without adjustment are
-# refused with one line. Skips when Debian's rosmaster is absent.
+# out-of-order messages; a magnetometer silent for 0.5 s costs its frames and a warning; a
+# model for other channels and a slide without adjustment are refused with one line. Skips when Debian's rosmaster is absent.
 set -euo pipefail
 tactile=$1
 testdata=$2
@@ -73,4 +73,28 @@ r = json.load(open(faulty + "/sliding.json"))["rejected_messages"]
 assert r["/imu/data_raw"]["non_finite"] > 0 and r["/barometer"]["out_of_order"] > 0, r
 assert open(clean + "/texture.csv").read() == open(faulty + "/texture.csv").read()
 print("bad messages:", json.dumps(r), "- the same windows")
+PY
+
+# A silent topic: the magnetometer drops out for 0.5 s in the middle of the slide. The
+# sliding node warns, its frames skip that stretch (the other topics' messages go unmatched)
+# and the slide is classified on the rest.
+at=$(/usr/bin/python3 -c "
+import csv, sys
+t = [float(r['t']) for r in csv.DictReader(open(sys.argv[1]))]
+print(t[len(t) // 2])" "$run/slide.csv")
+silent="$tmp/silent"
+timeout 240 "$tactile" ros session --simulated-robot --surface 3a --spacing 40 --speed 0 \
+  --adjust 5 --adjust-start 100,-10 --slide-model "$model" --drop-topic /imu/mag \
+  --drop-at "$at" --drop-for 0.5 -o "$silent" >"$tmp/stdout" 2>"$tmp/stderr" ||
+  { cat "$tmp/stdout" "$tmp/stderr"; tail -n 20 "$silent"/logs/*.log; exit 1; }
+grep -q "frames lost on a sensor topic" "$silent/logs/sliding_node.log" ||
+  { echo "no warning about the lost frames"; cat "$silent/logs/sliding_node.log"; exit 1; }
+/usr/bin/python3 - "$run/sliding.json" "$silent/sliding.json" <<'PY'
+import json, sys
+clean, silent = (json.load(open(p)) for p in sys.argv[1:])
+lost = clean["frames"] - silent["frames"]
+assert 55 <= lost <= 65 and silent["unmatched_messages"] >= 3 * lost, (clean, silent)
+assert silent["windows"] >= 1, silent
+print(f"silent magnetometer: {lost} frames lost, {silent['unmatched_messages']} unmatched "
+      f"messages, {silent['windows']} windows, label {silent['label']}")
 PY
