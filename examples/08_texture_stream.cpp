@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     const Series recording = read_series_csv(argv[2]);
     // The frame's columns by name: the stream picks the model's channels, the barometer and
     // the joints (for the motion filter) among them.
-    TextureStream stream(model, recording.channels, argv[1]);
+    TextureStream stream(model, recording.channels, argv[1], argv[2]);
     auto print = [&](const std::optional<TextureStreamResult>& window) {
       if (!window) return;
       std::printf("frames %lld-%lld (t %.2f s): %s", static_cast<long long>(window->first_frame),

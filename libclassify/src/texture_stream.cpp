@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "tactile/geom/error.hpp"
 
@@ -33,15 +34,34 @@ const TextureModel& streamable(const TextureModel& model, const std::string& whe
 
 }  // namespace
 
+std::string texture_window_header(const std::vector<std::string>& classes) {
+  std::string h = "first_frame,last_frame,t_end,label";
+  for (const std::string& c : classes) h += ",p_" + c;
+  return h;
+}
+
+std::string texture_window_line(std::int64_t first_frame, std::int64_t last_frame, double t_end,
+                                const Eigen::VectorXf& probabilities,
+                                const std::vector<std::string>& classes) {
+  Eigen::Index best = 0;
+  probabilities.maxCoeff(&best);
+  std::ostringstream line;
+  line << first_frame << ',' << last_frame << ',' << t_end << ','
+       << classes[static_cast<std::size_t>(best)];
+  for (Eigen::Index k = 0; k < probabilities.size(); ++k) line << ',' << probabilities[k];
+  return line.str();
+}
+
 TextureStream::TextureStream(const TextureModel& model, const std::vector<std::string>& columns,
-                             const std::string& where, int stride, Head head)
-    : model_(streamable(model, where)),
+                             const std::string& model_where, const std::string& frames_where,
+                             int stride, Head head)
+    : model_(streamable(model, model_where)),
       stream_(
           model_.network().streaming(stride > 0 ? stride : model.preprocess().window.stride, head)),
       size_(columns.size()) {
   for (const std::string& c : model_.network().channels()) {
     const int k = column_of(columns, c);
-    if (k < 0) throw InputError(where, "no column '" + c + "'");
+    if (k < 0) throw InputError(frames_where, "no column '" + c + "'");
     channel_columns_.push_back(k);
   }
   const FrameFilterOptions& filter = model_.preprocess().filter;

@@ -3,6 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "tactile/geom/contact_csv.hpp"
@@ -243,6 +246,31 @@ int pressure_observation_size(const PressureControlOptions& options) {
   return options.observe_command ? kPressureObservationSize : kPressureObservationSize - 1;
 }
 
+Obs pressure_observation(const Eigen::Vector4d& efforts, double baro_counts,
+                         const Eigen::Matrix3d& tool_rotation, double last_command_mm,
+                         const PressureControlOptions& options) {
+  Obs obs(pressure_observation_size(options));
+  obs.head<4>() = efforts;
+  obs(kBaro) = baro_counts;
+  obs.segment<3>(kGravityX) = tool_rotation.transpose() * Eigen::Vector3d(0.0, 0.0, -1.0);
+  if (options.observe_command) obs(kCommand) = last_command_mm / options.step_mm;
+  return obs;
+}
+
+void read_trained_env_variant(const std::string& policy_directory,
+                              PressureControlOptions& options) {
+  const std::filesystem::path path = std::filesystem::path(policy_directory) / "env.json";
+  std::ifstream in(path);
+  if (!in) return;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    options.incremental = j.value("incremental", false);
+    options.observe_command = !j.value("thesis_observation", false);
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path.string(), "not valid JSON");
+  }
+}
+
 PressureControlEnv::PressureControlEnv(std::shared_ptr<const PressureSurface> surface,
                                        const PressureControlOptions& options)
     : surface_(std::move(surface)),
@@ -296,14 +324,8 @@ Obs PressureControlEnv::observe(double offset_mm, const Contact& contact, double
       contact.force_direction;
   // The recordings' sign (probing_simulator.cpp): what the motors supply to hold still.
   const Eigen::Vector4d efforts = -(arm_.joint_efforts(q, force) + arm_.gravity_efforts(q));
-  const Eigen::Vector3d gravity_in_tool =
-      arm_.forward(q).rotation.transpose() * Eigen::Vector3d(0.0, 0.0, -1.0);
-  Obs obs(observation_space_.size());
-  obs.head<4>() = efforts;
-  obs(kBaro) = barometer_->read(contact.baro_counts, steps_ * options_.control_period_s);
-  obs.segment<3>(kGravityX) = gravity_in_tool;
-  if (options_.observe_command) obs(kCommand) = last_command_ / options_.step_mm;
-  return obs;
+  const double baro = barometer_->read(contact.baro_counts, steps_ * options_.control_period_s);
+  return pressure_observation(efforts, baro, arm_.forward(q).rotation, last_command_, options_);
 }
 
 std::pair<Obs, Info> PressureControlEnv::reset(std::uint64_t seed) {

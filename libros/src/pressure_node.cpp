@@ -20,12 +20,12 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 
 #include "master_watch.hpp"
 #include "ros_common.hpp"
 #include "stream_gate.hpp"
+#include "tactile/eval/distance_stats.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/contact_csv.hpp"
 #include "tactile/geom/error.hpp"
@@ -69,16 +69,16 @@ struct Options {
   std::string output;
 };
 
-// The controller and the observation variant it was trained on.
+// The controller and the env variant it was trained on (the observation, the command).
 struct Controller {
   std::function<rl::Action(const rl::Obs&)> act;
-  bool observe_command = true;
-  bool incremental = false;
+  rl::PressureControlOptions env;
   nlohmann::json description;
 };
 
 Controller load_controller(const Options& o) {
   Controller c;
+  c.env.step_mm = o.step_mm;
   if (o.policy.empty()) {
     if (o.controller == "integral") {
       rl::IntegralPressureController i;
@@ -97,16 +97,8 @@ Controller load_controller(const Options& o) {
     return c;
   }
   auto policy = std::make_shared<const rl::SavedPolicy>(rl::SavedPolicy::load(o.policy));
-  const std::filesystem::path env_path = std::filesystem::path(o.policy) / "env.json";
-  if (std::ifstream in(env_path); in) {
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (!j.is_object()) throw InputError(env_path.string(), "not valid JSON");
-    c.incremental = j.value("incremental", false);
-    c.observe_command = !j.value("thesis_observation", false);
-  }
-  rl::PressureControlOptions env;
-  env.observe_command = c.observe_command;
-  const int expected = rl::pressure_observation_size(env);
+  rl::read_trained_env_variant(o.policy, c.env);
+  const int expected = rl::pressure_observation_size(c.env);
   if (policy->observation_size() != expected || policy->action_size() != 1) {
     throw InputError(o.policy, "a policy for observations of size " +
                                    std::to_string(policy->observation_size()) + " and " +
@@ -115,7 +107,7 @@ Controller load_controller(const Options& o) {
                                    " and takes 1");
   }
   c.act = [policy](const rl::Obs& obs) { return policy->act(obs); };
-  c.description = {{"kind", "policy"}, {"policy", o.policy}, {"incremental", c.incremental}};
+  c.description = {{"kind", "policy"}, {"policy", o.policy}, {"incremental", c.env.incremental}};
   return c;
 }
 
@@ -149,7 +141,14 @@ rl::TrajectoryPlanFile waypoints(const Options& o, const std::string& plan_out) 
   const nlohmann::json source = {{"contacts", o.contacts}, {"method", "hermite"}};
   std::filesystem::create_directories(std::filesystem::path(plan_out).parent_path());
   rl::write_trajectory_plan(plan_out, planned, plan, truth.dump(), source.dump());
-  return rl::read_trajectory_plan(plan_out);
+  rl::TrajectoryPlanFile file;
+  file.module_offset_mm = o.module_offset;
+  file.truth_reference = o.truth_surface;
+  for (const rl::PlannedWaypoint& w : planned) {
+    file.points.push_back(w.on_estimate.point);
+    file.normals.push_back(w.on_estimate.normal);
+  }
+  return file;
 }
 
 // The state of the arm when a servo goal has ended: the sensor messages of its last frame.
@@ -205,23 +204,8 @@ class Arm {
 
   // Sends the servo path and waits for its end and for both sensor topics to reach it.
   Reading move(const std::vector<Eigen::Vector4d>& points, const std::vector<double>& times) {
-    trajectory_msgs::JointTrajectory goal;
-    goal.header.stamp = ros::Time::now();
-    goal.joint_names = {"joint1", "joint2", "joint3", "joint4"};
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      trajectory_msgs::JointTrajectoryPoint p;
-      for (int i = 0; i < 4; ++i) p.positions.push_back(points[k][i]);
-      p.time_from_start = ros::Duration(times[k]);
-      goal.points.push_back(p);
-    }
-    goal_.publish(goal);
-    if (!wait_for([&] { return !done_.empty(); }, timeout_s_)) {
-      throw InputError("ROS", "the robot did not finish a servo goal within " +
-                                  std::to_string(timeout_s_) + " s");
-    }
-    const std_msgs::Header done = done_.front();
-    done_.pop_front();
-    if (done.frame_id != "ok") throw InputError("robot", done.frame_id);
+    goal_.publish(joint_trajectory(points, times));
+    const std_msgs::Header done = take_motion_end(done_, timeout_s_, "a servo goal");
     // A topic that has not reached the goal's end within the grace is silent: the reading
     // is incomplete (the caller holds the pose until it is back).
     Reading r;
@@ -253,23 +237,10 @@ class Arm {
   ros::Subscriber joints_sub_, baro_sub_, done_sub_;
 };
 
-// The pressure env's observation (PressureObservation) from a reading; gravity in the tool
-// frame from the measured joints' forward kinematics, as the env computes it.
-rl::Obs observe(const Reading& r, double command_mm, const Options& o, const Controller& c,
-                const sense::OpenManipulatorX& arm) {
-  rl::Obs obs(c.observe_command ? rl::kPressureObservationSize : rl::kPressureObservationSize - 1);
-  obs.head<4>() = r.efforts;
-  obs(rl::kBaro) = r.baro;
-  obs.segment<3>(rl::kGravityX) =
-      arm.forward(r.joints).rotation.transpose() * Eigen::Vector3d(0.0, 0.0, -1.0);
-  if (c.observe_command) obs(rl::kCommand) = command_mm / o.step_mm;
-  return obs;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * v.size())))];
+// Median and p99 of a latency series (0 when empty).
+nlohmann::json median_p99(const std::vector<double>& v, const std::string& name) {
+  const eval::DistanceStats s = eval::compute_stats(v);
+  return {{name + "_median", v.empty() ? 0.0 : s.p50}, {name + "_p99", v.empty() ? 0.0 : s.p99}};
 }
 
 // Seconds for a joint-space move at a gentle 0.5 rad/s on the joint that moves most.
@@ -306,9 +277,11 @@ class WaypointAdjuster {
     std::string end = "step cap";
     nlohmann::json log = nlohmann::json::array();
     while (steps < o_.max_steps && r.complete && ros::ok()) {
-      const double a = act(observe(r, command, o_, controller_, arm_));
+      // The env's observation; gravity in the tool frame of the measured joints' pose.
+      const double a = act(rl::pressure_observation(
+          r.efforts, r.baro, arm_.forward(r.joints).rotation, command, controller_.env));
       // Eq 4.24 (the incremental variant moves from the last command, within two steps).
-      command = controller_.incremental
+      command = controller_.env.incremental
                     ? std::clamp(command + o_.step_mm * a, -2.0 * o_.step_mm, 2.0 * o_.step_mm)
                     : o_.step_mm * a;
       const double sent = wall_seconds();
@@ -361,13 +334,12 @@ class WaypointAdjuster {
 
   const Reading& last_reading() const { return last_; }
   nlohmann::json latency() const {
-    return {{"act_us_median", percentile(act_us_, 0.5)},
-            {"act_us_p99", percentile(act_us_, 0.99)},
-            {"step_wall_s_median", percentile(step_wall_s_, 0.5)},
-            {"step_wall_s_p99", percentile(step_wall_s_, 0.99)},
-            {"what",
-             "act: the controller's evaluation per step; step_wall: goal sent to its last "
-             "frame's sensor messages received (the robot's motion at --speed included)"}};
+    nlohmann::json j = median_p99(act_us_, "act_us");
+    j.update(median_p99(step_wall_s_, "step_wall_s"));
+    j["what"] =
+        "act: the controller's evaluation per step; step_wall: goal sent to its last frame's "
+        "sensor messages received (the robot's motion at --speed included)";
+    return j;
   }
 
  private:

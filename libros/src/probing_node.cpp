@@ -50,13 +50,6 @@ struct Options {
   double duration_s = 2.0;   // time_from_start of the hover point
 };
 
-trajectory_msgs::JointTrajectoryPoint point(const Eigen::Vector4d& q, double t) {
-  trajectory_msgs::JointTrajectoryPoint p;
-  for (int i = 0; i < 4; ++i) p.positions.push_back(q[i]);
-  p.time_from_start = ros::Duration(t);
-  return p;
-}
-
 // What the marker's colours show: one value per vertex and the range of the colour map.
 struct VertexColouring {
   std::string what;  // "signed_distance_mm" or "gpis_sigma_mm"
@@ -163,12 +156,9 @@ int run(const Options& o) {
       for (int attempt = 0; !ok && misses <= o.retries && ros::ok(); ++attempt) {
         const sense::IkResult hover = arm.inverse({xy.x(), xy.y(), o.hover_z}, M_PI_2);
         const sense::IkResult low = arm.inverse({xy.x(), xy.y(), o.lowest_z}, M_PI_2);
-        trajectory_msgs::JointTrajectory goal;
-        goal.header.stamp = ros::Time::now();
-        goal.joint_names = {"joint1", "joint2", "joint3", "joint4"};
-        goal.points = {point(hover.joints, o.duration_s), point(low.joints, 2.0 * o.duration_s)};
         const double sent = wall_seconds();
-        goal_pub.publish(goal);
+        goal_pub.publish(
+            joint_trajectory({hover.joints, low.joints}, {o.duration_s, 2.0 * o.duration_s}));
         ++motions;
         if (!wait_for([&] { return !events.empty(); }, o.timeout_s)) {
           throw InputError("ROS", "no contact event from the sensing node within " +

@@ -194,4 +194,31 @@ bool wait_for(const std::function<bool()>& ready, double timeout_s) {
   return ready();
 }
 
+trajectory_msgs::JointTrajectory joint_trajectory(const std::vector<Eigen::Vector4d>& points,
+                                                  const std::vector<double>& times_s) {
+  trajectory_msgs::JointTrajectory goal;
+  goal.header.stamp = ros::Time::now();
+  goal.joint_names = {"joint1", "joint2", "joint3", "joint4"};
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    trajectory_msgs::JointTrajectoryPoint p;
+    for (int i = 0; i < 4; ++i) p.positions.push_back(points[k][i]);
+    p.time_from_start = ros::Duration(times_s[k]);
+    goal.points.push_back(p);
+  }
+  return goal;
+}
+
+std_msgs::Header take_motion_end(std::deque<std_msgs::Header>& reports, double timeout_s,
+                                 const std::string& what) {
+  if (!wait_for([&] { return !reports.empty(); }, timeout_s)) {
+    std::ostringstream s;
+    s << "the robot did not finish " << what << " within " << timeout_s << " s";
+    throw InputError("ROS", s.str());
+  }
+  const std_msgs::Header h = reports.front();
+  reports.pop_front();
+  if (h.frame_id != "ok") throw InputError("robot", h.frame_id);
+  return h;
+}
+
 }  // namespace tactile::ros_nodes

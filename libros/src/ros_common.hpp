@@ -8,8 +8,12 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/MagneticField.h>
+#include <std_msgs/Header.h>
+#include <trajectory_msgs/JointTrajectory.h>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <deque>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -90,5 +94,15 @@ void wait_for_master();
 
 // Waits (spinning) until `ready` holds; false after timeout_s wall seconds or shutdown.
 bool wait_for(const std::function<bool()>& ready, double timeout_s);
+
+// A goal for the arm: joints 1..4 of each point (rad) reached at times_s[k] from the start.
+trajectory_msgs::JointTrajectory joint_trajectory(const std::vector<Eigen::Vector4d>& points,
+                                                  const std::vector<double>& times_s);
+
+// Waits for the robot's report of a motion's end (its stamp: the motion's last frame) on a
+// queue its callback fills, and takes it. Throws InputError("ROS", "the robot did not
+// finish WHAT within S s") on time-out, InputError("robot", ...) when it reports an error.
+std_msgs::Header take_motion_end(std::deque<std_msgs::Header>& reports, double timeout_s,
+                                 const std::string& what);
 
 }  // namespace tactile::ros_nodes

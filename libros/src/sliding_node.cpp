@@ -8,6 +8,7 @@
 // Each completed window's class probabilities go out on /tactile/texture as JSON and into
 // texture.csv; slide.csv holds the frames, sliding.json sums the run up. doc/ros.md, "Sliding
 // node".
+#include <ros/callback_queue.h>
 #include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <trajectory_msgs/JointTrajectory.h>
@@ -140,20 +141,6 @@ class FrameAssembler {
   std::size_t unmatched_ = 0;
 };
 
-trajectory_msgs::JointTrajectory trajectory(const std::vector<Eigen::Vector4d>& points,
-                                            const std::vector<double>& times) {
-  trajectory_msgs::JointTrajectory goal;
-  goal.header.stamp = ros::Time::now();
-  goal.joint_names = {"joint1", "joint2", "joint3", "joint4"};
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    trajectory_msgs::JointTrajectoryPoint p;
-    for (int i = 0; i < 4; ++i) p.positions.push_back(points[k][i]);
-    p.time_from_start = ros::Duration(times[k]);
-    goal.points.push_back(p);
-  }
-  return goal;
-}
-
 // The slide's times: the straight-line distances between the poses' contact points at the
 // sliding speed (time_from_start for a real arm; the simulator slides at its own 6 mm/s).
 std::vector<double> slide_times(const std::vector<Eigen::Vector4d>& poses,
@@ -171,22 +158,12 @@ std::vector<double> slide_times(const std::vector<Eigen::Vector4d>& poses,
   return times;
 }
 
-// Text that reads back as the same double (17 significant digits).
-std::string number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
-nlohmann::json window_json(const classify::TextureStreamResult& r,
-                           const std::vector<std::string>& classes) {
-  nlohmann::json p = nlohmann::json::object();
-  for (std::size_t c = 0; c < classes.size(); ++c) p[classes[c]] = r.probabilities[c];
-  return {{"t_end", r.t_end - kSimulatedEpoch},
-          {"first_frame", r.first_frame},
-          {"last_frame", r.last_frame},
-          {"label", classes[static_cast<std::size_t>(r.label)]},
-          {"probabilities", p}};
+// {"class": value, ...}
+nlohmann::json per_class(const Eigen::VectorXd& values, const std::vector<std::string>& classes) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t c = 0; c < classes.size(); ++c)
+    j[classes[c]] = values[static_cast<Eigen::Index>(c)];
+  return j;
 }
 
 int run(const Options& o) {
@@ -194,7 +171,7 @@ int run(const Options& o) {
   const classify::TextureModel model = classify::TextureModel::load(o.model);
   classify::TextureStream stream(model, frame_columns(),
                                  (std::filesystem::path(o.model) / "preprocess.json").string(),
-                                 o.stride);
+                                 "the sensor topics", o.stride);
   sense::OmxGeometry geometry;
   geometry.module_offset_mm = o.module_offset;
   const sense::OpenManipulatorX arm(geometry);
@@ -243,32 +220,21 @@ int run(const Options& o) {
     throw InputError("ROS", std::string("no robot on ") + Topics::slide + " within " +
                                 std::to_string(o.timeout_s) + " s");
   }
-  auto await = [&](std::deque<std_msgs::Header>& done, const char* what) {
-    if (!wait_for([&] { return !done.empty(); }, o.timeout_s)) {
-      throw InputError("ROS", std::string("the robot did not finish the ") + what + " within " +
-                                  std::to_string(o.timeout_s) + " s");
-    }
-    const std_msgs::Header h = done.front();
-    done.pop_front();
-    if (h.frame_id != "ok") throw InputError("robot", h.frame_id);
-    return h;
-  };
   // Onto the first pose along the tool axis, from above it.
   const sense::ToolPose first = arm.forward(poses.front());
   const Eigen::Vector3d up = sense::module_axes(first).col(2);
   const Eigen::Vector4d above =
       arm.inverse(first.position + o.approach_mm * up, first.pitch).joints;
-  servo.publish(trajectory({above, poses.front()}, {1.0, 2.0}));
-  await(servo_done, "approach");
+  servo.publish(joint_trajectory({above, poses.front()}, {1.0, 2.0}));
+  take_motion_end(servo_done, o.timeout_s, "the approach");
   wait_for([] { return false; }, 0.2);  // the approach's frames: not part of the slide
   while (frames.next()) {
   }
   const double sent = wall_seconds();
-  slide.publish(trajectory(poses, slide_times(poses, arm, o.speed_mm_per_s)));
+  slide.publish(joint_trajectory(poses, slide_times(poses, arm, o.speed_mm_per_s)));
 
-  std::string csv = "first_frame,last_frame,t_end,label";
-  for (const std::string& c : stream.classes()) csv += ",p_" + c;
-  csv += "\n";
+  const std::vector<std::string>& classes = stream.classes();
+  std::string csv = classify::texture_window_header(classes) + "\n";
   nlohmann::json windows = nlohmann::json::array();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(stream.classes().size()));
   std::size_t received = 0;
@@ -276,47 +242,45 @@ int run(const Options& o) {
   double last_wall = wall_seconds();
   auto take = [&](const std::optional<classify::TextureStreamResult>& r) {
     if (!r) return;
-    nlohmann::json w = window_json(*r, stream.classes());
+    const double t_end = r->t_end - kSimulatedEpoch;
     sum += r->probabilities.cast<double>();
-    // The running mean over the windows so far: what the slide says up to now.
-    nlohmann::json running = nlohmann::json::object();
-    for (std::size_t c = 0; c < stream.classes().size(); ++c) {
-      running[stream.classes()[c]] =
-          sum[static_cast<Eigen::Index>(c)] / static_cast<double>(windows.size() + 1);
-    }
-    w["running_mean"] = running;
+    const nlohmann::json w = {
+        {"t_end", t_end},
+        {"first_frame", r->first_frame},
+        {"last_frame", r->last_frame},
+        {"label", classes[static_cast<std::size_t>(r->label)]},
+        {"probabilities", per_class(r->probabilities.cast<double>(), classes)},
+        // The running mean over the windows so far: what the slide says up to now.
+        {"running_mean", per_class(sum / static_cast<double>(windows.size() + 1), classes)}};
     std_msgs::String msg;
     msg.data = w.dump();
     texture.publish(msg);
     windows.push_back(w);
-    csv += std::to_string(r->first_frame) + "," + std::to_string(r->last_frame) + "," +
-           std::to_string(w.at("t_end").get<double>()) + "," + w.at("label").get<std::string>();
-    for (Eigen::Index c = 0; c < r->probabilities.size(); ++c)
-      csv += "," + std::to_string(r->probabilities[c]);
-    csv += "\n";
+    csv += classify::texture_window_line(r->first_frame, r->last_frame, t_end, r->probabilities,
+                                         classes) +
+           "\n";
   };
-  // The slide as a series CSV (doc/formats.md): `tactile texture classify --recording` on it
-  // gives texture.csv's windows.
-  std::string series = "t";
-  for (const std::string& c : frame_columns()) series += "," + c;
-  series += "\n";
+  // The slide's frames, for slide.csv: `tactile texture classify --recording` on it gives
+  // texture.csv's windows.
+  std::vector<double> frame_t;
+  std::vector<Eigen::VectorXd> frame_values;
   auto drain = [&] {
     while (auto f = frames.next()) {
       ++received;
       last_t = f->first;
       last_wall = wall_seconds();
-      series += number(f->first - kSimulatedEpoch);
-      for (Eigen::Index k = 0; k < f->second.size(); ++k) series += "," + number(f->second[k]);
-      series += "\n";
+      frame_t.push_back(f->first - kSimulatedEpoch);
+      frame_values.push_back(f->second);
       take(stream.push(f->first, f->second));
     }
   };
   std::optional<std_msgs::Header> end;
   const double deadline = wall_seconds() + o.timeout_s;
   while (ros::ok() && wall_seconds() < deadline) {
-    ros::spinOnce();
+    // The queued callbacks, or a wait of up to 10 ms for one (as wait_for).
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
     drain();
-    if (!end && !slide_done.empty()) end = await(slide_done, "slide");
+    if (!end && !slide_done.empty()) end = take_motion_end(slide_done, 0.0, "the slide");
     // Done once the slide has ended and its last frame has come in on every topic, or
     // when no frame has come for --grace s after its end (a topic silent at the end).
     if (end && last_t >= end->stamp.toSec() - 1e-6) break;
@@ -327,7 +291,6 @@ int run(const Options& o) {
           o.grace_s, frames.unmatched());
       break;
     }
-    ros::WallDuration(0.001).sleep();
   }
   if (!end) throw InputError("ROS", "the robot did not finish the slide");
   take(stream.finish());
@@ -339,9 +302,15 @@ int run(const Options& o) {
   Eigen::Index best = 0;
   const Eigen::VectorXd mean = sum / static_cast<double>(windows.size());
   mean.maxCoeff(&best);
-  nlohmann::json mean_json = nlohmann::json::object();
-  for (std::size_t c = 0; c < stream.classes().size(); ++c)
-    mean_json[stream.classes()[c]] = mean[static_cast<Eigen::Index>(c)];
+  classify::Series series;
+  series.name = "slide";
+  series.channels = frame_columns();
+  series.t =
+      Eigen::Map<const Eigen::VectorXd>(frame_t.data(), static_cast<Eigen::Index>(frame_t.size()));
+  series.values.resize(static_cast<Eigen::Index>(frame_values.size()),
+                       static_cast<Eigen::Index>(series.channels.size()));
+  for (std::size_t i = 0; i < frame_values.size(); ++i)
+    series.values.row(static_cast<Eigen::Index>(i)) = frame_values[i].transpose();
   std::filesystem::create_directories(o.output);
   const std::filesystem::path dir(o.output);
   const nlohmann::json report = {{"model", o.model},
@@ -352,8 +321,8 @@ int run(const Options& o) {
                                  {"unmatched_messages", frames.unmatched()},
                                  {"rejected_messages", gates.counts()},
                                  {"windows", windows.size()},
-                                 {"mean_probabilities", mean_json},
-                                 {"label", stream.classes()[static_cast<std::size_t>(best)]},
+                                 {"mean_probabilities", per_class(mean, classes)},
+                                 {"label", classes[static_cast<std::size_t>(best)]},
                                  {"wall_s", wall_seconds() - sent}};
   geom::StagedOutputs outputs;  // both files or neither
   outputs.stage((dir / "texture.csv").string(),
@@ -361,7 +330,7 @@ int run(const Options& o) {
   outputs.stage((dir / "sliding.json").string(),
                 [&](const std::string& tmp) { std::ofstream(tmp) << report.dump(2) << "\n"; });
   outputs.stage((dir / "slide.csv").string(),
-                [&](const std::string& tmp) { std::ofstream(tmp) << series; });
+                [&](const std::string& tmp) { classify::write_series_csv(tmp, series); });
   outputs.commit();
   std::printf("%zu windows over %zu frames: '%s' (mean probability %.3f) -> %s\n", windows.size(),
               received, report.at("label").get<std::string>().c_str(), mean[best],

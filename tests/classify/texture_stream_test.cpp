@@ -58,7 +58,7 @@ TEST(TextureStream, GivesTheWindowedPathsWindowsThroughBothFilters) {
     const Series s = filtered_series();
     const WindowSet windows = make_windows(s, model.channels(), model.preprocess());
     const Eigen::MatrixXf expected = model.probabilities(windows);
-    TextureStream stream(model, s.channels, "test");
+    TextureStream stream(model, s.channels, "model", "frames");
     const std::vector<TextureStreamResult> got = stream_all(stream, s);
     ASSERT_EQ(static_cast<Eigen::Index>(got.size()), expected.rows()) << decimation;
     ASSERT_GT(got.size(), 3u);
@@ -75,8 +75,8 @@ TEST(TextureStream, GivesTheWindowedPathsWindowsThroughBothFilters) {
 
 TEST(TextureStream, RefusesMissingColumnsAndBadFrames) {
   const TextureModel model = tiny_lstm(1);
-  EXPECT_THROW(TextureStream(model, {"c0", "baro"}, "test"), InputError);  // no c1
-  TextureStream stream(model, {"c0", "c1"}, "test");
+  EXPECT_THROW(TextureStream(model, {"c0", "baro"}, "model", "frames"), InputError);  // no c1
+  TextureStream stream(model, {"c0", "c1"}, "model", "frames");
   EXPECT_THROW(stream.push(0.0, Eigen::VectorXd::Zero(3)), InputError);
   EXPECT_THROW(stream.push(0.0, Eigen::Vector2d(NAN, 0.0)), InputError);
   stream.push(0.0, Eigen::Vector2d(0.1, 0.2));

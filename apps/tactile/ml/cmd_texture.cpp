@@ -555,22 +555,6 @@ struct ClassifyFlags {
   bool stream_stdin = false;
 };
 
-std::string result_line(std::int64_t first, std::int64_t last, double t, const Eigen::VectorXf& p,
-                        const std::vector<std::string>& classes) {
-  Eigen::Index best = 0;
-  p.maxCoeff(&best);
-  std::ostringstream line;
-  line << first << ',' << last << ',' << t << ',' << classes[static_cast<std::size_t>(best)];
-  for (Eigen::Index k = 0; k < p.size(); ++k) line << ',' << p[k];
-  return line.str();
-}
-
-std::string result_header(const std::vector<std::string>& classes) {
-  std::string h = "first_frame,last_frame,t_end,label";
-  for (const std::string& c : classes) h += ",p_" + c;
-  return h;
-}
-
 // Streams a series CSV (header `t,<channels...>`) from stdin through a TextureStream (the
 // model's frame filters, decimation and LSTM): one line per completed window on stdout.
 int run_stream(const ClassifyFlags& f, const TextureModel& texture_model, int stride) {
@@ -583,16 +567,13 @@ int run_stream(const ClassifyFlags& f, const TextureModel& texture_model, int st
     throw InputError("stdin", "the first column is not t");
   const std::vector<std::string> columns(header.begin() + 1, header.end());
   // The model's problems name its preprocess.json, a missing column names stdin.
-  for (const std::string& c : texture_model.channels())
-    if (std::find(columns.begin(), columns.end(), c) == columns.end())
-      throw InputError("stdin", "no column '" + c + "'");
   TextureStream stream(texture_model, columns, (fs::path(f.model) / "preprocess.json").string(),
-                       stride, parse_head(f.head));
-  std::printf("%s\n", result_header(texture_model.classes()).c_str());
+                       "stdin", stride, parse_head(f.head));
+  std::printf("%s\n", texture_window_header(texture_model.classes()).c_str());
   auto print = [&](const std::optional<TextureStreamResult>& r) {
     if (!r) return;
-    std::printf("%s\n", result_line(r->first_frame, r->last_frame, r->t_end, r->probabilities,
-                                    texture_model.classes())
+    std::printf("%s\n", texture_window_line(r->first_frame, r->last_frame, r->t_end,
+                                            r->probabilities, texture_model.classes())
                             .c_str());
     std::fflush(stdout);
   };
@@ -639,14 +620,14 @@ int run_classify(const ClassifyFlags& f) {
   std::vector<double> usable_t;
   for (Eigen::Index i = 0; i < s.frames(); ++i)
     if (keep[static_cast<std::size_t>(i)]) usable_t.push_back(s.t[i]);
-  std::string text = result_header(model.classes()) + "\n";
+  std::string text = texture_window_header(model.classes()) + "\n";
   Eigen::VectorXf mean = Eigen::VectorXf::Zero(prob.cols());
   for (Eigen::Index i = 0; i < prob.rows(); ++i) {
     // In usable (not decimated) frames: a decimated frame spans `decimation` of them.
     const std::int64_t first = i * stride * p.decimation;
     const std::int64_t last = (i * stride + window_length) * p.decimation - 1;
-    text += result_line(first, last, usable_t[static_cast<std::size_t>(last)],
-                        prob.row(i).transpose(), model.classes()) +
+    text += texture_window_line(first, last, usable_t[static_cast<std::size_t>(last)],
+                                prob.row(i).transpose(), model.classes()) +
             "\n";
     mean += prob.row(i).transpose() / static_cast<float>(prob.rows());
   }

@@ -1,8 +1,5 @@
 #include "pressure_controller_cli.hpp"
 
-#include <filesystem>
-#include <fstream>
-
 #include "tactile/geom/error.hpp"
 
 namespace tactile::cli {
@@ -28,25 +25,6 @@ void add_controller_options(CLI::App& app, ControllerSettings& s) {
       ->capture_default_str();
 }
 
-namespace {
-
-// The env variant a policy was trained on: DIR/env.json's "incremental" and
-// "thesis_observation" (written by `tactile rl train`); the defaults when absent.
-void trained_env_variant(const std::string& directory, rl::PressureControlOptions& env) {
-  const std::filesystem::path path = std::filesystem::path(directory) / "env.json";
-  std::ifstream in(path);
-  if (!in) return;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    env.incremental = j.value("incremental", false);
-    env.observe_command = !j.value("thesis_observation", false);
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(path.string(), "not valid JSON");
-  }
-}
-
-}  // namespace
-
 LoadedController load_controller(const ControllerSettings& s,
                                  std::shared_ptr<const rl::PressureSurface> surface) {
   if (s.policy.empty() == s.controller.empty()) {
@@ -71,7 +49,7 @@ LoadedController load_controller(const ControllerSettings& s,
     return out;
   }
   out.policy = std::make_shared<const rl::SavedPolicy>(rl::SavedPolicy::load(s.policy));
-  trained_env_variant(s.policy, out.adjustment.env);
+  rl::read_trained_env_variant(s.policy, out.adjustment.env);
   const rl::PressureControlEnv env(std::move(surface), out.adjustment.env);
   if (out.policy->observation_size() != env.observation_space().size() ||
       out.policy->action_size() != env.action_space().size()) {

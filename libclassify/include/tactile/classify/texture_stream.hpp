@@ -26,14 +26,24 @@ struct TextureStreamResult {
   int label = 0;                  // argmax
 };
 
+// The window lines of `tactile texture classify` (doc/texture.md): the header
+// `first_frame,last_frame,t_end,label,p_<class>...` and one line per window, the label
+// being the class of highest probability.
+std::string texture_window_header(const std::vector<std::string>& classes);
+std::string texture_window_line(std::int64_t first_frame, std::int64_t last_frame, double t_end,
+                                const Eigen::VectorXf& probabilities,
+                                const std::vector<std::string>& classes);
+
 class TextureStream {
  public:
   // `columns`: the names of a frame's values in order (e.g. a series CSV's header without
   // t); they must hold the model's channels. stride <= 0: the model's. Throws
-  // InputError(where, ...) for a model that cannot stream (not an LSTM, centred windows, a
-  // normalisation that needs the whole window) and for a channel missing from `columns`.
+  // InputError(model_where, ...) for a model that cannot stream (not an LSTM, centred
+  // windows, a normalisation that needs the whole window) and InputError(frames_where, "no
+  // column 'X'") for a channel missing from `columns`.
   TextureStream(const TextureModel& model, const std::vector<std::string>& columns,
-                const std::string& where, int stride = 0, Head head = Head::Plain);
+                const std::string& model_where, const std::string& frames_where, int stride = 0,
+                Head head = Head::Plain);
 
   // One frame at time t (s, increasing): returns the window that the frame decided one
   // frame ago completes, if any. Throws InputError("stream", ...) for a frame of the wrong

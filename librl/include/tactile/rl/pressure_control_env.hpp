@@ -175,6 +175,20 @@ enum PressureObservation : int {
 // last command.
 int pressure_observation_size(const PressureControlOptions& options);
 
+// The observation as the env gives it, for a live controller to build the same way (the
+// ROS pressure node): the 4 joint efforts (N m), the barometer reading (counts), gravity in
+// the tool frame of the arm's pose (`tool_rotation`: ToolPose::rotation) and, when
+// options.observe_command, the last command / step_mm.
+Obs pressure_observation(const Eigen::Vector4d& efforts, double baro_counts,
+                         const Eigen::Matrix3d& tool_rotation, double last_command_mm,
+                         const PressureControlOptions& options);
+
+// The env variant a saved policy was trained on: DIR/env.json's "incremental" and
+// "thesis_observation" (written by `tactile rl train`) set options.incremental and
+// options.observe_command; left as they are when DIR has no env.json. Throws
+// InputError(DIR/env.json, "not valid JSON").
+void read_trained_env_variant(const std::string& policy_directory, PressureControlOptions& options);
+
 class PressureControlEnv : public Env {
  public:
   // Throws like PressureControlOptions::validate(), InputError for a null surface.
