@@ -28,6 +28,7 @@ if(TACTILE_WITH_CAD)  # writes STEP: the CAD part
   tactile_add_example(02_contacts_to_cad LIBS tactile::geom)
 endif()
 tactile_add_example(03_orientation LIBS tactile::sense)
+tactile_add_example(09_next_best_touch LIBS tactile::sense)
 if(TARGET tactile::sense)
   tactile_add_example(04_kinect_vs_mesh LIBS tactile::sense tactile::eval)
 endif()

@@ -81,6 +81,13 @@ std::vector<Eigen::Vector2d> area_lattice(const ProbingArea& area, double step_m
   return out;
 }
 
+sense::TouchCriterion touch_criterion(const std::string& name) {
+  if (name == "integrated") return sense::TouchCriterion::IntegratedVariance;
+  if (name == "variance") return sense::TouchCriterion::Variance;
+  throw InputError("active probing",
+                   "criterion must be integrated or variance, not '" + name + "'");
+}
+
 ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& area,
                                     double module_offset_mm, int budget,
                                     const sense::ProbingSimulationOptions& simulation,
@@ -90,6 +97,7 @@ ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& 
   if (!active && o.order != "random") {
     throw InputError("active probing", "order must be active or random, not '" + o.order + "'");
   }
+  const sense::TouchCriterion criterion = touch_criterion(o.criterion);
   if (o.seed_grid < 2) throw InputError("active probing", "the seed grid needs >= 2 x 2");
   if (budget < o.seed_grid * o.seed_grid) {
     throw InputError("active probing", "the budget " + std::to_string(budget) +
@@ -113,7 +121,7 @@ ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& 
   reach.max_tilt_rad = o.max_tilt_deg * M_PI / 180.0;
   geom::GpHyperparameters hyper;  // until the seed's fit
   sense::NextBestTouch planner(arm, run.candidates, session.hover_z(), session.lowest_z(), hyper,
-                               reach);
+                               reach, criterion);
   run.reachable = planner.reachable();
   if (std::none_of(run.reachable.begin(), run.reachable.end(), [](bool b) { return b; })) {
     throw InputError("active probing", "no candidate approach point is within the arm's reach");

@@ -2,7 +2,8 @@
 // The active-probing loop that `tactile probe --active` and `tactile experiment active`
 // share (doc/probing.md, "Active probing"): a coarse seed grid over the probing area, then
 // each next approach point chosen among candidates on a lattice over the area (active: the
-// largest GPIS posterior variance, sense::NextBestTouch; random: a seeded draw), probed in
+// largest expected reduction of the GPIS posterior variance over the footprint, or the
+// largest variance, sense::NextBestTouch; random: a seeded draw), probed in
 // the probing simulator (sense::ProbingSession: the real contact model and noise), its
 // contact extracted from the recording by the real-data code (extract_contacts).
 #include <Eigen/Core>
@@ -15,12 +16,16 @@
 #include "tactile/geom/contact.hpp"
 #include "tactile/geom/gp_implicit_surface.hpp"
 #include "tactile/geom/mesh.hpp"
+#include "tactile/sense/active_probing.hpp"
 #include "tactile/sense/probing_simulator.hpp"
 
 namespace tactile::cli {
 
 struct ActiveProbingOptions {
-  std::string order = "active";    // active | random
+  std::string order = "active";  // active | random
+  // The active order's choice: integrated (expected reduction of the integrated variance)
+  // or variance (the largest variance); sense::TouchCriterion.
+  std::string criterion = "integrated";
   std::uint64_t order_seed = 1;    // random order's generator
   int seed_grid = 3;               // seed: seed_grid x seed_grid over the area (corners included)
   double candidate_step_mm = 5.0;  // candidate lattice over the area
@@ -64,9 +69,14 @@ using CheckpointFn = std::function<void(int approaches, const std::vector<geom::
 // The candidate lattice over the area (rows along y, cols along x, both ends included).
 std::vector<Eigen::Vector2d> area_lattice(const ProbingArea& area, double step_mm);
 
+// The criterion named "integrated" or "variance"; throws InputError("active probing", ...)
+// for any other name.
+sense::TouchCriterion touch_criterion(const std::string& name);
+
 // Probes `truth` (base frame) with `budget` approaches in all (the seed's included).
 // Throws InputError("active probing", ...) for a budget below the seed's size, an area of
-// zero width, an order other than active/random, or when no candidate is reachable; and
+// zero width, an order other than active/random, a criterion other than
+// integrated/variance, or when no candidate is reachable; and
 // what the simulator throws.
 ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& area,
                                     double module_offset_mm, int budget,

@@ -113,6 +113,7 @@ int run_active_probe(const ProbeOptions& o, const geom::Mesh& mesh, const sense:
   for (bool r : run.reachable) reachable += r;
   const nlohmann::json summary = {
       {"order", probing.order},
+      {"criterion", probing.criterion},
       {"budget", budget},
       {"seed_grid", probing.seed_grid},
       {"area_mm", {{"lo", {area.lo.x(), area.lo.y()}}, {"hi", {area.hi.x(), area.hi.y()}}}},
@@ -226,14 +227,20 @@ Command add_probe_command(CLI::App& parent) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app->add_option("-o,--output", o->output, "output folder")->required();
-  app->add_flag("--active", o->active,
-                "active probing over the grid's footprint: a seed grid, then the next best "
-                "touch by GPIS posterior variance (writes contacts.csv and active.json, no plan)");
+  app->add_flag(
+      "--active", o->active,
+      "active probing over the grid's footprint: a seed grid, then the next best "
+      "touch from the GPIS posterior (--criterion; writes contacts.csv and active.json, no "
+      "plan)");
   app->add_option("--budget", o->budget,
                   "with --active: approaches in all, seed included (default: the grid's count)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--order", o->probing.order, "with --active: active or random")
       ->check(CLI::IsMember({"active", "random"}))
+      ->capture_default_str();
+  app->add_option("--criterion", o->probing.criterion,
+                  "with --active: the active order's choice, integrated (largest expected "
+                  "reduction of the variance over the footprint) or variance (largest variance)")
       ->capture_default_str();
   app->add_option("--seed-grid", o->probing.seed_grid, "with --active: seed N x N")
       ->check(CLI::Range(2, 10))

@@ -3,7 +3,8 @@
 // on it give the target C/M), then the same number of approaches in three orders, each
 // reconstructed by GPIS over the grid's footprint at checkpoints: grid (the thesis grid in
 // its serpentine visiting order), random (a 3 x 3 seed, then random reachable candidates)
-// and active (the seed, then the largest posterior variance, sense::NextBestTouch). Writes
+// and active (the seed, then the best GPIS posterior score, --criterion,
+// sense::NextBestTouch). Writes
 // RUN/active.json, RUN/active.md and a C/M-against-contacts plot per surface.
 #include <algorithm>
 #include <array>
@@ -310,7 +311,11 @@ std::string markdown(const std::vector<CaseSummary>& cases, const ActiveOptions&
      << "against the truth, by the number of approaches, for three orders: grid (the thesis "
      << "grid as the arm visits it), random (a " << o.probing.seed_grid << " x "
      << o.probing.seed_grid << " seed, then random reachable candidates) and active (the seed, "
-     << "then the largest GPIS posterior variance). Target: Hermite patches on the full grid. "
+     << "then "
+     << (o.probing.criterion == "integrated"
+             ? "the largest expected reduction of the GPIS variance over the footprint"
+             : "the largest GPIS posterior variance")
+     << "). Target: Hermite patches on the full grid. "
      << "\"to match\": the first checkpoint whose mean C/M is at most the target's (n/a: none "
      << "within the grid's count). Grid spacing " << o.settings.spacing << " mm, noise profile '"
      << o.settings.noise.profile << "'.\n\n"
@@ -434,6 +439,7 @@ ExperimentFiles run_active(const ActiveOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   timing["run_s"] = run_s;
   nlohmann::json settings = settings_json(o.settings);
+  settings["criterion"] = o.probing.criterion;
   settings["seed_grid"] = o.probing.seed_grid;
   settings["candidate_step_mm"] = o.probing.candidate_step_mm;
   settings["max_tilt_deg"] = o.probing.max_tilt_deg;
@@ -493,7 +499,7 @@ Command add_active_experiment(CLI::App& parent) {
   o->settings.eval_samples = 5000;
   CLI::App* app = parent.add_subcommand(
       "active",
-      "Active probing (GPIS posterior variance) against grid and random orders: C/M against "
+      "Active probing (from the GPIS posterior) against grid and random orders: C/M against "
       "the number of contacts on the thesis surfaces and the mug");
   add_experiment_options(*app, o->settings);
   app->add_option("--surfaces", o->surfaces, "which surfaces: 1..5 and mug, e.g. 1,mug")
@@ -504,6 +510,10 @@ Command add_active_experiment(CLI::App& parent) {
   auto fractions = std::make_shared<std::string>("0.4,0.5,0.6,0.8,1");
   app->add_option("--fractions", *fractions,
                   "checkpoints as fractions of the grid's contact count (the seed is one too)")
+      ->capture_default_str();
+  app->add_option("--criterion", o->probing.criterion,
+                  "the active order's choice: integrated (largest expected reduction of the "
+                  "GPIS variance over the footprint) or variance (largest variance)")
       ->capture_default_str();
   app->add_option("--seed-grid", o->probing.seed_grid, "seed: N x N over the grid's footprint")
       ->check(CLI::Range(2, 10))
@@ -526,6 +536,7 @@ Command add_active_experiment(CLI::App& parent) {
                 "CI size: surface 1, 1 seed, checkpoints 0.6 and 1, 2000 evaluation samples");
   return {app, [o, fractions] {
             o->fractions = parse_fractions(*fractions);
+            touch_criterion(o->probing.criterion);  // refused before any probing
             if (o->quick) {
               o->surfaces = "1";
               o->seeds = 1;

@@ -2,7 +2,6 @@
 // next-best-touch planner (active_probing.hpp).
 #include "tactile/sense/active_probing.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <string>
 #include <utility>
@@ -10,23 +9,6 @@
 #include "tactile/geom/error.hpp"
 
 namespace tactile::sense {
-namespace {
-
-// Covariance of one contact's 4 observations (value, gradient) with another's, d = p - q.
-Eigen::Matrix4d block(const geom::Matern52& k, const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-  const Eigen::Vector3d d = p - q;
-  const double r = d.norm();
-  const double g = k.g(r);
-  Eigen::Matrix4d b;
-  b(0, 0) = k.value(r);
-  b.block<1, 3>(0, 1) = g * d.transpose();
-  b.block<3, 1>(1, 0) = -g * d;
-  b.block<3, 3>(1, 1) = g * Eigen::Matrix3d::Identity() - k.h(r) * d * d.transpose();
-  return b;
-}
-
-}  // namespace
-
 bool vertical_approach_reachable(const OpenManipulatorX& arm, const Eigen::Vector2d& xy,
                                  double z_top, double z_bottom, const ReachOptions& reach) {
   if (!xy.allFinite() || !std::isfinite(z_top) || !std::isfinite(z_bottom) ||
@@ -50,93 +32,10 @@ bool vertical_approach_reachable(const OpenManipulatorX& arm, const Eigen::Vecto
   return true;
 }
 
-IncrementalGpVariance::IncrementalGpVariance(const geom::GpHyperparameters& hyper) : hyper_(hyper) {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(hyper.length_scale) || !positive(hyper.signal_std)) {
-    throw InputError("GP", "length scale and signal std must be finite and > 0");
-  }
-  if (!(hyper.value_noise >= 0.0) || !(hyper.gradient_noise >= 0.0) ||
-      !std::isfinite(hyper.value_noise) || !std::isfinite(hyper.gradient_noise)) {
-    throw InputError("GP", "noise levels must be finite and >= 0");
-  }
-  kernel_.length_scale = hyper.length_scale;
-  kernel_.signal_std = hyper.signal_std;
-}
-
-void IncrementalGpVariance::add(const Eigen::Vector3d& p) {
-  if (!p.allFinite()) throw InputError("GP", "contact point is not finite");
-  const int n = 4 * contacts();
-  if (factor_.rows() < n + 4) {
-    Eigen::MatrixXd grown =
-        Eigen::MatrixXd::Zero(std::max(16, 2 * (n + 4)), std::max(16, 2 * (n + 4)));
-    grown.topLeftCorner(n, n) = factor_.topLeftCorner(n, n);
-    factor_ = std::move(grown);
-  }
-  Eigen::Matrix4d own = block(kernel_, p, p);
-  own(0, 0) += hyper_.value_noise * hyper_.value_noise;
-  for (int k = 1; k < 4; ++k) own(k, k) += hyper_.gradient_noise * hyper_.gradient_noise;
-  Eigen::Matrix4d schur = own;
-  if (n > 0) {
-    Eigen::MatrixXd k12(n, 4);
-    for (int j = 0; j < contacts(); ++j) k12.block<4, 4>(4 * j, 0) = block(kernel_, points_[j], p);
-    factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(k12);
-    factor_.block(n, 0, 4, n) = k12.transpose();
-    schur -= k12.transpose() * k12;
-  }
-  const double scale = own.diagonal().mean();
-  double jitter = 0.0;
-  for (;;) {
-    Eigen::LLT<Eigen::Matrix4d> llt(schur + jitter * Eigen::Matrix4d::Identity());
-    if (llt.info() == Eigen::Success) {
-      factor_.block<4, 4>(n, n) = llt.matrixL();
-      break;
-    }
-    jitter = jitter == 0.0 ? 1e-10 * scale : 10.0 * jitter;
-    if (jitter > 1e-2 * scale) throw Error("GP", "the covariance is not positive definite");
-  }
-  points_.push_back(p);
-}
-
-Eigen::VectorXd IncrementalGpVariance::cross(const Eigen::Vector3d& x) const {
-  Eigen::VectorXd k(4 * contacts());
-  for (int j = 0; j < contacts(); ++j) {
-    const Eigen::Vector3d d = x - points_[j];
-    const double r = d.norm();
-    k[4 * j] = kernel_.value(r);
-    k.segment<3>(4 * j + 1) = kernel_.g(r) * d;
-  }
-  return k;
-}
-
-double IncrementalGpVariance::variance(const Eigen::Vector3d& x) const {
-  return variances({x}).front();
-}
-
-std::vector<double> IncrementalGpVariance::variances(
-    const std::vector<Eigen::Vector3d>& points) const {
-  const double prior = kernel_.value(0.0);
-  std::vector<double> out(points.size(), prior);
-  const int n = 4 * contacts();
-  if (n == 0 || points.empty()) return out;
-  const auto L = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-  constexpr std::size_t kBlock = 256;
-  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
-    const std::size_t end = std::min(points.size(), begin + kBlock);
-    Eigen::MatrixXd v(n, static_cast<Eigen::Index>(end - begin));
-    for (std::size_t i = begin; i < end; ++i)
-      v.col(static_cast<Eigen::Index>(i - begin)) = cross(points[i]);
-    L.solveInPlace(v);
-    for (std::size_t i = begin; i < end; ++i) {
-      out[i] = std::max(0.0, prior - v.col(static_cast<Eigen::Index>(i - begin)).squaredNorm());
-    }
-  }
-  return out;
-}
-
 NextBestTouch::NextBestTouch(const OpenManipulatorX& arm, std::vector<Eigen::Vector2d> candidates,
                              double z_top, double z_bottom, const geom::GpHyperparameters& hyper,
-                             const ReachOptions& reach)
-    : candidates_(std::move(candidates)), model_(hyper) {
+                             const ReachOptions& reach, TouchCriterion criterion)
+    : candidates_(std::move(candidates)), model_(hyper), criterion_(criterion) {
   if (candidates_.empty()) throw InputError("planner", "no candidate approach points");
   reachable_.resize(candidates_.size());
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
@@ -158,17 +57,32 @@ void NextBestTouch::set_heights(std::vector<double> heights) {
     if (!std::isfinite(z)) throw InputError("planner", "heights must be finite");
   }
   heights_ = std::move(heights);
+  integrated_.reset();
 }
 
 void NextBestTouch::set_hyperparameters(const geom::GpHyperparameters& hyper) {
   IncrementalGpVariance model(hyper);
   for (const Eigen::Vector3d& p : contacts_) model.add(p);
   model_ = std::move(model);
+  integrated_.reset();
 }
 
 void NextBestTouch::add_contact(const Eigen::Vector3d& p) {
   model_.add(p);
   contacts_.push_back(p);
+  if (integrated_) integrated_->add(p);
+}
+
+const IntegratedVarianceReduction& NextBestTouch::integrated() {
+  if (!integrated_) {
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      points.emplace_back(candidates_[i].x(), candidates_[i].y(), heights_[i]);
+    }
+    integrated_.emplace(model_.hyperparameters(), std::move(points));
+    for (const Eigen::Vector3d& p : contacts_) integrated_->add(p);
+  }
+  return *integrated_;
 }
 
 void NextBestTouch::mark_used(std::size_t candidate) {
@@ -178,19 +92,28 @@ void NextBestTouch::mark_used(std::size_t candidate) {
 
 std::optional<std::size_t> NextBestTouch::next() {
   std::vector<std::size_t> open;
-  std::vector<Eigen::Vector3d> points;
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
     stddev_[i] = 0.0;
-    if (!reachable_[i] || used_[i]) continue;
-    open.push_back(i);
-    points.emplace_back(candidates_[i].x(), candidates_[i].y(), heights_[i]);
+    if (reachable_[i] && !used_[i]) open.push_back(i);
   }
   if (open.empty()) return std::nullopt;
-  const std::vector<double> var = model_.variances(points);
+  std::vector<double> score(open.size());
+  if (criterion_ == TouchCriterion::IntegratedVariance) {
+    const IntegratedVarianceReduction& model = integrated();
+    for (std::size_t k = 0; k < open.size(); ++k) {
+      score[k] = model.reduction(open[k]);
+      stddev_[open[k]] = std::sqrt(model.variance(open[k]));
+    }
+  } else {
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i : open)
+      points.emplace_back(candidates_[i].x(), candidates_[i].y(), heights_[i]);
+    score = model_.variances(points);
+    for (std::size_t k = 0; k < open.size(); ++k) stddev_[open[k]] = std::sqrt(score[k]);
+  }
   std::size_t best = 0;
-  for (std::size_t k = 0; k < open.size(); ++k) {
-    stddev_[open[k]] = std::sqrt(var[k]);
-    if (var[k] > var[best]) best = k;
+  for (std::size_t k = 1; k < open.size(); ++k) {
+    if (score[k] > score[best]) best = k;
   }
   return open[best];
 }

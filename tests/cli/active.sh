@@ -37,6 +37,7 @@ for name, points in curves.items():
 for key, name in (("active_contacts_to_match", "active"), ("random_contacts_to_match", "random")):
     first = next((p["contacts"] for p in curves[name] if p["cm_mm"] <= s["grid_cm_mm"]), None)
     assert s[key] == first, (key, s[key], first)
+assert j["settings"]["criterion"] == "integrated", j["settings"]  # the default
 t = j["timing"]
 assert t["touches_planned"] == 16 and 0 < t["plan_ms_max"] < 100, t
 PY
@@ -70,12 +71,22 @@ assert 0 < a["reachable_candidates"] < a["candidates"] / 2, a
 ap = json.load(open(d + "/approaches.json"))["approaches"]
 assert len(ap) == 15 and all(p["exact_pitch"] and p["contact"] for p in ap), ap
 PY
+# The largest-variance criterion chooses other points from the same seed.
+"$tactile" probe --surface 1 --active --budget 14 --criterion variance -o "$tmp/var" >/dev/null
+/usr/bin/python3 - "$tmp/probe/active.json" "$tmp/var/active.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert a["criterion"] == "integrated" and b["criterion"] == "variance", (a["criterion"], b["criterion"])
+assert [c["xy_mm"] for c in a["chosen"]] != [c["xy_mm"] for c in b["chosen"]], a["chosen"]
+PY
 "$tactile" reconstruct --contacts "$tmp/probe/contacts.csv" --method gpis -o "$tmp/probe.stl" \
   >/dev/null
 [ -s "$tmp/probe.stl" ]
 
 expect_error "surface" "$tmp/bad" experiment active --surfaces 7 -o "$tmp/bad"
 expect_error "fraction" "$tmp/bad" experiment active --fractions 0.5,2 -o "$tmp/bad"
+expect_error "criterion" "$tmp/bad4" probe --surface 1 --active --criterion mean -o "$tmp/bad4"
+expect_error "criterion" "$tmp/bad5" experiment active --criterion mean -o "$tmp/bad5"
 expect_error "budget" "$tmp/bad2" probe --surface 1 --active --budget 4 -o "$tmp/bad2"
 expect_error "needs --active" "$tmp/bad3" probe --surface 1 --budget 12 -o "$tmp/bad3"
 echo "active: ok"

@@ -11,18 +11,12 @@
 
 #include "tactile/geom/error.hpp"
 #include "tactile/sense/probing_simulator.hpp"
+#include "test_support.hpp"
 
 namespace tactile::sense {
 namespace {
 
-geom::GpHyperparameters hyper() {
-  geom::GpHyperparameters h;
-  h.length_scale = 25.0;
-  h.signal_std = 3.0;
-  h.value_noise = 0.05;
-  h.gradient_noise = 0.02;
-  return h;
-}
+geom::GpHyperparameters hyper() { return testing::active_probing_gp(); }
 
 TEST(IncrementalGpVariance, EqualsTheFullFactorisation) {
   std::mt19937_64 rng(7);
@@ -83,53 +77,56 @@ TEST(NextBestTouch, NeverChoosesAnUnreachableCandidate) {
   }
   ReachOptions reach;
   reach.max_tilt_rad = 0.0;  // the exact straight-down pitch only
-  NextBestTouch planner(arm, candidates, z_top, z_bottom, hyper(), reach);
-  std::size_t reachable = 0;
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    reachable += planner.reachable()[i];
-    // The screen (5 heights) agrees with exact inverse kinematics at 21 heights here.
-    EXPECT_EQ(planner.reachable()[i], exactly_reachable(arm, candidates[i], z_top, z_bottom))
-        << candidates[i].transpose();
-  }
-  ASSERT_GT(reachable, 20u);
-  ASSERT_LT(reachable, candidates.size() - 20);
+  for (const TouchCriterion criterion :
+       {TouchCriterion::IntegratedVariance, TouchCriterion::Variance}) {
+    NextBestTouch planner(arm, candidates, z_top, z_bottom, hyper(), reach, criterion);
+    std::size_t reachable = 0;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      reachable += planner.reachable()[i];
+      // The screen (5 heights) agrees with exact inverse kinematics at 21 heights here.
+      EXPECT_EQ(planner.reachable()[i], exactly_reachable(arm, candidates[i], z_top, z_bottom))
+          << candidates[i].transpose();
+    }
+    ASSERT_GT(reachable, 20u);
+    ASSERT_LT(reachable, candidates.size() - 20);
 
-  // Seed contacts at the near end: the unreachable far end has the largest variance.
-  const IncrementalGpVariance* model = &planner.model();
-  for (double x : {110.0, 150.0}) {
-    for (double y : {-50.0, 0.0, 50.0}) planner.add_contact({x, y, 20.0});
-  }
-  double far_variance = 0.0;
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (!planner.reachable()[i]) {
-      far_variance =
-          std::max(far_variance, model->variance({candidates[i].x(), candidates[i].y(), 20.0}));
+    // Seed contacts at the near end: the unreachable far end has the largest variance.
+    const IncrementalGpVariance* model = &planner.model();
+    for (double x : {110.0, 150.0}) {
+      for (double y : {-50.0, 0.0, 50.0}) planner.add_contact({x, y, 20.0});
     }
-  }
-  for (int touch = 0; touch < 40; ++touch) {
-    const std::optional<std::size_t> next = planner.next();
-    ASSERT_TRUE(next.has_value());
-    const Eigen::Vector2d& xy = candidates[*next];
-    ASSERT_TRUE(planner.reachable()[*next]);
-    ASSERT_TRUE(exactly_reachable(arm, xy, z_top, z_bottom)) << xy.transpose();
-    ASSERT_FALSE(planner.used()[*next]);
-    if (touch == 0) {
-      EXPECT_GT(far_variance, planner.model().variance({xy.x(), xy.y(), 20.0}));
+    double far_variance = 0.0;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (!planner.reachable()[i]) {
+        far_variance =
+            std::max(far_variance, model->variance({candidates[i].x(), candidates[i].y(), 20.0}));
+      }
     }
-    planner.mark_used(*next);
-    planner.add_contact({xy.x(), xy.y(), 20.0});
+    for (int touch = 0; touch < 40; ++touch) {
+      const std::optional<std::size_t> next = planner.next();
+      ASSERT_TRUE(next.has_value());
+      const Eigen::Vector2d& xy = candidates[*next];
+      ASSERT_TRUE(planner.reachable()[*next]);
+      ASSERT_TRUE(exactly_reachable(arm, xy, z_top, z_bottom)) << xy.transpose();
+      ASSERT_FALSE(planner.used()[*next]);
+      if (touch == 0) {
+        EXPECT_GT(far_variance, planner.model().variance({xy.x(), xy.y(), 20.0}));
+      }
+      planner.mark_used(*next);
+      planner.add_contact({xy.x(), xy.y(), 20.0});
+    }
+    // With every reachable candidate used there is nothing left to choose.
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (planner.reachable()[i]) planner.mark_used(i);
+    }
+    EXPECT_FALSE(planner.next().has_value());
   }
-  // With every reachable candidate used there is nothing left to choose.
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (planner.reachable()[i]) planner.mark_used(i);
-  }
-  EXPECT_FALSE(planner.next().has_value());
 }
 
 TEST(NextBestTouch, ChoosesTheLargestVarianceAndRebuildsWithNewHyperparameters) {
   const OpenManipulatorX arm;
   std::vector<Eigen::Vector2d> candidates = {{150, 0}, {170, 0}, {210, 0}};
-  NextBestTouch planner(arm, candidates, 60.0, -10.0, hyper());
+  NextBestTouch planner(arm, candidates, 60.0, -10.0, hyper(), {}, TouchCriterion::Variance);
   planner.set_heights({20.0, 20.0, 20.0});
   planner.add_contact({150, 0, 20});
   EXPECT_EQ(planner.next().value(), 2u);  // the farthest from the contact

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tactile/geom/error.hpp"
+#include "tactile/geom/gp_regression.hpp"
 
 namespace tactile::sense::testing {
 
@@ -22,6 +23,17 @@ inline void expect_input_error(const std::function<void()>& read, const std::str
     EXPECT_NE(what.find(fragment), std::string::npos) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
   }
+}
+
+// The GP of the active-probing tests: 25 mm length scale, 3 mm signal std, the default
+// noise levels of the GPIS.
+inline geom::GpHyperparameters active_probing_gp() {
+  geom::GpHyperparameters h;
+  h.length_scale = 25.0;
+  h.signal_std = 3.0;
+  h.value_noise = 0.05;
+  h.gradient_noise = 0.02;
+  return h;
 }
 
 // RecordProperty value with all digits (std::to_string keeps six decimals).

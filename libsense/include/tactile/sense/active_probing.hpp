@@ -1,19 +1,16 @@
 #pragma once
 // Active probing (issue 21, doc/probing.md "Active probing"): the next best touch from a
-// Gaussian-process implicit surface's posterior variance, among candidate approach points
-// the arm reaches with the module's normal within its tilt limit.
-//
-// The posterior variance of a GP depends on where it was observed, not on the observed
-// values, so the planner keeps only the contacts' positions: one value observation (the
-// signed distance, 0) and one gradient observation (the normal) per contact, the kernel
-// and noise of geom::GpRegression (Matern 5/2, gp_regression.hpp), and a Cholesky factor
-// grown by a 4-row block per contact (O(n^2) per contact instead of O(n^3)).
+// Gaussian-process implicit surface's posterior (the expected reduction of its integrated
+// variance, or its variance), among candidate approach points the arm reaches with the
+// module's normal within its tilt limit.
 #include <Eigen/Core>
 #include <cmath>
 #include <optional>
 #include <vector>
 
 #include "tactile/geom/gp_regression.hpp"
+#include "tactile/sense/incremental_gp_variance.hpp"
+#include "tactile/sense/integrated_variance.hpp"
 #include "tactile/sense/omx_kinematics.hpp"
 
 namespace tactile::sense {
@@ -34,32 +31,13 @@ struct ReachOptions {
 bool vertical_approach_reachable(const OpenManipulatorX& arm, const Eigen::Vector2d& xy,
                                  double z_top, double z_bottom, const ReachOptions& reach = {});
 
-// Posterior variance of a zero-mean GP with the Matern 5/2 kernel, observed by value and
-// gradient at each added point (noise as in the hyperparameters), grown one contact at a
-// time. Equal to geom::GpRegression(...).variance() on the same observation points.
-class IncrementalGpVariance {
- public:
-  // Throws InputError("GP", ...) for non-positive length scale or signal std, or negative
-  // noise.
-  explicit IncrementalGpVariance(const geom::GpHyperparameters& hyper);
-
-  // Adds a contact at p (value + gradient observation): extends the factor by a 4 x 4
-  // block (jitter on that block when its Schur complement is not positive definite).
-  // Throws InputError("GP", ...) for a non-finite point.
-  void add(const Eigen::Vector3d& p);
-  double variance(const Eigen::Vector3d& x) const;
-  std::vector<double> variances(const std::vector<Eigen::Vector3d>& points) const;
-  int contacts() const { return static_cast<int>(points_.size()); }
-  const geom::GpHyperparameters& hyperparameters() const { return hyper_; }
-
- private:
-  // Covariances of f(x) with the observations, 4 per contact (value, gradient x, y, z).
-  Eigen::VectorXd cross(const Eigen::Vector3d& x) const;
-
-  geom::GpHyperparameters hyper_;
-  geom::Matern52 kernel_;
-  std::vector<Eigen::Vector3d> points_;
-  Eigen::MatrixXd factor_;  // capacity >= 4 n; the top-left 4n x 4n block is L
+// How NextBestTouch ranks the candidates.
+enum class TouchCriterion {
+  // The largest expected reduction of the posterior variance integrated over every
+  // candidate's point (IntegratedVarianceReduction).
+  IntegratedVariance,
+  // The largest posterior variance at the candidate itself.
+  Variance,
 };
 
 // The next best touch among fixed candidate approach points (vertical descents at xy).
@@ -72,7 +50,8 @@ class NextBestTouch {
   // vertical_approach_reachable and IncrementalGpVariance throw.
   NextBestTouch(const OpenManipulatorX& arm, std::vector<Eigen::Vector2d> candidates, double z_top,
                 double z_bottom, const geom::GpHyperparameters& hyper,
-                const ReachOptions& reach = {});
+                const ReachOptions& reach = {},
+                TouchCriterion criterion = TouchCriterion::IntegratedVariance);
 
   const std::vector<Eigen::Vector2d>& candidates() const { return candidates_; }
   const std::vector<bool>& reachable() const { return reachable_; }
@@ -87,15 +66,25 @@ class NextBestTouch {
   // A candidate that was probed (with or without contact) is not chosen again.
   void mark_used(std::size_t candidate);
 
-  // The reachable, unused candidate of the largest posterior variance at (xy, height)
-  // (ties: the lowest index); nullopt when none is left.
+  // The reachable, unused candidate of the best score at (xy, height) (ties: the lowest
+  // index); nullopt when none is left. The integrated criterion integrates over every
+  // candidate's point, reachable or not, used or not.
   std::optional<std::size_t> next();
   // Posterior std (mm) at the candidates, as last computed by next() (0 for the
   // unreachable or used ones).
   const std::vector<double>& last_stddev() const { return stddev_; }
   const IncrementalGpVariance& model() const { return model_; }
+  TouchCriterion criterion() const { return criterion_; }
+  // The mean posterior variance of f over the candidates' points (IntegratedVarianceReduction's
+  // integration points), whichever criterion ranks: how well the footprint is known (a
+  // stopping rule can watch it).
+  double integrated_variance() { return integrated().integrated_variance(); }
 
  private:
+  // The integrated-variance model for the current heights, hyperparameters and contacts
+  // (rebuilt lazily after either of the first two changed).
+  const IntegratedVarianceReduction& integrated();
+
   std::vector<Eigen::Vector2d> candidates_;
   std::vector<bool> reachable_;
   std::vector<bool> used_;
@@ -103,6 +92,8 @@ class NextBestTouch {
   std::vector<double> stddev_;
   std::vector<Eigen::Vector3d> contacts_;
   IncrementalGpVariance model_;
+  TouchCriterion criterion_;
+  std::optional<IntegratedVarianceReduction> integrated_;
 };
 
 }  // namespace tactile::sense
