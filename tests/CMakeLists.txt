@@ -105,6 +105,12 @@ if(TACTILE_BUILD_TESTS)
   set(TACTILE_CLI_NEEDS_PCL experiment kinect)  # Tables 5.2-5.3: the Kinect ROI
   set(TACTILE_CLI_NEEDS_FREENECT kinect)
   set(TACTILE_CLI_NEEDS_CAD reconstruct reconstruct_gpis)
+  # Instrumented code runs several times slower: cli.texture took 30-38 s in Release and
+  # over 120 s under `make asan-all` (ASan + UBSan, the tests two at a time).
+  set(TACTILE_CLI_TIMEOUT 120)
+  if(TACTILE_SANITIZE)
+    set(TACTILE_CLI_TIMEOUT 480)
+  endif()
   foreach(script ${TACTILE_CLI_TESTS})
     get_filename_component(name ${script} NAME_WE)
     set(part_missing FALSE)
@@ -120,7 +126,7 @@ if(TACTILE_BUILD_TESTS)
              COMMAND bash ${script} $<TARGET_FILE:tactile> ${CMAKE_SOURCE_DIR}/testdata)
     # COST: after the learning suites, before the unit suites (seconds each, not tens).
     # Exit code 77: the script skipped (tests/cli/lib/skip.bash), reported as "Skipped".
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120 COST 100
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT ${TACTILE_CLI_TIMEOUT} COST 100
                                                 SKIP_RETURN_CODE 77)
     if(TACTILE_SANITIZER_TEST_ENV)
       set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${TACTILE_SANITIZER_TEST_ENV}")

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "file_bytes.hpp"
+#include "off_io.hpp"
 #include "ply_io.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
@@ -116,21 +117,26 @@ Mesh read_with_assimp(const std::string& path, const std::string& extension) {
   if (!importer.IsExtensionSupported(extension)) {
     throw InputError(path, "unsupported mesh format '" + extension + "'");
   }
-  // Triangulate and join only: no step that moves, smooths or drops vertices.
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene = importer.ReadFile(path, 0);  // imported as it stands
+  if (scene == nullptr) {
+    throw InputError(path, "cannot read mesh: " + one_line(importer.GetErrorString()));
+  }
+  if (!has_faces(*scene)) {
+    throw InputError(path, has_vertices(*scene) ? "has no faces (a point cloud?)" : "no triangles");
+  }
+  // Validated first: an importer that read a malformed file into out-of-range face indices
+  // made the later steps abort inside assimp (an OFF, found by fuzz_mesh_assimp, before OFF
+  // got its own reader); now that is an error. Then triangulate and join only: no step that
+  // moves, smooths or drops vertices.
+  scene = importer.ApplyPostProcessing(aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                       aiProcess_JoinIdenticalVertices);
   if (scene == nullptr) {
     throw InputError(path, "cannot read mesh: " + one_line(importer.GetErrorString()));
   }
   SceneMerger merger(path);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) merger.add(*scene->mMeshes[m]);
   Mesh mesh = merger.take();
-  if (mesh.triangles.empty()) {
-    if (has_vertices(*scene) && !has_faces(*scene)) {
-      throw InputError(path, "has no faces (a point cloud?)");
-    }
-    throw InputError(path, "no triangles");
-  }
+  if (mesh.triangles.empty()) throw InputError(path, "no triangles");
   return mesh;
 }
 
@@ -210,6 +216,7 @@ Mesh read_mesh(const std::string& path) {
   const std::string extension = lowercase_extension(path);
   if (extension == ".stl") return read_stl(path);
   if (extension == ".ply") return detail::parse_ply(FileView(path).bytes(), path);
+  if (extension == ".off") return detail::parse_off(FileView(path).bytes(), path);
   return read_with_assimp(path, extension);
 }
 

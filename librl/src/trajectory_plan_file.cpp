@@ -28,6 +28,21 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) {
   return j;
 }
 
+// The file at `path` as a JSON object whose "format" is `format`; `what` names the file in
+// the errors ("the plan file", "an adjusted trajectory").
+nlohmann::json read_format(const std::string& path, const char* format, const char* file,
+                           const char* what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, std::string("cannot open ") + file);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw InputError(path, "not valid JSON");
+  const auto f = j.is_object() ? j.find("format") : j.end();
+  if (!j.is_object() || f == j.end() || !f->is_string() || f->get<std::string>() != format) {
+    throw InputError(path, std::string("not ") + what + " (format \"" + format + "\")");
+  }
+  return j;
+}
+
 nlohmann::json parse_object(const std::string& text, const std::string& path) {
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (!j.is_object()) throw InputError(path, "the plan's truth or estimate is not a JSON object");
@@ -37,18 +52,8 @@ nlohmann::json parse_object(const std::string& text, const std::string& path) {
 }  // namespace
 
 TrajectoryPlanFile read_trajectory_plan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the plan file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(path, "not valid JSON");
-  }
-  if (!j.is_object() || j.value("format", "") != kTrajectoryPlanFormat) {
-    throw InputError(
-        path, std::string("not a trajectory plan (format \"") + kTrajectoryPlanFormat + "\")");
-  }
+  const nlohmann::json j =
+      read_format(path, kTrajectoryPlanFormat, "the plan file", "a trajectory plan");
   TrajectoryPlanFile plan;
   try {
     const nlohmann::json& truth = j.at("truth");
@@ -65,6 +70,34 @@ TrajectoryPlanFile read_trajectory_plan(const std::string& path) {
   }
   if (plan.points.empty()) throw InputError(path, "the plan has no waypoints");
   return plan;
+}
+
+std::vector<Eigen::Vector4d> read_settled_poses(const std::string& path) {
+  const nlohmann::json j = read_format(path, kAdjustedTrajectoryFormat, "the adjusted trajectory",
+                                       "an adjusted trajectory");
+  std::vector<Eigen::Vector4d> poses;
+  try {
+    for (const nlohmann::json& w : j.at("waypoints")) {
+      if (!w.value("success", false)) continue;
+      const nlohmann::json& q = w.at("pose_i");
+      Eigen::Vector4d pose;
+      for (int k = 0; k < 4; ++k) {
+        if (!q.is_array() || q.size() != 4 || !q[k].is_number()) {
+          throw InputError(path, "a pose_i is not four joint angles");
+        }
+        pose[k] = q[k].get<double>();
+      }
+      if (!pose.allFinite()) throw InputError(path, "a pose_i is not finite");
+      poses.push_back(pose);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("malformed adjusted trajectory: ") + e.what());
+  }
+  if (poses.size() < 2) {
+    throw InputError(
+        path, std::to_string(poses.size()) + " settled waypoint(s): a slide needs at least two");
+  }
+  return poses;
 }
 
 void write_trajectory_plan(const std::string& path, const std::vector<PlannedWaypoint>& plan,

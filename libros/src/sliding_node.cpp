@@ -15,7 +15,6 @@
 
 #include <deque>
 #include <filesystem>
-#include <fstream>
 
 #include "master_watch.hpp"
 #include "ros_common.hpp"
@@ -44,35 +43,6 @@ struct Options {
   double grace_s = 1.0;  // wall s without a frame after the slide's end before it stops
   std::string output;
 };
-
-// The settled waypoints' poses, in order. Throws InputError(path, ...) for a file that is
-// not an adjusted trajectory or has fewer than two settled waypoints.
-std::vector<Eigen::Vector4d> settled_poses(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the adjusted trajectory");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (!j.is_object() || j.value("format", "") != rl::kAdjustedTrajectoryFormat) {
-    throw InputError(path, std::string("not an adjusted trajectory (format \"") +
-                               rl::kAdjustedTrajectoryFormat + "\")");
-  }
-  std::vector<Eigen::Vector4d> poses;
-  try {
-    for (const nlohmann::json& w : j.at("waypoints")) {
-      if (!w.value("success", false)) continue;
-      const auto q = w.at("pose_i").get<std::vector<double>>();
-      if (q.size() != 4) throw InputError(path, "a pose_i is not four joint angles");
-      poses.emplace_back(q[0], q[1], q[2], q[3]);
-      if (!poses.back().allFinite()) throw InputError(path, "a pose_i is not finite");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("malformed adjusted trajectory: ") + e.what());
-  }
-  if (poses.size() < 2) {
-    throw InputError(
-        path, std::to_string(poses.size()) + " settled waypoint(s): a slide needs at least two");
-  }
-  return poses;
-}
 
 // The frame columns the node gives the classifier (doc/formats.md's recording names).
 std::vector<std::string> frame_columns() {
@@ -167,7 +137,7 @@ nlohmann::json per_class(const Eigen::VectorXd& values, const std::vector<std::s
 }
 
 int run(const Options& o) {
-  const std::vector<Eigen::Vector4d> poses = settled_poses(o.adjusted);
+  const std::vector<Eigen::Vector4d> poses = rl::read_settled_poses(o.adjusted);
   const classify::TextureModel model = classify::TextureModel::load(o.model);
   classify::TextureStream stream(model, frame_columns(),
                                  (std::filesystem::path(o.model) / "preprocess.json").string(),

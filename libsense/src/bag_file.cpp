@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bag_format.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace tactile::sense::detail {
@@ -48,6 +49,7 @@ void check_bag_magic(const std::string& path) {
 
 void open_bag(rosbag::Bag& bag, const std::string& path) {
   check_bag_magic(path);
+  bag_format::check_bag_structure(path);  // rosbag allocates whatever a length says
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {

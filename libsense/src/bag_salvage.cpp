@@ -12,64 +12,19 @@
 #include <vector>
 
 #include "bag_file.hpp"
+#include "bag_format.hpp"
 #include "tactile/geom/atomic_file.hpp"
 #include "tactile/geom/error.hpp"
 
 namespace tactile::sense {
 namespace {
 
-constexpr char kMagic[] = "#ROSBAG V2.0\n";
-constexpr std::size_t kMagicSize = sizeof kMagic - 1;
-constexpr std::size_t kBagHeaderRecordSize = 4096;  // rosbag pads the bag header record to this
-// Record op codes of format 2.0.
-constexpr std::uint8_t kOpMessage = 0x02, kOpBagHeader = 0x03, kOpIndex = 0x04, kOpChunk = 0x05,
-                       kOpChunkInfo = 0x06, kOpConnection = 0x07;
-// Larger records are corruption, not data (rosbag's chunks are 768 KB by default).
-constexpr std::uint32_t kMaxRecordPart = 1u << 30;
+using namespace detail::bag_format;
 
-std::uint32_t u32(const char* p) {
-  std::uint32_t v;
-  std::memcpy(&v, p, 4);  // the format is little-endian, as is every machine this builds on
-  return v;
-}
+constexpr std::size_t kBagHeaderRecordSize = 4096;  // rosbag pads the bag header record to this
+
 void put_u32(std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); }
 void put_u64(std::string& s, std::uint64_t v) { s.append(reinterpret_cast<const char*>(&v), 8); }
-
-// A record's header fields; nullopt when they are malformed.
-using Fields = std::map<std::string, std::string>;
-std::optional<Fields> parse_fields(const std::string& header) {
-  Fields fields;
-  std::size_t p = 0;
-  while (p < header.size()) {
-    if (header.size() - p < 4) return std::nullopt;
-    const std::uint32_t length = u32(header.data() + p);
-    p += 4;
-    if (length > header.size() - p) return std::nullopt;
-    const std::string field = header.substr(p, length);
-    p += length;
-    const std::size_t eq = field.find('=');
-    if (eq == std::string::npos) return std::nullopt;
-    fields[field.substr(0, eq)] = field.substr(eq + 1);
-  }
-  return fields;
-}
-
-std::optional<std::uint8_t> op_of(const Fields& f) {
-  const auto it = f.find("op");
-  if (it == f.end() || it->second.size() != 1) return std::nullopt;
-  return static_cast<std::uint8_t>(it->second[0]);
-}
-std::optional<std::uint32_t> u32_field(const Fields& f, const char* name) {
-  const auto it = f.find(name);
-  if (it == f.end() || it->second.size() != 4) return std::nullopt;
-  return u32(it->second.data());
-}
-// A ROS time (sec, nsec) as one ordered 64-bit number, sec in the high half.
-std::optional<std::uint64_t> time_field(const Fields& f, const char* name) {
-  const auto it = f.find(name);
-  if (it == f.end() || it->second.size() != 8) return std::nullopt;
-  return (static_cast<std::uint64_t>(u32(it->second.data())) << 32) | u32(it->second.data() + 4);
-}
 
 std::string field(const std::string& name, const std::string& value) {
   std::string s;

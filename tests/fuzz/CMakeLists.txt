@@ -93,14 +93,14 @@ tactile_add_fuzzer(fuzz_xyz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_xyz.cpp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/xyz)
 target_link_libraries(fuzz_xyz PRIVATE tactile_cloud_io_fuzz)
 
-# OBJ and OFF meshes through assimp (libgeom's read_mesh; assimp itself is not instrumented).
+# OBJ (through assimp, not instrumented) and OFF (own reader) meshes: libgeom's read_mesh.
 tactile_add_fuzzer(fuzz_mesh_assimp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_mesh_assimp.cpp
                    ${CMAKE_SOURCE_DIR}/testdata/fuzz/mesh_assimp)
 
 # libsense's ROS 1 bag readers and --salvage, instrumented (the bag sources only).
 if(TACTILE_WITH_ROS)
   set(_bag_sources bag_file.cpp bag_recording.cpp bag_point_cloud.cpp bag_salvage.cpp
-                   stream_alignment.cpp)
+                   bag_structure_check.cpp stream_alignment.cpp)
   list(TRANSFORM _bag_sources PREPEND ${CMAKE_SOURCE_DIR}/libsense/src/)
   find_package(BZip2 REQUIRED)  # as libsense/CMakeLists.txt (bag_salvage.cpp)
   find_package(roslz4 REQUIRED)
@@ -140,15 +140,18 @@ if(TARGET yaml-cpp)
   list(APPEND TACTILE_FUZZERS fuzz_pipeline_yaml)
 endif()
 
-# The JSON inputs: the eval manifest and a texture data set's manifest (fuzz_json_inputs.cpp).
+# The JSON inputs: the eval manifest, a texture data set's manifest, trajectory plans and
+# adjusted trajectories (fuzz_json_inputs.cpp).
 if(TARGET tactile_classify)
   add_library(tactile_json_inputs_fuzz STATIC EXCLUDE_FROM_ALL
               ${CMAKE_SOURCE_DIR}/apps/tactile/eval_manifest.cpp
               ${CMAKE_SOURCE_DIR}/libclassify/src/dataset.cpp
               ${CMAKE_SOURCE_DIR}/libclassify/src/series.cpp
-              ${CMAKE_SOURCE_DIR}/libsense/src/numeric_table.cpp)
+              ${CMAKE_SOURCE_DIR}/libsense/src/numeric_table.cpp
+              ${CMAKE_SOURCE_DIR}/librl/src/trajectory_plan_file.cpp)
   target_include_directories(tactile_json_inputs_fuzz PUBLIC ${CMAKE_SOURCE_DIR}/apps/tactile
-                             ${CMAKE_SOURCE_DIR}/libclassify/include)
+                             ${CMAKE_SOURCE_DIR}/libclassify/include
+                             ${CMAKE_SOURCE_DIR}/librl/include)
   target_link_libraries(tactile_json_inputs_fuzz PUBLIC tactile_recording_fuzz
                         nlohmann_json::nlohmann_json)
   target_compile_options(tactile_json_inputs_fuzz PRIVATE
@@ -160,15 +163,15 @@ if(TARGET tactile_classify)
   list(APPEND TACTILE_FUZZERS fuzz_json_inputs)
 endif()
 
-# Open findings: these two crash within seconds, and `make fuzz` (ctest -L fuzz) leaves
-# them out until they are fixed; run them with `ctest -L open-finding`.
-#   fuzz_mesh_assimp: a SEGV inside Debian's libassimp (5.2.5) on a mutated OBJ/OFF file
-#     (Assimp::Importer::ReadFile; our code only hands it the bytes);
-#   fuzz_bag: a 4 GiB allocation (out-of-memory) from a mutated bag header.
-set_tests_properties(fuzz.fuzz_mesh_assimp PROPERTIES LABELS open-finding)
-if(TEST fuzz.fuzz_bag)
-  set_tests_properties(fuzz.fuzz_bag PROPERTIES LABELS open-finding)
-endif()
+# Findings fixed (stop 22), their inputs kept in the seed corpora as regressions:
+#   fuzz_mesh_assimp (regression_shifted_vertex_line.off, regression_face_index_out_of_range.off):
+#     Debian's libassimp (5.2.5) aborted in its vertex joining on out-of-range face indices
+#     read from a malformed OFF, and crashed (SEGV) in its OFF loader on an index out of
+#     range; OFF now has its own reader (libgeom/src/off_io.cpp), and read_mesh validates
+#     what assimp imports (OBJ and the rest) before its post-processing;
+#   fuzz_bag (regression_connection_header_length.bag): a 2.3 GB allocation by rosbag from a
+#     mutated record length; open_bag now checks the bag's record structure first
+#     (libsense/src/bag_structure_check.cpp).
 
 # `cmake --build build-fuzz --target fuzzers` builds them all (make fuzz).
 add_custom_target(fuzzers DEPENDS fuzz_stl fuzz_ply fuzz_contacts_csv fuzz_cloud_ply

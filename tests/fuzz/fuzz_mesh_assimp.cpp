@@ -1,5 +1,6 @@
-// libFuzzer target for the meshes libgeom reads through assimp (read_mesh on .obj and .off;
-// the first input byte picks the extension, the rest is the file). A tactile::Error is the
+// libFuzzer target for read_mesh on .obj (through assimp) and .off (libgeom's own reader
+// since assimp crashed on two of this target's inputs; the first input byte picks the
+// extension, the rest is the file). A tactile::Error is the
 // expected answer to bad bytes; any other exception escaping, a sanitizer report or a
 // broken invariant of read_mesh's result is a bug.
 #include <cstddef>

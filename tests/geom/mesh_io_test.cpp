@@ -263,7 +263,7 @@ TEST_F(MeshIo, ObjObjectsAreMergedAndNegativeIndicesWork) {
   EXPECT_EQ(mesh.triangle_count(), 2u);
 }
 
-TEST_F(MeshIo, OffIsReadThroughAssimp) {
+TEST_F(MeshIo, OffIsRead) {
   const Mesh mesh =
       read_mesh(put("quad.off", "OFF\n4 1 0\n0 0 0\n2 0 0\n2 1 0\n0 1 0\n4 0 1 2 3\n"));
   EXPECT_EQ(mesh.triangle_count(), 2u);
@@ -286,6 +286,44 @@ TEST_F(MeshIo, AssimpErrorsBecomeOneLineInputErrors) {
   expect_input_error([&] { read_mesh(path); }, path, "file not found");
   path = put("mesh.xyz123", "1 2 3\n");
   expect_input_error([&] { read_mesh(path); }, path, "unsupported mesh format '.xyz123'");
+}
+
+// OFF has its own reader (off_io.hpp): fuzz_mesh_assimp crashed Debian's assimp with both of
+// the first two files.
+TEST_F(MeshIo, OffErrorsNameTheLine) {
+  const auto expect_off_error = [&](const std::string& text, const std::string& reason) {
+    const std::string path = put("bad.off", text);
+    expect_input_error([&] { read_mesh(path); }, path, reason);
+  };
+  // An index far beyond the 4 vertices (assimp: SEGV).
+  expect_off_error("OFF\n4 2 0\n0 0 5\n1 0 0\n0 1 0\n0 0 3 0\n 11 11 \n \n 2203  3\n",
+                   "line 7: the face lists fewer than its 11 vertex indices");
+  // Five numbers on a vertex line (assimp shifted the later lines and aborted).
+  expect_off_error("OFF\n4 2 0\n0 00 0 10 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3\n",
+                   "line 7: the file ends after 1 of its faces");
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+                   "line 6: vertex index 3 is out of range (the file has 3 vertices)");
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
+                   "line 4: has a non-finite vertex coordinate");
+  expect_off_error("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "has no faces (a point cloud?)");
+  expect_off_error("3 1 0\n0 0 0\n", "line 1: no OFF keyword");
+  expect_off_error("OFF\n3 x 0\n", "line 2: 'x' is not a face count");
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0\n", "line 4: a vertex needs x, y and z");
+  expect_off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "line 6: a face needs at least 3");
+  expect_off_error("", "empty file");
+}
+
+TEST_F(MeshIo, OffVariantsCommentsAndTrailingValuesAreRead) {
+  // Counts on the keyword's line, a comment, per-vertex colours and a face colour.
+  const Mesh mesh = read_mesh(put("coloured.off",
+                                  "COFF 4 1 0  # a unit square\n"
+                                  "0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n"
+                                  "\n1 1 0 0 0 255 255\n0 1 0 9 9 9 255\n"
+                                  "4 0 1 2 3 200 200 200\n"));
+  EXPECT_EQ(mesh.vertex_count(), 4u);
+  EXPECT_EQ(mesh.triangle_count(), 2u);
+  EXPECT_DOUBLE_EQ(surface_area(mesh), 1.0);
+  EXPECT_EQ(mesh.vertices[2], Eigen::Vector3d(1, 1, 0));
 }
 
 // --- write_mesh ------------------------------------------------------------------------

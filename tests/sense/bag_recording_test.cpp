@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -339,6 +340,54 @@ TEST_F(BagRecordingTest, TruncatedBagIsAnInputErrorWhereverItIsCut) {
     std::ofstream(path("cut.bag"), std::ios::binary) << bytes.substr(0, size);
     expect_bag_error(path("cut.bag"), all_topics(), "truncated");
   }
+}
+
+// A little-endian u32 written into `bytes` at `at`.
+void poke_u32(std::string& bytes, std::size_t at, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) bytes[at + k] = static_cast<char>((v >> (8 * k)) & 0xff);
+}
+
+// Lengths and offsets that rosbag would trust as they stand (it allocated 2.3 GB for one
+// that fuzz_bag mutated) are refused by open_bag's structure check first, naming the
+// record.
+TEST_F(BagRecordingTest, CorruptLengthsAndOffsetsAreInputErrorsBeforeRosbagReadsThem) {
+  write_synthetic_bag(path("all.bag"));
+  std::ifstream in(path("all.bag"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto mutated = [&](const std::function<void(std::string&)>& change) {
+    std::string b = bytes;
+    change(b);
+    std::ofstream(path("bad.bag"), std::ios::binary) << b;
+    return path("bad.bag");
+  };
+  // The field value that follows `name=` in the first record header holding it.
+  const auto value_at = [&](const std::string& name, std::size_t from = 0) {
+    const std::size_t at = bytes.find(name + "=", from);
+    EXPECT_NE(at, std::string::npos) << name;
+    return at + name.size() + 1;
+  };
+  const std::size_t index_field = value_at("index_pos");
+  std::uint32_t index_pos = 0;  // low half; the synthetic bag is far below 4 GB
+  std::memcpy(&index_pos, bytes.data() + index_field, 4);
+  ASSERT_GT(index_pos, 4096u);
+  ASSERT_LT(index_pos, bytes.size());
+
+  // The first connection record's header length, beyond the end of the file.
+  expect_bag_error(mutated([&](std::string& b) { poke_u32(b, index_pos, 0x7fffffffu); }),
+                   all_topics(), "has a header of 2147483647 bytes, past the end of the file");
+  // The index position one byte into that record.
+  expect_bag_error(mutated([&](std::string& b) { poke_u32(b, index_field, index_pos + 1); }),
+                   all_topics(), "is not a record");
+  // A chunk claiming 4 GB once decompressed.
+  const std::size_t size_field = value_at("size", bytes.find("compression="));
+  expect_bag_error(mutated([&](std::string& b) { poke_u32(b, size_field, 0xfffffff0u); }),
+                   all_topics(), "no plausible uncompressed size");
+  // A chunk info pointing to no chunk.
+  const std::size_t chunk_pos_field = value_at("chunk_pos");
+  expect_bag_error(mutated([&](std::string& b) { poke_u32(b, chunk_pos_field, 13); }), all_topics(),
+                   "points to no chunk");
+  // Unchanged, it reads.
+  EXPECT_NO_THROW(read_bag_recording(mutated([](std::string&) {}), all_topics()));
 }
 
 TEST_F(BagRecordingTest, MissingTopicIsAnInputErrorListingTheBagsTopics) {

@@ -31,6 +31,13 @@ struct TrajectoryPlanFile {
 // malformed fields (a point or normal that is not three finite numbers) or no waypoints.
 TrajectoryPlanFile read_trajectory_plan(const std::string& path);
 
+// The poses (joint angles q1..q4, rad) of the settled waypoints of an adjusted trajectory
+// (`"format": "tactile-trajectory-adjusted"`, doc/formats.md): the waypoints whose
+// "success" is true, in file order; what the ROS sliding node slides through. Throws
+// InputError(path, ...) for a missing file, invalid JSON, another format, a malformed
+// waypoint (a pose_i that is not four finite numbers) or fewer than two settled waypoints.
+std::vector<Eigen::Vector4d> read_settled_poses(const std::string& path);
+
 // Writes `plan` (planned with `options`) atomically. truth_json and estimate_json are the
 // JSON text of the file's "truth" and "estimate" objects (what the caller knows of them).
 // Throws InputError(path, ...) when it cannot be written or a JSON text is not an object.
