@@ -1,5 +1,5 @@
-// Active probing: reachability of vertical approaches, the incremental GP variance and the
-// next-best-touch planner (active_probing.hpp).
+// Active probing: reachability of vertical approaches and the next-best-touch planner
+// (active_probing.hpp).
 #include "tactile/sense/active_probing.hpp"
 
 #include <algorithm>

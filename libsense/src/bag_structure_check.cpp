@@ -1,4 +1,5 @@
 // The structure check open_bag runs before rosbag reads a file (bag_format.hpp).
+#include <algorithm>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -106,8 +107,15 @@ void check_index(const BagWalker& walk, const std::vector<RecordHead>& records,
   const std::optional<std::uint32_t> connections = u32_field(bag_header, "conn_count");
   const std::optional<std::uint32_t> chunks = u32_field(bag_header, "chunk_count");
   if (!connections || !chunks) walk.corrupt("the bag header has no connection or chunk count");
-  std::size_t i = 0;
-  while (i < records.size() && records[i].pos != index_pos) ++i;
+  // The records are in file order: find a position by binary search.
+  const auto record_at = [&](std::uint64_t pos) {
+    const auto it =
+        std::lower_bound(records.begin(), records.end(), pos,
+                         [](const RecordHead& r, std::uint64_t p) { return r.pos < p; });
+    return it != records.end() && it->pos == pos ? static_cast<std::size_t>(it - records.begin())
+                                                 : records.size();
+  };
+  std::size_t i = record_at(index_pos);
   if (i == records.size() && (index_pos != walk.size() || *connections + *chunks > 0)) {
     walk.corrupt("the index position " + std::to_string(index_pos) + " is not a record");
   }
@@ -124,8 +132,7 @@ void check_index(const BagWalker& walk, const std::vector<RecordHead>& records,
                    std::to_string(*chunks));
     }
     const std::optional<std::uint64_t> chunk_pos = u64_field(records[i].fields, "chunk_pos");
-    std::size_t c = 0;
-    while (c < records.size() && (!chunk_pos || records[c].pos != *chunk_pos)) ++c;
+    const std::size_t c = chunk_pos ? record_at(*chunk_pos) : records.size();
     if (c == records.size() || records[c].op != kOpChunk) {
       walk.corrupt("the chunk info at byte " + std::to_string(records[i].pos) +
                    " points to no chunk");
