@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bag_format.hpp"
@@ -151,24 +152,24 @@ void check_index(const BagWalker& walk, const std::vector<RecordHead>& records,
 
 void check_bag_structure(const std::string& path) {
   BagWalker walk(path);
+  if (walk.size() <= kMagicSize) walk.corrupt("no bag header record");
+  RecordHead header = walk.read(kMagicSize);
+  if (header.op != kOpBagHeader) walk.corrupt("the first record is not the bag header");
+  const std::optional<std::uint64_t> index_pos = u64_field(header.fields, "index_pos");
+  if (!index_pos) walk.corrupt("the bag header has no index position");
+  if (*index_pos == 0) return;  // never indexed (interrupted): rosbag says so
+  const std::uint64_t first = header.end;
   std::vector<RecordHead> records;
-  for (std::uint64_t pos = kMagicSize; pos < walk.size();) {
+  records.push_back(std::move(header));
+  for (std::uint64_t pos = first; pos < walk.size();) {
     records.push_back(walk.read(pos));
     const RecordHead& r = records.back();
-    if (records.size() == 1) {
-      if (r.op != kOpBagHeader) walk.corrupt("the first record is not the bag header");
-      const std::optional<std::uint64_t> index_pos = u64_field(r.fields, "index_pos");
-      if (!index_pos) walk.corrupt("the bag header has no index position");
-      if (*index_pos == 0) return;  // never indexed (interrupted): rosbag says so
-    }
     if (r.op == kOpChunk) check_chunk(walk, r);
     if (r.op == kOpIndex) check_count(walk, r, 12);
     if (r.op == kOpChunkInfo) check_count(walk, r, 8);
     pos = r.end;
   }
-  if (records.empty()) walk.corrupt("no bag header record");
-  check_index(walk, records, records.front().fields,
-              *u64_field(records.front().fields, "index_pos"));
+  check_index(walk, records, records.front().fields, *index_pos);
 }
 
 }  // namespace tactile::sense::detail::bag_format

@@ -20,9 +20,7 @@ IntegratedVarianceReduction::IntegratedVarianceReduction(const geom::GpHyperpara
   const std::size_t m = points_.size();
   const std::size_t step = (m + max_integration_points - 1) / max_integration_points;
   for (std::size_t i = 0; i < m; i += step) integration_.push_back(i);
-  geom::Matern52 kernel;
-  kernel.length_scale = hyper.length_scale;
-  kernel.signal_std = hyper.signal_std;
+  const geom::Matern52& kernel = model_.kernel();
   covariance_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(integration_.size()));
   for (std::size_t i = 0; i < integration_.size(); ++i) {
     for (std::size_t j = 0; j < m; ++j) {

@@ -31,6 +31,7 @@ class IncrementalGpVariance {
   std::vector<double> variances(const std::vector<Eigen::Vector3d>& points) const;
   int contacts() const { return static_cast<int>(points_.size()); }
   const geom::GpHyperparameters& hyperparameters() const { return hyper_; }
+  const geom::Matern52& kernel() const { return kernel_; }
 
   // Covariances of f(x) with contact j's 4 observations (value, gradient x, y, z).
   Eigen::Vector4d contact_cross(int j, const Eigen::Vector3d& x) const;
