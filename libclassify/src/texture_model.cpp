@@ -139,6 +139,13 @@ double TextureModel::loss(const WindowSet& w, Head head) const {
   return n == 0 ? kNaN : sum / n;
 }
 
+std::int64_t TextureModel::parameter_count() const {
+  const Impl& m = *impl_;
+  if (m.network) return m.network->parameter_count();
+  const LogisticRegression::State s = m.logistic.state();
+  return static_cast<std::int64_t>(s.weights.size() + s.bias.size());
+}
+
 void TextureModel::require_compatible(const std::vector<std::string>& channels,
                                       const std::vector<std::string>& classes,
                                       const std::string& where) const {
@@ -291,6 +298,7 @@ TrainedModel train_texture_model(const Dataset& d, const std::vector<int>& train
         confusion_matrix(val_w.labels, model.predict(val_w), val_w.classes).accuracy();
     out.val_loss = model.loss(val_w);
   }
+  out.parameters = model.parameter_count();
   out.history = history;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -339,32 +347,85 @@ std::vector<Recipe> auto_candidates(const Dataset& d, const std::vector<int>& re
   return out;
 }
 
+const char* to_string(SelectionRule rule) {
+  return rule == SelectionRule::BestThenLoss ? "loss" : "one-se";
+}
+
+SelectionRule parse_selection_rule(const std::string& name, const std::string& where) {
+  for (const SelectionRule r :
+       {SelectionRule::OneStandardErrorParsimony, SelectionRule::BestThenLoss})
+    if (name == to_string(r)) return r;
+  throw InputError(where, "unknown selection rule '" + name + "' (valid: one-se, loss)");
+}
+
+double validation_standard_error(const TrainedModel& t) {
+  if (std::isnan(t.val_accuracy) || t.val_windows == 0) return kNaN;
+  const PreprocessOptions& p = t.recipe.preprocess;
+  const double overlap =
+      std::min(1.0, static_cast<double>(p.window.stride) / std::max(1, p.window.length));
+  const double n = std::max(1.0, static_cast<double>(t.val_windows) * overlap);
+  const double smoothed = (t.val_accuracy * n + 1.0) / (n + 2.0);
+  return std::sqrt(smoothed * (1.0 - smoothed) / n);
+}
+
+namespace {
+
+double score_of(const TrainedModel& t) {
+  return std::isnan(t.val_accuracy) ? -1.0 : t.val_accuracy;
+}
+double loss_of(const TrainedModel& t) {
+  return std::isnan(t.val_loss) ? std::numeric_limits<double>::infinity() : t.val_loss;
+}
+
+// The highest score; ties within 1e-12 go to the lower loss, then the earlier candidate.
+int best_then_loss(const std::vector<TrainedModel>& c) {
+  int best = 0;
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    const TrainedModel& t = c[i];
+    const TrainedModel& b = c[static_cast<std::size_t>(best)];
+    if (score_of(t) > score_of(b) + 1e-12 ||
+        (std::abs(score_of(t) - score_of(b)) <= 1e-12 && loss_of(t) < loss_of(b)))
+      best = static_cast<int>(i);
+  }
+  return best;
+}
+
+}  // namespace
+
+int kept_by_rule(const std::vector<TrainedModel>& c, SelectionRule rule) {
+  if (c.empty()) return -1;
+  const int best = best_then_loss(c);
+  if (rule == SelectionRule::BestThenLoss) return best;
+  const TrainedModel& b = c[static_cast<std::size_t>(best)];
+  const double se = validation_standard_error(b);
+  if (std::isnan(se)) return best;
+  // Among the candidates within one standard error of the best: fewest parameters, then
+  // lower loss, then the earlier one.
+  int kept = best;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const TrainedModel& t = c[i];
+    const TrainedModel& k = c[static_cast<std::size_t>(kept)];
+    if (score_of(t) < score_of(b) - se - 1e-12) continue;
+    if (t.parameters < k.parameters || (t.parameters == k.parameters && loss_of(t) < loss_of(k)) ||
+        (t.parameters == k.parameters && loss_of(t) == loss_of(k) && static_cast<int>(i) < kept))
+      kept = static_cast<int>(i);
+  }
+  return kept;
+}
+
 Selection select_texture_model(const Dataset& d, const std::vector<int>& train,
                                const std::vector<int>& val, const std::vector<Recipe>& candidates,
-                               const std::function<void(const TrainedModel&)>& progress) {
+                               const std::function<void(const TrainedModel&)>& progress,
+                               SelectionRule rule) {
   if (val.empty()) throw InputError("model selection", "needs validation recordings (split 'val')");
   if (candidates.empty()) throw InputError("model selection", "no candidate fits the recordings");
   std::vector<TrainedModel> trained;
-  int best = -1;
   for (const Recipe& r : candidates) {
     trained.push_back(train_texture_model(d, train, val, r));
-    const TrainedModel& t = trained.back();
-    if (progress) progress(t);
-    const double acc = std::isnan(t.val_accuracy) ? -1.0 : t.val_accuracy;
-    const double loss =
-        std::isnan(t.val_loss) ? std::numeric_limits<double>::infinity() : t.val_loss;
-    if (best < 0) {
-      best = 0;
-      continue;
-    }
-    const TrainedModel& b = trained[static_cast<std::size_t>(best)];
-    const double best_acc = std::isnan(b.val_accuracy) ? -1.0 : b.val_accuracy;
-    const double best_loss =
-        std::isnan(b.val_loss) ? std::numeric_limits<double>::infinity() : b.val_loss;
-    if (acc > best_acc + 1e-12 || (std::abs(acc - best_acc) <= 1e-12 && loss < best_loss))
-      best = static_cast<int>(trained.size()) - 1;
+    if (progress) progress(trained.back());
   }
-  return {trained[static_cast<std::size_t>(best)], trained, best};
+  const int kept = kept_by_rule(trained, rule);
+  return {trained[static_cast<std::size_t>(kept)], trained, kept, rule};
 }
 
 }  // namespace tactile::classify

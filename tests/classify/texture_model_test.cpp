@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "tactile/geom/error.hpp"
@@ -175,11 +178,74 @@ TEST(ClassifyTextureModel, SelectionKeepsTheBestOnValidation) {
   // decimated 20-frame window still has 10 bins for 8 bands.
   ASSERT_EQ(c.size(), 10u);
   const Selection s =
-      select_texture_model(d, recordings_in(d, Split::Train), recordings_in(d, Split::Val), c);
+      select_texture_model(d, recordings_in(d, Split::Train), recordings_in(d, Split::Val), c, {},
+                           SelectionRule::BestThenLoss);
   ASSERT_EQ(s.candidates.size(), c.size());
   for (const TrainedModel& t : s.candidates) EXPECT_LE(t.val_accuracy, s.kept.val_accuracy);
   EXPECT_EQ(describe(s.kept.recipe), describe(s.candidates[s.kept_index].recipe));
+  EXPECT_EQ(s.kept.parameters, s.kept.model.parameter_count());
+  // Spectral: 2 channels x (8 bands + mean + std) x 2 classes + 2 biases.
+  EXPECT_EQ(s.kept.parameters, 2 * 10 * 2 + 2);
   EXPECT_THROW(select_texture_model(d, recordings_in(d, Split::Train), {}, c), InputError);
+}
+
+// Copies of one trained candidate with the scores set by hand: the rule reads only
+// val_accuracy, val_loss, parameters, val_windows and the windowing.
+std::vector<TrainedModel> scored_candidates(const TrainedModel& t,
+                                            const std::vector<std::array<double, 3>>& rows) {
+  std::vector<TrainedModel> out;
+  for (const auto& [accuracy, loss, parameters] : rows) {
+    TrainedModel c = t;
+    c.val_accuracy = accuracy;
+    c.val_loss = loss;
+    c.parameters = static_cast<std::int64_t>(parameters);
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(ClassifyTextureModel, OneStandardErrorRuleKeepsTheSimplestOfTheNearBest) {
+  const Dataset d = sine_dataset(2, 4, 120, 2, 13);
+  TrainedModel t =
+      train_texture_model(d, recordings_in(d, Split::Train), recordings_in(d, Split::Val),
+                          small_recipe(ModelKind::Spectral));
+  // 80 windows of 40 frames, stride 10: 20 non-overlapping ones; a perfect score smoothed
+  // to 21/22.
+  t.val_windows = 80;
+  const double p = 21.0 / 22.0;
+  t.val_accuracy = 1.0;
+  EXPECT_NEAR(validation_standard_error(t), std::sqrt(p * (1 - p) / 20.0), 1e-12);  // 0.0466
+  // Rows: accuracy, loss, parameters.
+  const std::vector<TrainedModel> c = scored_candidates(t, {{1.0, 0.01, 500000},
+                                                            {0.96, 0.20, 35000},
+                                                            {1.0, 0.05, 35000},
+                                                            {0.96, 0.30, 362},
+                                                            {0.90, 0.50, 100}});
+  EXPECT_EQ(kept_by_rule(c, SelectionRule::BestThenLoss), 0);  // the tie's lower loss
+  // Within 0.0466 of 1.0: rows 0-3; the fewest parameters among them: row 3. Row 4 has
+  // fewer but is 0.10 below.
+  EXPECT_EQ(kept_by_rule(c, SelectionRule::OneStandardErrorParsimony), 3);
+  // Equal parameters within the band: the lower loss, then the earlier candidate.
+  EXPECT_EQ(kept_by_rule(scored_candidates(t, {{1.0, 0.3, 10}, {0.97, 0.2, 10}}),
+                         SelectionRule::OneStandardErrorParsimony),
+            1);
+  EXPECT_EQ(kept_by_rule(scored_candidates(t, {{0.97, 0.2, 10}, {1.0, 0.2, 10}}),
+                         SelectionRule::OneStandardErrorParsimony),
+            0);
+  // More validation windows narrow the band: 0.96 is then out.
+  t.val_windows = 4000;
+  EXPECT_EQ(kept_by_rule(scored_candidates(t, {{1.0, 0.3, 500000}, {0.96, 0.2, 10}}),
+                         SelectionRule::OneStandardErrorParsimony),
+            0);
+  // No validation score: unscored candidates rank below the scored ones.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(kept_by_rule(scored_candidates(t, {{nan, nan, 1}, {0.5, 0.7, 100}}),
+                         SelectionRule::OneStandardErrorParsimony),
+            1);
+  EXPECT_EQ(kept_by_rule({}, SelectionRule::OneStandardErrorParsimony), -1);
+  EXPECT_EQ(parse_selection_rule("one-se", "x"), SelectionRule::OneStandardErrorParsimony);
+  EXPECT_EQ(parse_selection_rule("loss", "x"), SelectionRule::BestThenLoss);
+  EXPECT_THROW(parse_selection_rule("best", "--selection"), InputError);
 }
 
 }  // namespace

@@ -184,6 +184,7 @@ struct TrainFlags {
   std::string data;
   std::string output;
   std::string model = "spectral";
+  std::string selection = "one-se";
   FilterFlags filter;
   int window = 200;
   int stride = 50;
@@ -246,6 +247,8 @@ nlohmann::json candidate_to_json(const TrainedModel& t) {
   nlohmann::json j = recipe_to_json(t.recipe);
   j["val_accuracy"] = number_or_null(t.val_accuracy);
   j["val_loss"] = number_or_null(t.val_loss);
+  j["val_standard_error"] = number_or_null(validation_standard_error(t));
+  j["parameters"] = t.parameters;
   j["windows"] = {{"train", t.train_windows}, {"val", t.val_windows}};
   j["seconds"] = t.seconds;
   return j;
@@ -315,16 +318,32 @@ int run_train(const TrainFlags& f) {
     std::printf("model selection on validation: %zu candidates\n", candidates.size());
     std::fflush(stdout);
     int index = 0;
-    const Selection sel =
-        select_texture_model(d, train, val, candidates, [&](const TrainedModel& t) {
-          std::printf("  [%d/%zu] val top-1 %.4f, loss %.4f (%zu / %zu windows, %.1f s): %s\n",
-                      ++index, candidates.size(), t.val_accuracy, t.val_loss, t.train_windows,
-                      t.val_windows, t.seconds, describe(t.recipe).c_str());
+    const SelectionRule rule = parse_selection_rule(f.selection, "--selection");
+    double elapsed = 0.0;
+    const Selection sel = select_texture_model(
+        d, train, val, candidates,
+        [&](const TrainedModel& t) {
+          elapsed += t.seconds;
+          ++index;
+          const double eta = elapsed / index * static_cast<double>(candidates.size() - index);
+          std::printf(
+              "  [%d/%zu, ETA %.0f s] val top-1 %.4f, loss %.4f, %lld parameters "
+              "(%zu / %zu windows, %.1f s): %s\n",
+              index, candidates.size(), eta, t.val_accuracy, t.val_loss,
+              static_cast<long long>(t.parameters), t.train_windows, t.val_windows, t.seconds,
+              describe(t.recipe).c_str());
           std::fflush(stdout);
-        });
+        },
+        rule);
     nlohmann::json list = nlohmann::json::array();
     for (const TrainedModel& t : sel.candidates) list.push_back(candidate_to_json(t));
-    report["selection"] = {{"criterion", "validation top-1, ties: lower validation loss"},
+    const char* criterion =
+        rule == SelectionRule::BestThenLoss
+            ? "validation top-1, ties: lower validation loss"
+            : "one standard error: fewest parameters within one standard error of the best "
+              "validation top-1, then lower validation loss";
+    report["selection"] = {{"rule", to_string(rule)},
+                           {"criterion", criterion},
                            {"candidates", list},
                            {"kept", sel.kept_index}};
     kept = sel.kept;
@@ -405,6 +424,11 @@ Command add_train(CLI::App& texture) {
   app->add_option("-o,--output", f->output, "model folder to write")->required();
   app->add_option("--model", f->model, "spectral (default), auto, lstm or cnn")
       ->check(CLI::IsMember({"auto", "lstm", "cnn", "spectral"}));
+  app->add_option("--selection", f->selection,
+                  "--model auto's rule: one-se (default; the fewest parameters within one "
+                  "standard error of the best validation top-1) or loss (the best validation "
+                  "top-1, ties to the lower validation loss)")
+      ->check(CLI::IsMember({"one-se", "loss"}));
   add_filter_flags(app, f->filter);
   auto* window = app->add_option("--window", f->window, "frames per window (decimated frames)")
                      ->check(CLI::PositiveNumber);

@@ -55,6 +55,9 @@ class TextureModel {
   Eigen::MatrixXf probabilities(const WindowSet& windows, Head head = Head::Plain) const;
   std::vector<int> predict(const WindowSet& windows, Head head = Head::Plain) const;
   double loss(const WindowSet& windows, Head head = Head::Plain) const;  // NaN: no label
+  // Trainable parameters of the plain head: the network's, or the logistic regression's
+  // weights and biases (the feature z-score is fitted, not trained).
+  std::int64_t parameter_count() const;
   void require_compatible(const std::vector<std::string>& channels,
                           const std::vector<std::string>& classes, const std::string& where) const;
 
@@ -79,7 +82,8 @@ struct TrainedModel {
   std::size_t val_windows = 0;
   double val_accuracy = 0.0;  // NaN without validation windows
   double val_loss = 0.0;
-  TrainingHistory history;  // networks only
+  std::int64_t parameters = 0;  // TextureModel::parameter_count()
+  TrainingHistory history;      // networks only
   double seconds = 0.0;
 };
 
@@ -117,17 +121,43 @@ struct AutoGrid {
 std::vector<Recipe> auto_candidates(const Dataset& dataset, const std::vector<int>& recordings,
                                     const AutoGrid& grid, const Recipe& base);
 
+// How `--model auto` chooses among the trained candidates (doc/texture.md, "Selection rule").
+enum class SelectionRule {
+  // Breiman's one-standard-error rule with parsimony (Breiman et al. 1984, CART, 3.4.3;
+  // Hastie et al., ESL 2nd ed., 7.10): of the candidates whose validation top-1 is no
+  // more than one standard error below the best, the one with the fewest trainable
+  // parameters; then the lower validation loss; then the earlier candidate.
+  OneStandardErrorParsimony,
+  // The highest validation top-1; ties: the lower validation loss, then the earlier one
+  // (the rule of issue 16's first round, kept for comparison).
+  BestThenLoss,
+};
+const char* to_string(SelectionRule rule);
+// "one-se" or "loss"; throws InputError(where, ...) otherwise.
+SelectionRule parse_selection_rule(const std::string& name, const std::string& where);
+
+// The standard error of a candidate's validation top-1. Overlapping windows are not
+// independent: the count is that of non-overlapping windows (windows x stride / length,
+// at least 1), and the accuracy is smoothed by Laplace's rule of succession, so that a
+// perfect score on a few windows still has a non-zero error. NaN without validation.
+double validation_standard_error(const TrainedModel& candidate);
+
+// The index of the candidate `rule` keeps; -1 for an empty list. Candidates without a
+// validation score rank below every scored one.
+int kept_by_rule(const std::vector<TrainedModel>& candidates, SelectionRule rule);
+
 struct Selection {
   TrainedModel kept;
   std::vector<TrainedModel> candidates;  // every candidate, trained, in order
   int kept_index = 0;
+  SelectionRule rule = SelectionRule::OneStandardErrorParsimony;
 };
-// Trains every candidate and keeps the highest validation accuracy (ties: lower
-// validation loss, then the earlier candidate). Needs validation recordings
+// Trains every candidate and keeps the one `rule` chooses. Needs validation recordings
 // (InputError("model selection", ...) otherwise). `progress` is called after each.
 Selection select_texture_model(const Dataset& dataset, const std::vector<int>& train,
                                const std::vector<int>& val, const std::vector<Recipe>& candidates,
-                               const std::function<void(const TrainedModel&)>& progress = {});
+                               const std::function<void(const TrainedModel&)>& progress = {},
+                               SelectionRule rule = SelectionRule::OneStandardErrorParsimony);
 
 // The recordings of a split (indices into the data set).
 std::vector<int> recordings_in(const Dataset& dataset, Split split);
