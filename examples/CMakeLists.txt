@@ -38,6 +38,7 @@ endif()
 if(TARGET tactile::classify)
   tactile_add_example(06_texture_classify LIBS tactile::classify)
   tactile_add_example(08_texture_stream LIBS tactile::classify)
+  tactile_add_example(10_texture_model_selection LIBS tactile::classify)
 endif()
 
 # doc/examples.md quotes each example as it is.

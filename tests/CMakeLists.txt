@@ -145,6 +145,12 @@ if(TACTILE_BUILD_TESTS)
   if(TEST cli.pipeline)
     set_tests_properties(cli.pipeline PROPERTIES TIMEOUT 300)
   endif()
+  # The default `texture train` (--model auto: 38 candidates) on the four board folds of
+  # real data: about 7 min of one core; first in the queue (COST) beside the unit suites.
+  if(TEST cli.texture_realdata)
+    set_tests_properties(cli.texture_realdata PROPERTIES LABELS "cli;realdata" TIMEOUT 1500
+                                                         COST 2000)
+  endif()
   # `rl train --env pressure` with its defaults, then `rl eval`: a learning test (~35 s CPU).
   if(TEST cli.rl_defaults)
     set_tests_properties(cli.rl_defaults PROPERTIES LABELS "cli;learning" TIMEOUT 600 COST 1000)

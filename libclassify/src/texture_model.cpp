@@ -292,7 +292,7 @@ TrainedModel train_texture_model(const Dataset& d, const std::vector<int>& train
     impl->network = std::move(network);
   }
   TextureModel model(impl);
-  TrainedModel out{model, recipe, train_w.size(), val_w.size(), kNaN, kNaN, {}, 0.0};
+  TrainedModel out{model, recipe, train_w.size(), val_w.size(), kNaN, kNaN, 0, {}, 0.0};
   if (val_w.size() > 0) {
     out.val_accuracy =
         confusion_matrix(val_w.labels, model.predict(val_w), val_w.classes).accuracy();

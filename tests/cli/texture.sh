@@ -83,11 +83,21 @@ expect_error "trained for 2 channels, the data have 1" "$tmp/x.json" texture eva
 "$tactile" texture import --columns 't=ms*0.001,*' "$tmp"/raw/low_*.csv -o "$tmp/ds_unlabelled" >/dev/null
 expect_error "unlabelled" "$tmp/m2" texture train --data "$tmp/ds_unlabelled" -o "$tmp/m2" --window 40 -q
 
-# The default model: spectral, 128-frame windows halved to 64 for these 120-frame recordings.
-"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_default" -q >/dev/null
+# The default model without a validation split: spectral, 128-frame windows halved to 64
+# for these 120-frame recordings (no selection to make).
+"$tactile" texture import --columns 't=ms*0.001,*' --label-from '^(low|high)_' "$tmp"/raw/low_*.csv "$tmp"/raw/high_*.csv \
+  -o "$tmp/ds_noval" >/dev/null
+"$tactile" texture train --data "$tmp/ds_noval" -o "$tmp/model_default" -q >"$tmp/default.txt"
+grep -q "no validation recordings" "$tmp/default.txt"
 grep -q '"kind": "tactile-texture-spectral"' "$tmp/model_default/model.json"
 grep -q '"window": 64' "$tmp/model_default/preprocess.json"
 grep -q '"stride": 8' "$tmp/model_default/preprocess.json"
+[ ! -e "$tmp/model_default/selection.json" ]
+# With a validation split the default is --model auto under the one-SE rule (small
+# networks here to keep the test short).
+"$tactile" texture train --data "$tmp/ds" -o "$tmp/model_default_val" --hidden 8 --cnn-channels 8 \
+  --epochs 5 --batch 8 -q >/dev/null
+grep -q '"rule": "one-se"' "$tmp/model_default_val/selection.json"
 
 # --model spectral and cnn: the same folder layout, eval and classify; no streaming.
 "$tactile" texture train --model spectral --data "$tmp/ds" -o "$tmp/model_s" --window 40 --stride 10 -q >/dev/null
@@ -120,13 +130,41 @@ c = sel["candidates"]
 kinds = {x["model"] for x in c}
 assert kinds == {"spectral", "cnn", "lstm"}, kinds
 assert all(x["val_accuracy"] is not None for x in c)
-best = max(x["val_accuracy"] for x in c)
+# The one-standard-error rule, recomputed here: the standard error of the best one's
+# top-1 over its non-overlapping windows, Laplace-smoothed; the fewest parameters within.
+assert sel["rule"] == "one-se", sel["rule"]
+top = max(c, key=lambda x: x["val_accuracy"])
+n = max(1.0, top["windows"]["val"] * min(1.0, top["stride"] / top["window"]))
+p = (top["val_accuracy"] * n + 1) / (n + 2)
+se = (p * (1 - p) / n) ** 0.5
+assert abs(top["val_standard_error"] - se) < 1e-9, (top, se)
+band = [x for x in c if x["val_accuracy"] >= top["val_accuracy"] - se - 1e-12]
 kept = c[sel["kept"]]
-assert kept["val_accuracy"] == best, (kept, best)
+assert kept in band and kept["parameters"] == min(x["parameters"] for x in band), (kept, se)
+assert all(x["parameters"] > 0 for x in c)
 assert pre["window"] == kept["window"] and pre["stride"] == kept["stride"], (pre, kept)
 assert pre["decimation"] == kept["decimation"] and pre["normalization"] == kept["normalization"]
 PY
 "$tactile" texture eval --model "$tmp/model_auto" --data "$tmp/ds" --split val >/dev/null
+# --selection loss: the first round's rule, the best validation top-1 (ties: lower loss).
+"$tactile" texture train --model auto --selection loss --data "$tmp/ds" -o "$tmp/model_auto_loss" \
+  --hidden 8 --cnn-channels 8 --epochs 5 --batch 8 -q >/dev/null
+python3 - "$tmp/model_auto_loss/selection.json" <<'PY'
+import json, sys
+sel = json.load(open(sys.argv[1]))
+c = sel["candidates"]
+best = max(x["val_accuracy"] for x in c)
+kept = c[sel["kept"]]
+assert sel["rule"] == "loss" and kept["val_accuracy"] == best, (kept, best)
+assert kept["val_loss"] == min(x["val_loss"] for x in c if x["val_accuracy"] == best)
+PY
+set +e
+"$tactile" texture train --model auto --selection best --data "$tmp/ds" -o "$tmp/model_bad_rule" \
+  -q >/dev/null 2>"$tmp/stderr"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q -- "--selection" "$tmp/stderr" && [ ! -e "$tmp/model_bad_rule" ] ||
+  { echo "--selection best: rc $rc"; cat "$tmp/stderr"; exit 1; }
 # A folder written before windows were stored (no window / stride keys): eval still works,
 # at a quarter of the window length.
 python3 - "$tmp/model_d2/preprocess.json" <<'PY'

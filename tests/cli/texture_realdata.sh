@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Real data (issue 16): on fabricslide's board task (pitch 2 mm vs 10 mm, leave-one-speed-
 # out: train F120 + F150 of three speeds, validation F135 of them, test the fourth), the
-# classifier of `tactile texture train` with its defaults, scored by `texture eval` with its
-# defaults, must be within 2 points of an independent spectral baseline or above it (mean
-# over the four folds). The baseline is written here in numpy, not with libclassify: log
+# classifier of `tactile texture train` with its defaults (since the second round
+# `--model auto` under the one-standard-error rule, about 100 s a fold), scored by `texture
+# eval` with its defaults, must be within 2 points of an independent spectral baseline or
+# above it (mean over the four folds). The baseline is written here in numpy, not with libclassify: log
 # band powers (8 log-spaced bands of a Hann-windowed FFT, DC left out) + window mean and log
 # std per channel, standardised, L2-regularised softmax regression fitted on the training
 # windows, on the windows the default model was trained on (read from its preprocess.json:

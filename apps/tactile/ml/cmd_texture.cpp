@@ -183,7 +183,7 @@ Command add_collect(CLI::App& texture) {
 struct TrainFlags {
   std::string data;
   std::string output;
-  std::string model = "spectral";
+  std::string model;  // empty: auto with validation recordings, spectral without
   std::string selection = "one-se";
   FilterFlags filter;
   int window = 200;
@@ -300,7 +300,15 @@ int run_train(const TrainFlags& f) {
   Recipe base = base_recipe(f);
   nlohmann::json report = {{"data", f.data}};
   std::optional<TrainedModel> kept;
-  if (f.model == "auto") {
+  // The default (doc/texture.md, "The default"): selection on validation where there is a
+  // validation split to select on.
+  std::string model_name = f.model;
+  if (model_name.empty()) {
+    model_name = val.empty() ? "spectral" : "auto";
+    if (val.empty())
+      std::printf("no validation recordings: no model selection, training --model spectral\n");
+  }
+  if (model_name == "auto") {
     if (f.encoder) throw InputError("--encoder", "train the encoder head with a single --model");
     AutoGrid grid;
     if (f.window_given) grid.window = f.window;
@@ -348,7 +356,7 @@ int run_train(const TrainFlags& f) {
                            {"kept", sel.kept_index}};
     kept = sel.kept;
   } else {
-    base.kind = parse_model_kind(f.model, "--model");
+    base.kind = parse_model_kind(model_name, "--model");
     // Windowing not given: the thesis' 200 / 50 for the LSTM; 128 / 16 for the CNN and the
     // spectral model, halved while the shortest usable recording is shorter (lengths only).
     if (base.kind != ModelKind::Lstm && !f.window_given) {
@@ -412,17 +420,21 @@ Command add_train(CLI::App& texture) {
   auto f = std::make_shared<TrainFlags>();
   CLI::App* app = texture.add_subcommand(
       "train",
-      "Train a texture classifier on a data set (doc/texture.md). The default, --model "
-      "spectral: band powers, mean and std per channel + logistic regression on 128-frame "
-      "windows, stride 16 (halved for short recordings). --model auto trains band powers, the "
-      "1-D CNN and the LSTM over a grid of windowings (decimation, window, centring, "
-      "normalisation) and keeps the best on the validation split (minutes; selection.json). "
-      "--model lstm|cnn trains one recipe (lstm: the thesis' 200-frame windows, stride 50)");
+      "Train a texture classifier on a data set (doc/texture.md). The default, --model auto: "
+      "band powers + logistic regression, the 1-D CNN and the LSTM over a grid of windowings "
+      "(decimation, window, centring, normalisation), keeping by the validation split alone "
+      "the one with the fewest parameters within one standard error of the best validation "
+      "top-1 (--selection; minutes; selection.json); without validation recordings, --model "
+      "spectral. --model spectral: band powers, mean and std per channel + logistic "
+      "regression on 128-frame windows, stride 16 (halved for short recordings); --model "
+      "lstm|cnn trains one recipe (lstm: the thesis' 200-frame windows, stride 50)");
   app->add_option("--data", f->data, "data-set folder (manifest.json)")
       ->required()
       ->check(CLI::ExistingDirectory);
   app->add_option("-o,--output", f->output, "model folder to write")->required();
-  app->add_option("--model", f->model, "spectral (default), auto, lstm or cnn")
+  app->add_option("--model", f->model,
+                  "auto (the default where the data set has a validation split; spectral "
+                  "otherwise), spectral, lstm or cnn")
       ->check(CLI::IsMember({"auto", "lstm", "cnn", "spectral"}));
   app->add_option("--selection", f->selection,
                   "--model auto's rule: one-se (default; the fewest parameters within one "
