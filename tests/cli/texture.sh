@@ -158,6 +158,8 @@ kept = c[sel["kept"]]
 assert sel["rule"] == "loss" and kept["val_accuracy"] == best, (kept, best)
 assert kept["val_loss"] == min(x["val_loss"] for x in c if x["val_accuracy"] == best)
 PY
+expect_error "selection" "$tmp/model_cnn_rule" texture train --model cnn --selection loss \
+  --data "$tmp/ds" -o "$tmp/model_cnn_rule" -q
 set +e
 "$tactile" texture train --model auto --selection best --data "$tmp/ds" -o "$tmp/model_bad_rule" \
   -q >/dev/null 2>"$tmp/stderr"

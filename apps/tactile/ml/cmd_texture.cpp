@@ -210,7 +210,7 @@ struct TrainFlags {
   bool quiet = false;
   // Which of the windowing flags were given (with --model auto they pin the grid).
   bool window_given = false, stride_given = false, decimation_given = false, center_given = false,
-       normalization_given = false;
+       normalization_given = false, selection_given = false;
 };
 
 nlohmann::json history_to_json(const TrainingHistory& h) {
@@ -308,6 +308,9 @@ int run_train(const TrainFlags& f) {
     if (val.empty())
       std::printf("no validation recordings: no model selection, training --model spectral\n");
   }
+  if (f.selection_given && model_name != "auto")
+    throw InputError("--selection", "chooses among --model auto's candidates; --model " +
+                                        model_name + " trains one");
   if (model_name == "auto") {
     if (f.encoder) throw InputError("--encoder", "train the encoder head with a single --model");
     AutoGrid grid;
@@ -436,11 +439,12 @@ Command add_train(CLI::App& texture) {
                   "auto (the default where the data set has a validation split; spectral "
                   "otherwise), spectral, lstm or cnn")
       ->check(CLI::IsMember({"auto", "lstm", "cnn", "spectral"}));
-  app->add_option("--selection", f->selection,
-                  "--model auto's rule: one-se (default; the fewest parameters within one "
-                  "standard error of the best validation top-1) or loss (the best validation "
-                  "top-1, ties to the lower validation loss)")
-      ->check(CLI::IsMember({"one-se", "loss"}));
+  auto* selection =
+      app->add_option("--selection", f->selection,
+                      "--model auto's rule: one-se (default; the fewest parameters within one "
+                      "standard error of the best validation top-1) or loss (the best validation "
+                      "top-1, ties to the lower validation loss)")
+          ->check(CLI::IsMember({"one-se", "loss"}));
   add_filter_flags(app, f->filter);
   auto* window = app->add_option("--window", f->window, "frames per window (decimated frames)")
                      ->check(CLI::PositiveNumber);
@@ -488,12 +492,13 @@ Command add_train(CLI::App& texture) {
   app->add_flag("--encoder", f->encoder, "also train the VAE feature encoder head (Figure 4.24)");
   app->add_option("--seed", f->seed, "seed of initialisation, shuffling, dropout, augmentation");
   app->add_flag("-q,--quiet", f->quiet, "no per-epoch progress");
-  return {app, [f, window, stride, decimation, center, normalization] {
+  return {app, [f, window, stride, decimation, center, normalization, selection] {
             f->window_given = window->count() > 0;
             f->stride_given = stride->count() > 0;
             f->decimation_given = decimation->count() > 0;
             f->center_given = center->count() > 0;
             f->normalization_given = normalization->count() > 0;
+            f->selection_given = selection->count() > 0;
             return run_train(*f);
           }};
 }

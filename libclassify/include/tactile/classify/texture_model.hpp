@@ -121,7 +121,7 @@ struct AutoGrid {
 std::vector<Recipe> auto_candidates(const Dataset& dataset, const std::vector<int>& recordings,
                                     const AutoGrid& grid, const Recipe& base);
 
-// How `--model auto` chooses among the trained candidates (doc/texture.md, "Selection rule").
+// How `--model auto` chooses among the trained candidates (doc/texture.md, "The selection rule").
 enum class SelectionRule {
   // Breiman's one-standard-error rule with parsimony (Breiman et al. 1984, CART, 3.4.3;
   // Hastie et al., ESL 2nd ed., 7.10): of the candidates whose validation top-1 is no
