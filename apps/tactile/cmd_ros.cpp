@@ -28,6 +28,7 @@
 #include "commands.hpp"
 #include "report_util.hpp"
 #include "simulation_options.hpp"
+#include "tactile/eval/distance_stats.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/mesh_io.hpp"
 #include "tactile/geom/mesh_query.hpp"
@@ -241,12 +242,11 @@ std::string program_dir() {
   return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
 }
 
+// Latencies (s): count, median, 99th percentile (interpolated between ranks) and max.
 nlohmann::json summarize(const std::vector<double>& v) {
   if (v.empty()) return nullptr;
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  auto q = [&](double p) { return s[static_cast<std::size_t>(p * (s.size() - 1) + 0.5)]; };
-  return {{"count", s.size()}, {"median", q(0.5)}, {"p99", q(0.99)}, {"max", s.back()}};
+  const eval::DistanceStats s = eval::compute_stats(v);
+  return {{"count", s.count}, {"median", s.p50}, {"p99", s.p99}, {"max", s.max}};
 }
 
 int run_session(const SessionOptions& o) {
