@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "tactile/classify/metrics.hpp"
 #include "tactile/geom/atomic_file.hpp"
@@ -292,13 +293,13 @@ TrainedModel train_texture_model(const Dataset& d, const std::vector<int>& train
     impl->network = std::move(network);
   }
   TextureModel model(impl);
-  TrainedModel out{model, recipe, train_w.size(), val_w.size(), kNaN, kNaN, 0, {}, 0.0};
+  TrainedModel out{model, recipe, train_w.size(), val_w.size(), kNaN, kNaN, model.parameter_count(),
+                   {},    0.0};
   if (val_w.size() > 0) {
     out.val_accuracy =
         confusion_matrix(val_w.labels, model.predict(val_w), val_w.classes).accuracy();
     out.val_loss = model.loss(val_w);
   }
-  out.parameters = model.parameter_count();
   out.history = history;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -399,15 +400,15 @@ int kept_by_rule(const std::vector<TrainedModel>& c, SelectionRule rule) {
   const TrainedModel& b = c[static_cast<std::size_t>(best)];
   const double se = validation_standard_error(b);
   if (std::isnan(se)) return best;
-  // Among the candidates within one standard error of the best: fewest parameters, then
-  // lower loss, then the earlier one.
-  int kept = best;
+  // Among the candidates within one standard error of the best (the best among them): the
+  // fewest parameters, then the lower loss; equal keys keep the earlier candidate.
+  int kept = -1;
   for (std::size_t i = 0; i < c.size(); ++i) {
     const TrainedModel& t = c[i];
-    const TrainedModel& k = c[static_cast<std::size_t>(kept)];
     if (score_of(t) < score_of(b) - se - 1e-12) continue;
-    if (t.parameters < k.parameters || (t.parameters == k.parameters && loss_of(t) < loss_of(k)) ||
-        (t.parameters == k.parameters && loss_of(t) == loss_of(k) && static_cast<int>(i) < kept))
+    if (kept < 0 || std::make_pair(t.parameters, loss_of(t)) <
+                        std::make_pair(c[static_cast<std::size_t>(kept)].parameters,
+                                       loss_of(c[static_cast<std::size_t>(kept)])))
       kept = static_cast<int>(i);
   }
   return kept;
