@@ -83,9 +83,11 @@ std::vector<Eigen::Vector2d> area_lattice(const ProbingArea& area, double step_m
 
 sense::TouchCriterion touch_criterion(const std::string& name) {
   if (name == "integrated") return sense::TouchCriterion::IntegratedVariance;
+  if (name == "integrated-value") return sense::TouchCriterion::IntegratedValueVariance;
   if (name == "variance") return sense::TouchCriterion::Variance;
-  throw InputError("active probing",
-                   "criterion must be integrated or variance, not '" + name + "'");
+  throw InputError(
+      "active probing",
+      "criterion must be integrated, integrated-value or variance, not '" + name + "'");
 }
 
 ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& area,

@@ -23,8 +23,9 @@ namespace tactile::cli {
 
 struct ActiveProbingOptions {
   std::string order = "active";  // active | random
-  // The active order's choice: integrated (expected reduction of the integrated variance)
-  // or variance (the largest variance); sense::TouchCriterion.
+  // The active order's choice: integrated (expected reduction of the integrated variance
+  // by a touch's value and gradient), integrated-value (by its value alone) or variance
+  // (the largest variance); sense::TouchCriterion.
   std::string criterion = "integrated";
   std::uint64_t order_seed = 1;    // random order's generator
   int seed_grid = 3;               // seed: seed_grid x seed_grid over the area (corners included)
@@ -69,8 +70,8 @@ using CheckpointFn = std::function<void(int approaches, const std::vector<geom::
 // The candidate lattice over the area (rows along y, cols along x, both ends included).
 std::vector<Eigen::Vector2d> area_lattice(const ProbingArea& area, double step_mm);
 
-// The criterion named "integrated" or "variance"; throws InputError("active probing", ...)
-// for any other name.
+// The criterion named "integrated", "integrated-value" or "variance"; throws InputError("active
+// probing", ...) for any other name.
 sense::TouchCriterion touch_criterion(const std::string& name);
 
 // Probes `truth` (base frame) with `budget` approaches in all (the seed's included).

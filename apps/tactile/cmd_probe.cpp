@@ -240,7 +240,8 @@ Command add_probe_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--criterion", o->probing.criterion,
                   "with --active: the active order's choice, integrated (largest expected "
-                  "reduction of the variance over the footprint) or variance (largest variance)")
+                  "reduction of the variance over the footprint by a touch's value and normal), "
+                  "integrated-value (the same for its value alone) or variance (largest variance)")
       ->capture_default_str();
   app->add_option("--seed-grid", o->probing.seed_grid, "with --active: seed N x N")
       ->check(CLI::Range(2, 10))

@@ -313,7 +313,11 @@ std::string markdown(const std::vector<CaseSummary>& cases, const ActiveOptions&
      << o.probing.seed_grid << " seed, then random reachable candidates) and active (the seed, "
      << "then "
      << (o.probing.criterion == "integrated"
-             ? "the largest expected reduction of the GPIS variance over the footprint"
+             ? "the largest expected reduction of the GPIS variance over the footprint by a "
+               "touch's value and normal"
+         : o.probing.criterion == "integrated-value"
+             ? "the largest expected reduction of the GPIS variance over the footprint by a "
+               "touch's value"
              : "the largest GPIS posterior variance")
      << "). Target: Hermite patches on the full grid. "
      << "\"to match\": the first checkpoint whose mean C/M is at most the target's (n/a: none "
@@ -513,7 +517,8 @@ Command add_active_experiment(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--criterion", o->probing.criterion,
                   "the active order's choice: integrated (largest expected reduction of the "
-                  "GPIS variance over the footprint) or variance (largest variance)")
+                  "GPIS variance over the footprint by a touch's value and normal), "
+                  "integrated-value (the same for its value alone) or variance (largest variance)")
       ->capture_default_str();
   app->add_option("--seed-grid", o->probing.seed_grid, "seed: N x N over the grid's footprint")
       ->check(CLI::Range(2, 10))

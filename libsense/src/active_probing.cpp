@@ -98,10 +98,11 @@ std::optional<std::size_t> NextBestTouch::next() {
   }
   if (open.empty()) return std::nullopt;
   std::vector<double> score(open.size());
-  if (criterion_ == TouchCriterion::IntegratedVariance) {
+  if (criterion_ != TouchCriterion::Variance) {
     const IntegratedVarianceReduction& model = integrated();
+    const bool whole_touch = criterion_ == TouchCriterion::IntegratedVariance;
     for (std::size_t k = 0; k < open.size(); ++k) {
-      score[k] = model.reduction(open[k]);
+      score[k] = whole_touch ? model.reduction(open[k]) : model.value_reduction(open[k]);
       stddev_[open[k]] = std::sqrt(model.variance(open[k]));
     }
   } else {

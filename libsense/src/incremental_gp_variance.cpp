@@ -83,6 +83,10 @@ Eigen::Vector4d IncrementalGpVariance::contact_cross(int j, const Eigen::Vector3
   return k;
 }
 
+Eigen::Matrix4d IncrementalGpVariance::contact_block(int j, const Eigen::Vector3d& x) const {
+  return block(kernel_, points_[static_cast<std::size_t>(j)], x);
+}
+
 Eigen::MatrixXd IncrementalGpVariance::factor_rows(int j) const {
   return factor_.block(4 * j, 0, 4, 4 * j + 4);
 }

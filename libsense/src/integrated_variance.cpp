@@ -1,12 +1,29 @@
 // Expected reduction of integrated variance for active probing (integrated_variance.hpp).
 #include "tactile/sense/integrated_variance.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <utility>
 
 #include "tactile/geom/error.hpp"
 
 namespace tactile::sense {
+namespace {
+
+using Eigen::Index;
+
+// Prior covariance of the value and gradient of f at p (rows) with f at x.
+Eigen::Vector4d prior_with_value(const geom::Matern52& kernel, const Eigen::Vector3d& p,
+                                 const Eigen::Vector3d& x) {
+  const Eigen::Vector3d d = p - x;
+  const double r = d.norm();
+  Eigen::Vector4d k;
+  k[0] = kernel.value(r);
+  k.tail<3>() = -kernel.g(r) * d;  // cov(grad f(p), f(x)), gp_regression.hpp
+  return k;
+}
+
+}  // namespace
 
 IntegratedVarianceReduction::IntegratedVarianceReduction(const geom::GpHyperparameters& hyper,
                                                          std::vector<Eigen::Vector3d> points,
@@ -21,54 +38,93 @@ IntegratedVarianceReduction::IntegratedVarianceReduction(const geom::GpHyperpara
   const std::size_t step = (m + max_integration_points - 1) / max_integration_points;
   for (std::size_t i = 0; i < m; i += step) integration_.push_back(i);
   const geom::Matern52& kernel = model_.kernel();
-  covariance_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(integration_.size()));
-  for (std::size_t i = 0; i < integration_.size(); ++i) {
-    for (std::size_t j = 0; j < m; ++j) {
-      covariance_(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) =
-          kernel.value((points_[j] - points_[integration_[i]]).norm());
+  const auto rows = static_cast<Index>(m);
+  const auto cols = static_cast<Index>(integration_.size());
+  for (Eigen::MatrixXd& c : covariance_) c.resize(rows, cols);
+  for (Index i = 0; i < cols; ++i) {
+    const Eigen::Vector3d& x = points_[integration_[static_cast<std::size_t>(i)]];
+    for (Index j = 0; j < rows; ++j) {
+      const Eigen::Vector4d k = prior_with_value(kernel, points_[static_cast<std::size_t>(j)], x);
+      for (int c = 0; c < 4; ++c) covariance_[static_cast<std::size_t>(c)](j, i) = k[c];
     }
   }
-  variance_ = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(m), kernel.value(0.0));
+  // cov((f, grad f)(p), (f, grad f)(p)) = diag(phi(0), g(0), g(0), g(0)).
+  Eigen::Matrix4d prior = Eigen::Matrix4d::Identity() * kernel.g(0.0);
+  prior(0, 0) = kernel.value(0.0);
+  own_.resize(rows, 16);
+  for (Index j = 0; j < rows; ++j) own_.row(j) = prior.reshaped().transpose();
 }
 
 void IntegratedVarianceReduction::add(const Eigen::Vector3d& p) {
   model_.add(p);
   const int contact = model_.contacts() - 1;
-  const Eigen::Index n = 4 * contact;
-  const Eigen::Index m = static_cast<Eigen::Index>(points_.size());
-  if (projected_.rows() < n + 4) {
-    Eigen::MatrixXd grown(std::max<Eigen::Index>(16, 2 * (n + 4)), m);
-    grown.topRows(n) = projected_.topRows(n);
-    projected_ = std::move(grown);
-  }
-  // New rows of L^-1 K(obs, points): L22^-1 (K(new obs, points) - L21 (old rows)).
-  Eigen::MatrixXd rows(4, m);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    rows.col(j) = model_.contact_cross(contact, points_[static_cast<std::size_t>(j)]);
-  }
+  const Index n = 4 * contact;
+  const auto m = static_cast<Index>(points_.size());
   const Eigen::MatrixXd factor = model_.factor_rows(contact);  // [L21 L22], 4 x (n + 4)
-  if (n > 0) rows.noalias() -= factor.leftCols(n) * projected_.topRows(n);
-  factor.rightCols<4>().triangularView<Eigen::Lower>().solveInPlace(rows);
-  projected_.middleRows(n, 4) = rows;
-  Eigen::MatrixXd at_integration(4, static_cast<Eigen::Index>(integration_.size()));
-  for (std::size_t i = 0; i < integration_.size(); ++i) {
-    at_integration.col(static_cast<Eigen::Index>(i)) =
-        rows.col(static_cast<Eigen::Index>(integration_[i]));
+  std::array<Eigen::MatrixXd, 4> rows;  // the new 4 rows of each projected_[c]
+  for (Eigen::MatrixXd& r : rows) r.resize(4, m);
+  for (Index j = 0; j < m; ++j) {
+    const Eigen::Matrix4d k = model_.contact_block(contact, points_[static_cast<std::size_t>(j)]);
+    for (int c = 0; c < 4; ++c) rows[static_cast<std::size_t>(c)].col(j) = k.col(c);
   }
-  covariance_.noalias() -= rows.transpose() * at_integration;
-  variance_ -= rows.colwise().squaredNorm().transpose();
+  for (std::size_t c = 0; c < 4; ++c) {
+    Eigen::MatrixXd& projected = projected_[c];
+    if (projected.rows() < n + 4) {
+      Eigen::MatrixXd grown(std::max<Index>(16, 2 * (n + 4)), m);
+      grown.topRows(n) = projected.topRows(n);
+      projected = std::move(grown);
+    }
+    // L22^-1 (K(new observations, y_c(points)) - L21 (the rows so far)).
+    if (n > 0) rows[c].noalias() -= factor.leftCols(n) * projected.topRows(n);
+    factor.rightCols<4>().triangularView<Eigen::Lower>().solveInPlace(rows[c]);
+    projected.middleRows(n, 4) = rows[c];
+  }
+  Eigen::MatrixXd at_integration(4, static_cast<Index>(integration_.size()));
+  for (std::size_t i = 0; i < integration_.size(); ++i) {
+    at_integration.col(static_cast<Index>(i)) = rows[0].col(static_cast<Index>(integration_[i]));
+  }
+  for (std::size_t c = 0; c < 4; ++c)
+    covariance_[c].noalias() -= rows[c].transpose() * at_integration;
+  for (Index j = 0; j < m; ++j) {
+    Eigen::Matrix4d q;  // column c: the new rows of component c at point j
+    for (int c = 0; c < 4; ++c) q.col(c) = rows[static_cast<std::size_t>(c)].col(j);
+    own_.row(j) -= (q.transpose() * q).reshaped().transpose();
+  }
 }
 
 double IntegratedVarianceReduction::variance(std::size_t j) const {
-  return std::max(0.0, variance_[static_cast<Eigen::Index>(j)]);
+  return std::max(0.0, own_(static_cast<Index>(j), 0));
 }
 
-double IntegratedVarianceReduction::reduction(std::size_t j) const {
+double IntegratedVarianceReduction::value_reduction(std::size_t j) const {
   const double noise = model_.hyperparameters().value_noise;
   const double denominator = variance(j) + noise * noise;
   if (!(denominator > 0.0)) return 0.0;  // a noise-free value already observed there
-  return covariance_.row(static_cast<Eigen::Index>(j)).squaredNorm() / denominator /
+  return covariance_[0].row(static_cast<Index>(j)).squaredNorm() / denominator /
          static_cast<double>(integration_.size());
+}
+
+double IntegratedVarianceReduction::reduction(std::size_t j) const {
+  const auto row = static_cast<Index>(j);
+  const geom::GpHyperparameters& hyper = model_.hyperparameters();
+  Eigen::Matrix4d s = own_.row(row).reshaped(4, 4);
+  s(0, 0) += hyper.value_noise * hyper.value_noise;
+  for (int c = 1; c < 4; ++c) s(c, c) += hyper.gradient_noise * hyper.gradient_noise;
+  Eigen::Matrix4d gram;  // sum_i c_ij c_ij^T
+  for (std::size_t a = 0; a < 4; ++a) {
+    for (std::size_t b = a; b < 4; ++b) {
+      gram(static_cast<Index>(a), static_cast<Index>(b)) =
+          covariance_[a].row(row).dot(covariance_[b].row(row));
+      gram(static_cast<Index>(b), static_cast<Index>(a)) =
+          gram(static_cast<Index>(a), static_cast<Index>(b));
+    }
+  }
+  // A noise-free touch where the surface is already known leaves S_j + N singular: the
+  // pseudo-inverse (LDLT drops the null directions) gives the drop of the rest.
+  const Eigen::LDLT<Eigen::Matrix4d> ldlt(s);
+  if (ldlt.info() != Eigen::Success) return value_reduction(j);
+  const double drop = (ldlt.solve(gram)).trace();
+  return std::max(0.0, drop) / static_cast<double>(integration_.size());
 }
 
 double IntegratedVarianceReduction::integrated_variance() const {

@@ -47,16 +47,25 @@ TEST(IntegratedVarianceReduction, EqualsTheVarianceDropOfARefittedGp) {
   EXPECT_NEAR(model.integrated_variance(), mean_before, 1e-9);
   for (std::size_t j : {0u, 4u, 17u, 29u}) {
     EXPECT_NEAR(model.variance(j), before.variance(points[j]), 1e-9) << j;
-    geom::GpObservations with_candidate = obs;
-    with_candidate.value_points.push_back(points[j]);  // a value observation only
-    with_candidate.values.push_back(0.0);
-    const geom::GpRegression after(with_candidate, hyper());
-    const std::vector<double> var_after = after.variances(at_integration);
-    double drop = 0.0;
-    for (std::size_t i = 0; i < var_before.size(); ++i)
-      drop += (var_before[i] - var_after[i]) / 10.0;
-    EXPECT_NEAR(model.reduction(j), drop, 1e-8 * 9.0) << j;
-    EXPECT_GT(model.reduction(j), 0.0);
+    // The mean variance drop at the integration points once the candidate is observed.
+    const auto drop_after = [&](const geom::GpObservations& with_candidate) {
+      const std::vector<double> var_after =
+          geom::GpRegression(with_candidate, hyper()).variances(at_integration);
+      double drop = 0.0;
+      for (std::size_t i = 0; i < var_before.size(); ++i)
+        drop += (var_before[i] - var_after[i]) / 10.0;
+      return drop;
+    };
+    geom::GpObservations value_only = obs;
+    value_only.value_points.push_back(points[j]);
+    value_only.values.push_back(0.0);
+    EXPECT_NEAR(model.value_reduction(j), drop_after(value_only), 1e-8 * 9.0) << j;
+    geom::GpObservations touch = obs;  // value and gradient, as a contact gives
+    observe_contact(touch, points[j]);
+    EXPECT_NEAR(model.reduction(j), drop_after(touch), 1e-8 * 9.0) << j;
+    // The normal adds information: a touch lowers the variance more than its value alone.
+    EXPECT_GT(model.reduction(j), model.value_reduction(j) + 1e-6) << j;
+    EXPECT_GT(model.value_reduction(j), 0.0);
   }
 }
 
@@ -69,7 +78,13 @@ TEST(IntegratedVarianceReduction, BeforeAnyContactIsTheKernelsClosedForm) {
   const double expected =
       (k.value(10) * k.value(10) + k.value(0) * k.value(0) + k.value(20) * k.value(20)) /
       (k.value(0) + 0.05 * 0.05) / 3.0;
-  EXPECT_NEAR(model.reduction(1), expected, 1e-12);
+  EXPECT_NEAR(model.value_reduction(1), expected, 1e-12);
+  // A touch adds the gradient, independent of the value a priori at the same point:
+  // cov(grad f(p), f(x)) = -g(r) (p - x), of squared norm g(r)^2 r^2.
+  const auto gradient_term = [&](double r) { return k.g(r) * k.g(r) * r * r; };
+  const double gradient_expected =
+      (gradient_term(10) + gradient_term(0) + gradient_term(20)) / (k.g(0) + 0.02 * 0.02) / 3.0;
+  EXPECT_NEAR(model.reduction(1), expected + gradient_expected, 1e-12);
   EXPECT_DOUBLE_EQ(model.variance(2), 9.0);
   EXPECT_THROW(IntegratedVarianceReduction(hyper(), {}), InputError);
   EXPECT_THROW(IntegratedVarianceReduction(hyper(), {{0, 0, NAN}}), InputError);

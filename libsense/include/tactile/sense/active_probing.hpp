@@ -34,8 +34,12 @@ bool vertical_approach_reachable(const OpenManipulatorX& arm, const Eigen::Vecto
 // How NextBestTouch ranks the candidates.
 enum class TouchCriterion {
   // The largest expected reduction of the posterior variance integrated over every
-  // candidate's point (IntegratedVarianceReduction).
+  // candidate's point by a touch there: its value and gradient observations
+  // (IntegratedVarianceReduction::reduction; the default since stop 24).
   IntegratedVariance,
+  // The same for a value observation alone (IntegratedVarianceReduction::value_reduction;
+  // the default of stop 22).
+  IntegratedValueVariance,
   // The largest posterior variance at the candidate itself.
   Variance,
 };

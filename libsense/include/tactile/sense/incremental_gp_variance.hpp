@@ -35,6 +35,9 @@ class IncrementalGpVariance {
 
   // Covariances of f(x) with contact j's 4 observations (value, gradient x, y, z).
   Eigen::Vector4d contact_cross(int j, const Eigen::Vector3d& x) const;
+  // Covariances of contact j's 4 observations (rows) with the value and gradient of f at x
+  // (columns, the same order); column 0 is contact_cross(j, x).
+  Eigen::Matrix4d contact_block(int j, const Eigen::Vector3d& x) const;
   // Contact j's 4 rows of the lower Cholesky factor L of the observations' covariance
   // (4 x 4 (j + 1)): [L21 L22], L22 lower triangular.
   Eigen::MatrixXd factor_rows(int j) const;

@@ -6,14 +6,16 @@
 // criterion) picks where the surface is least known, which is usually the footprint's edge;
 // this picks where a touch teaches the most about the whole footprint.
 //
-// The posterior covariance of f between fixed points (the candidates' expected contact
-// points) and a subset of them (the integration points) is kept and lowered by a rank-4
-// update per contact (its value and gradient observations, the kernel and noise of
-// geom::GpRegression), so scoring every candidate costs O(m m_int) and each contact
-// O((4 n + m_int) m) for n contacts and m points. A candidate is scored by a value
-// observation with the value noise (the gradient a real touch adds is left out of the score,
-// which would cost four times as much; the covariance update after the touch includes it).
+// A touch observes the value (the contact) and the gradient (the normal) of the signed
+// distance, so a candidate is scored by that 4-vector observation, with the noise of
+// geom::GpRegression: the posterior covariance between each of the 4 observations at the
+// candidates' expected contact points and f at a subset of them (the integration points) is
+// kept, with each candidate's 4 x 4 posterior covariance, and lowered by a rank-4 update per
+// contact. Scoring every candidate costs O(10 m m_int) and a contact O(4 (4 n + m_int) m)
+// for n contacts and m points (16 (4 n + m_int) m doubles of memory at most). The score of a
+// value observation alone (the criterion before stop 24) is kept for comparison.
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -36,9 +38,14 @@ class IntegratedVarianceReduction {
   void add(const Eigen::Vector3d& p);
 
   // Mean over the integration points x_i of the drop of the posterior variance of f(x_i)
-  // that a value observation of f at points[j] (std value_noise) would bring:
-  //   sum_i cov(f(x_i), f(p_j))^2 / (var f(p_j) + value_noise^2) / m_int.
+  // that a touch at points[j] would bring: the observation y_j = (f, grad f)(points[j])
+  // with noise N = diag(value_noise^2, gradient_noise^2 x 3),
+  //   sum_i c_ij^T (S_j + N)^-1 c_ij / m_int,
+  // c_ij = cov(y_j, f(x_i)) and S_j = cov(y_j, y_j), both posterior.
   double reduction(std::size_t j) const;
+  // The same for a value observation of f at points[j] alone:
+  //   sum_i cov(f(x_i), f(p_j))^2 / (var f(p_j) + value_noise^2) / m_int.
+  double value_reduction(std::size_t j) const;
   // Posterior variance of f at points[j].
   double variance(std::size_t j) const;
   // The mean posterior variance over the integration points.
@@ -52,10 +59,13 @@ class IntegratedVarianceReduction {
   IncrementalGpVariance model_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<std::size_t> integration_;
-  // L^-1 K(observations, points): 4 rows per contact (capacity grows by doubling).
-  Eigen::MatrixXd projected_;
-  Eigen::MatrixXd covariance_;  // m x m_int: posterior cov(f(points), f(integration points))
-  Eigen::VectorXd variance_;    // m: posterior var f(points)
+  // Per observed component k (0: f, 1-3: the gradient) at the points:
+  // L^-1 K(observations, y_k(points)), 4 rows per contact (capacity grows by doubling),
+  std::array<Eigen::MatrixXd, 4> projected_;
+  // and the posterior cov(y_k(points), f(integration points)), m x m_int.
+  std::array<Eigen::MatrixXd, 4> covariance_;
+  // Posterior cov(y(points_j), y(points_j)): row j holds the 4 x 4 block, column-major.
+  Eigen::Matrix<double, Eigen::Dynamic, 16> own_;
 };
 
 }  // namespace tactile::sense
