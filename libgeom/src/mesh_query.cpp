@@ -12,12 +12,17 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <mutex>
 #include <numeric>
 #include <string>
 #include <utility>
 
+#include "indexed_triangles.hpp"
+#include "spatial_order.hpp"
 #include "tactile/geom/error.hpp"
 #include "tactile/geom/huge_pages.hpp"
+#include "triangle_block.hpp"
 
 namespace tactile::geom {
 namespace {
@@ -98,7 +103,18 @@ RTCDevice shared_device() {
 float round_up_to_float(double x) {
   if (!(x < static_cast<double>(FLT_MAX))) return std::numeric_limits<float>::infinity();
   float f = static_cast<float>(x);
-  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  if (static_cast<double>(f) < x) {
+    // The next float up: for f >= 0, its bit pattern plus one (no libm call on this path,
+    // which every shrink of a query sphere takes).
+    if (f >= 0.0f) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &f, sizeof bits);
+      ++bits;
+      std::memcpy(&f, &bits, sizeof f);
+    } else {
+      f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    }
+  }
   return f;
 }
 
@@ -177,14 +193,27 @@ double box_cull_d2(double d, double scale) {
   return bound * bound;
 }
 
+// A triangle kept by a closest-point search's first pass, with a lower bound of its squared
+// distance.
+struct ClosestPointCandidate {
+  double lower2;
+  int triangle;
+  bool operator<(const ClosestPointCandidate& o) const {
+    return lower2 < o.lower2 || (lower2 == o.lower2 && triangle < o.triangle);
+  }
+};
+
 // State of one closest-point search: the best candidate so far under the order
 // (double squared distance, triangle index), which makes the answer the unique minimum
 // over all triangles whatever order they are visited in.
 class ClosestPointSearch {
  public:
-  ClosestPointSearch(const TriangleCorners* corners, const Vector3d& p, double max_distance,
-                     double scale)
-      : corners_(corners),
+  ClosestPointSearch(const detail::IndexedTriangles* geometry, const detail::TriangleBlock* blocks,
+                     std::vector<ClosestPointCandidate>* candidates, const Vector3d& p,
+                     double max_distance, double scale)
+      : geometry_(geometry),
+        blocks_(blocks),
+        candidates_(candidates),
         p_(p),
         max_distance_(max_distance),
         scale_(scale),
@@ -192,8 +221,8 @@ class ClosestPointSearch {
 
   // Evaluates triangle t in double; true when it became the best candidate.
   bool consider(int t) {
-    const TriangleCorners& c = corners_[t];
-    // Embree culls whole leaves in float; this rejects most of a leaf's triangles cheaply.
+    const TriangleCorners c = geometry_->corners(static_cast<std::size_t>(t));
+    // The float screen keeps a triangle or two; the double box rejects what it can cheaply.
     const Vector3d lo = c[0].cwiseMin(c[1]).cwiseMin(c[2]);
     const Vector3d hi = c[0].cwiseMax(c[1]).cwiseMax(c[2]);
     const Vector3d gap = (lo - p_).cwiseMax(p_ - hi).cwiseMax(0.0);
@@ -211,9 +240,53 @@ class ClosestPointSearch {
     return true;
   }
 
-  // Float radius of Embree's query sphere that still reaches every possible winner.
+  // First pass, during the traversal: block b's float distances, each within slack2 of
+  // the exact one (triangle_block.hpp). A triangle whose lower end exceeds the least upper
+  // end seen so far cannot win; the others are kept for the exact pass. True when the upper
+  // bound of the answer shrank.
+  bool screen_block(unsigned b) {
+    if (b == seed_block_) return false;  // screened before the traversal
+    const detail::TriangleBlock& block = blocks_[b];
+    // Embree calls for every block of a leaf its sphere meets: the block's own box first.
+    double gap2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double gap = std::max({static_cast<double>(block.lo[i]) - p_[i], 0.0,
+                                   p_[i] - static_cast<double>(block.hi[i])});
+      gap2 += gap * gap;
+    }
+    if (gap2 > std::min(upper2_, cull_d2_) * (1 + 1e-9)) return false;
+    float lower2[detail::kBlockLanes];
+    const double upper_before = upper2_;
+    unsigned keep = detail::screen_block(block, p_, cull_d2_, &upper2_, lower2);
+    while (keep != 0) {
+      const int k = __builtin_ctz(keep);
+      keep &= keep - 1;
+      candidates_->push_back({static_cast<double>(lower2[k]), block.id[k]});
+    }
+    const bool shrank = upper2_ < upper_before;
+    return shrank;
+  }
+
+  void screen_seed_block(unsigned b) {
+    screen_block(b);
+    seed_block_ = b;
+  }
+
+  // Second pass: the kept triangles in increasing order of their lower bound, exactly, until
+  // the next lower bound exceeds the best exact distance (with its tie slack).
+  void finish() {
+    std::sort(candidates_->begin(), candidates_->end());
+    for (const ClosestPointCandidate& c : *candidates_) {
+      if (c.lower2 > cull_d2_) break;
+      consider(c.triangle);
+    }
+  }
+
+  // Float radius of Embree's query sphere that still reaches every possible winner: the
+  // best exact distance so far, or the least float upper bound.
   float radius() const {
-    return conservative_radius(best_triangle_ < 0 ? max_distance_ : std::sqrt(best_d2_), scale_);
+    const double exact = best_triangle_ < 0 ? max_distance_ : std::sqrt(best_d2_);
+    return conservative_radius(std::min(exact, std::sqrt(upper2_)), scale_);
   }
 
   ClosestPoint result() const {
@@ -228,7 +301,12 @@ class ClosestPointSearch {
   }
 
  private:
-  const TriangleCorners* corners_;
+  const detail::IndexedTriangles* geometry_;
+  const detail::TriangleBlock* blocks_;
+  std::vector<ClosestPointCandidate>*
+      candidates_;             // the first pass's survivors (a per-thread buffer)
+  double upper2_ = kInf;       // least float upper bound of a squared distance
+  unsigned seed_block_ = ~0u;  // the block screened before the traversal
   Vector3d p_;
   double max_distance_;
   double scale_;  // largest coordinate magnitude of mesh and query
@@ -238,15 +316,25 @@ class ClosestPointSearch {
   TrianglePoint best_point_;
 };
 
-// Called by Embree for every triangle whose float bounds meet the query sphere: the exact
-// distance is computed in double, and the sphere shrinks to (a hair above) the best so far.
+// Called by Embree for every block of triangles whose float bounds meet the query sphere:
+// the block's float distances screen its triangles, and the sphere shrinks to (a hair
+// above) the least upper bound so far.
 bool visit_closest_point_candidate(RTCPointQueryFunctionArguments* args) {
   auto& search = *static_cast<ClosestPointSearch*>(args->userPtr);
-  if (!search.consider(static_cast<int>(args->primID))) return false;
+  if (!search.screen_block(args->primID)) return false;
   const float radius = search.radius();
   if (!(radius < args->query->radius)) return false;
   args->query->radius = radius;
   return true;  // tells Embree the query sphere shrank
+}
+
+// Embree's bounds of user primitive (block) primID: its float box, rounded outwards.
+void block_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto* blocks = static_cast<const detail::TriangleBlock*>(args->geometryUserPtr);
+  const detail::TriangleBlock& b = blocks[args->primID];
+  RTCBounds* out = args->bounds_o;
+  out->lower_x = b.lo[0], out->lower_y = b.lo[1], out->lower_z = b.lo[2];
+  out->upper_x = b.hi[0], out->upper_y = b.hi[1], out->upper_z = b.hi[2];
 }
 
 bool collect_candidate(RTCPointQueryFunctionArguments* args) {
@@ -267,49 +355,6 @@ void record_crossing(const RTCFilterFunctionNArguments* args) {
     recorder->triangles->push_back(RTCHitN_primID(args->hit, args->N, i));
     args->valid[i] = 0;  // reject the hit so that traversal goes on to the next one
   }
-}
-
-// ---------------------------------------------------------------------------------------
-// Spatial order of a batch of query points
-
-// Spreads the low 21 bits of x apart so that two zero bits follow each (Morton coding).
-std::uint64_t spread_bits(std::uint64_t x) {
-  x &= 0x1fffffu;
-  x = (x | x << 32) & 0x1f00000000ffffu;
-  x = (x | x << 16) & 0x1f0000ff0000ffu;
-  x = (x | x << 8) & 0x100f00f00f00f00fu;
-  x = (x | x << 4) & 0x10c30c30c30c30c3u;
-  x = (x | x << 2) & 0x1249249249249249u;
-  return x;
-}
-
-// Indices of `points` along a Morton (Z-order) curve over their bounding box. Queries in
-// this order touch the same BVH nodes and triangles one after the other (cache reuse), and
-// each can start from the previous answer. Results do not depend on the order.
-std::vector<std::uint32_t> morton_order(const std::vector<Vector3d>& points) {
-  Vector3d lo = Vector3d::Constant(kInf), hi = Vector3d::Constant(-kInf);
-  for (const Vector3d& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double cells = (1 << 21) - 1;
-  const Vector3d extent = (hi - lo).cwiseMax(std::numeric_limits<double>::min());
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(points.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 4096),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        std::uint64_t key = 0;
-                        for (int k = 0; k < 3; ++k) {
-                          const double cell = (points[i][k] - lo[k]) / extent[k] * cells;
-                          key |= spread_bits(static_cast<std::uint64_t>(cell)) << k;
-                        }
-                        keyed[i] = {key, static_cast<std::uint32_t>(i)};
-                      }
-                    });
-  tbb::parallel_sort(keyed.begin(), keyed.end());
-  std::vector<std::uint32_t> order(points.size());
-  for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
-  return order;
 }
 
 RTCRay make_ray(const Vector3d& origin, const Vector3d& unit_direction, float tfar) {
@@ -349,25 +394,39 @@ void require_valid_ray(const Vector3d& origin, const Vector3d& direction, const 
 struct MeshQuery::Impl {
   // The double geometry, per triangle (for cache locality; no indexed copy of the mesh,
   // which would cost another 24 bytes a triangle).
-  std::vector<TriangleCorners> corners;
+  detail::IndexedTriangles geometry;
   double scale = 0;  // largest vertex coordinate magnitude
-  RTCScene scene = nullptr;
+  // Closest points: the triangles in blocks of eight (triangle_block.hpp), one Embree user
+  // primitive a block, built with the index.
+  std::vector<detail::TriangleBlock> blocks;
+  std::vector<std::uint32_t> block_of;  // triangle -> its block
+  RTCScene point_scene = nullptr;
+  // Rays: Embree's own triangles, built on the first ray query (C2M never needs them).
+  mutable std::once_flag ray_scene_once;
+  mutable RTCScene ray_scene = nullptr;
 
   Impl() = default;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
   ~Impl() {
-    if (scene) rtcReleaseScene(scene);
+    if (point_scene) rtcReleaseScene(point_scene);
+    if (ray_scene) rtcReleaseScene(ray_scene);
   }
 
-  void build(const Mesh& mesh);
+  void build_point_scene();
+  void build_ray_scene() const;
+  RTCScene rays() const {
+    std::call_once(ray_scene_once, [this] { build_ray_scene(); });
+    return ray_scene;
+  }
   RayHit cast(const Vector3d& origin, const Vector3d& direction, double t_max) const;
   RayHit refine_in_double(const Vector3d& origin, const Vector3d& direction, double t_max,
                           int embree_triangle, float embree_t) const;
-  ClosestPoint closest(const Vector3d& p, double max_distance, int seed_triangle = -1) const;
+  ClosestPoint closest(const Vector3d& p, double max_distance, int seed_triangle,
+                       std::vector<ClosestPointCandidate>& candidates) const;
   int crossing_count(const Vector3d& p, const Vector3d& direction) const;
   RayPlaneHit intersect(const Vector3d& o, const Vector3d& d, int t) const {
-    const TriangleCorners& c = corners[t];
+    const TriangleCorners c = geometry.corners(static_cast<std::size_t>(t));
     return moller_trumbore(o, d, c[0], c[1], c[2]);
   }
 };
@@ -395,42 +454,73 @@ void validate_mesh(const Mesh& mesh) {
 
 }  // namespace
 
-void MeshQuery::Impl::build(const Mesh& mesh) {
-  const RTCDevice device = shared_device();
-  scene = rtcNewScene(device);
-  throw_on_embree_error(device, "rtcNewScene");
-  // Compact: 63 MB less at the peak of a 10M-point C2M against 2M triangles (821 MB instead
-  // of 884), no slower (doc/benchmarks.md).
-  rtcSetSceneFlags(scene,
-                   static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT |
-                                              RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+namespace {
 
-  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  throw_on_embree_error(device, "rtcNewGeometry");
-  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                               mesh.vertices.size()));
-  auto* indices = static_cast<unsigned*>(
-      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                              3 * sizeof(unsigned), mesh.triangles.size()));
-  if (!vertices || !indices) {
+// Creates a scene and attaches `geometry` (released here either way); throws
+// tactile::Error("embree", ...) when Embree reports an error.
+RTCScene commit_scene(RTCDevice device, RTCGeometry geometry, RTCSceneFlags flags,
+                      RTCBuildQuality quality) {
+  RTCScene scene = rtcNewScene(device);
+  if (!scene) {
     rtcReleaseGeometry(geometry);
-    throw_on_embree_error(device, "rtcSetNewGeometryBuffer");
-    throw Error("embree", "rtcSetNewGeometryBuffer returned no buffer");
+    throw_on_embree_error(device, "rtcNewScene");
+    throw Error("embree", "rtcNewScene returned no scene");
   }
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(mesh.vertices[i][k]);
-  }
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(mesh.triangles[t][k]);
-  }
+  rtcSetSceneFlags(scene, flags);
+  rtcSetSceneBuildQuality(scene, quality);
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(scene, geometry);
   rtcReleaseGeometry(geometry);  // the scene keeps it
   rtcCommitScene(scene);
-  throw_on_embree_error(device, "building the BVH");
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) {
+    rtcReleaseScene(scene);
+    throw Error("embree", "building the BVH failed: " + embree_error_text);
+  }
+  return scene;
+}
+
+}  // namespace
+
+void MeshQuery::Impl::build_point_scene() {
+  const RTCDevice device = shared_device();
+  RTCGeometry user = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  throw_on_embree_error(device, "rtcNewGeometry");
+  rtcSetGeometryUserPrimitiveCount(user, static_cast<unsigned>(blocks.size()));
+  rtcSetGeometryUserData(user, blocks.data());
+  rtcSetGeometryBoundsFunction(user, block_bounds, blocks.data());
+  point_scene = commit_scene(device, user, RTC_SCENE_FLAG_ROBUST, RTC_BUILD_QUALITY_MEDIUM);
+}
+
+void MeshQuery::Impl::build_ray_scene() const {
+  const RTCDevice device = shared_device();
+  RTCGeometry triangles = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  throw_on_embree_error(device, "rtcNewGeometry");
+  rtcSetGeometryBuildQuality(triangles, RTC_BUILD_QUALITY_HIGH);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(triangles, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               geometry.vertices.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(triangles, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), geometry.triangles.size()));
+  if (!vertices || !indices) {
+    rtcReleaseGeometry(triangles);
+    throw_on_embree_error(device, "rtcSetNewGeometryBuffer");
+    throw Error("embree", "rtcSetNewGeometryBuffer returned no buffer");
+  }
+  for (std::size_t i = 0; i < geometry.vertices.size(); ++i) {
+    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = static_cast<float>(geometry.vertices[i][k]);
+  }
+  for (std::size_t t = 0; t < geometry.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k)
+      indices[3 * t + k] = static_cast<unsigned>(geometry.triangles[t][k]);
+  }
+  // Compact: 63 MB less at the peak of a 10M-point C2M against 2M triangles when C2M still
+  // used this scene (821 MB instead of 884), no slower (doc/benchmarks.md).
+  ray_scene =
+      commit_scene(device, triangles,
+                   static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT |
+                                              RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION),
+                   RTC_BUILD_QUALITY_HIGH);
 }
 
 RayHit MeshQuery::Impl::cast(const Vector3d& origin, const Vector3d& direction,
@@ -443,7 +533,7 @@ RayHit MeshQuery::Impl::cast(const Vector3d& origin, const Vector3d& direction,
   query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  rtcIntersect1(scene, &context, &query);
+  rtcIntersect1(rays(), &context, &query);
   if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return RayHit{};
   return refine_in_double(origin, direction, t_max, static_cast<int>(query.hit.primID),
                           query.ray.tfar);
@@ -470,7 +560,7 @@ RayHit MeshQuery::Impl::refine_in_double(const Vector3d& origin, const Vector3d&
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     std::vector<int> candidates;
-    rtcPointQuery(scene, &around, &context, collect_candidate, &candidates);
+    rtcPointQuery(rays(), &around, &context, collect_candidate, &candidates);
     bool found = false;
     for (const int c : candidates) {
       const RayPlaneHit h = intersect(origin, direction, c);
@@ -499,17 +589,21 @@ RayHit MeshQuery::Impl::refine_in_double(const Vector3d& origin, const Vector3d&
   hit.triangle = triangle;
   hit.u = best.u;
   hit.v = best.v;
-  const TriangleCorners& c = corners[static_cast<std::size_t>(triangle)];
+  const TriangleCorners c = geometry.corners(static_cast<std::size_t>(triangle));
   hit.normal = triangle_normal(c[0], c[1], c[2]);
   return hit;
 }
 
-// A seed triangle (e.g. the answer for a nearby point) only shrinks the initial sphere;
+// A seed triangle (e.g. the answer for a nearby point) only shrinks the initial sphere: its
+// block is screened first, and so the traversal starts from that block's least upper bound;
 // the answer is the same with or without it.
-ClosestPoint MeshQuery::Impl::closest(const Vector3d& p, double max_distance,
-                                      int seed_triangle) const {
-  ClosestPointSearch search(corners.data(), p, max_distance, scale + max_abs(p));
-  if (seed_triangle >= 0) search.consider(seed_triangle);
+ClosestPoint MeshQuery::Impl::closest(const Vector3d& p, double max_distance, int seed_triangle,
+                                      std::vector<ClosestPointCandidate>& candidates) const {
+  candidates.clear();
+  ClosestPointSearch search(&geometry, blocks.data(), &candidates, p, max_distance,
+                            scale + max_abs(p));
+  if (seed_triangle >= 0)
+    search.screen_seed_block(block_of[static_cast<std::size_t>(seed_triangle)]);
   RTCPointQuery query;
   query.x = static_cast<float>(p.x());
   query.y = static_cast<float>(p.y());
@@ -518,7 +612,8 @@ ClosestPoint MeshQuery::Impl::closest(const Vector3d& p, double max_distance,
   query.radius = search.radius();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
-  rtcPointQuery(scene, &query, &context, visit_closest_point_candidate, &search);
+  rtcPointQuery(point_scene, &query, &context, visit_closest_point_candidate, &search);
+  search.finish();
   return search.result();
 }
 
@@ -532,7 +627,7 @@ int MeshQuery::Impl::crossing_count(const Vector3d& p, const Vector3d& direction
   query.ray = make_ray(p, direction, std::numeric_limits<float>::infinity());
   query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene, &recorder.context, &query);
+  rtcIntersect1(rays(), &recorder.context, &query);
   // A triangle split over several BVH leaves may be reported more than once.
   std::sort(crossed.begin(), crossed.end());
   return static_cast<int>(std::unique(crossed.begin(), crossed.end()) - crossed.begin());
@@ -543,25 +638,31 @@ int MeshQuery::Impl::crossing_count(const Vector3d& p, const Vector3d& direction
 MeshQuery::MeshQuery(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   validate_mesh(mesh);
   for (const Vector3d& v : mesh.vertices) impl_->scale = std::max(impl_->scale, max_abs(v));
-  // 72 bytes a triangle, on huge pages: faulting in fresh small pages cost a third as much
-  // as building the BVH (see huge_pages.hpp).
-  detail::assign_on_huge_pages(impl_->corners, mesh.triangles.size(), TriangleCorners{});
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Eigen::Vector3i& corner = mesh.triangles[t];
-    impl_->corners[t] = {mesh.vertices[corner[0]], mesh.vertices[corner[1]],
-                         mesh.vertices[corner[2]]};
+  // On huge pages: faulting in fresh small pages cost a third as much as building the BVH
+  // (see huge_pages.hpp).
+  detail::IndexedTriangles& g = impl_->geometry;
+  detail::assign_on_huge_pages(g.vertices, mesh.vertices.size(), Vector3d::Zero().eval());
+  std::copy(mesh.vertices.begin(), mesh.vertices.end(), g.vertices.begin());
+  detail::assign_on_huge_pages(g.triangles, mesh.triangles.size(), Eigen::Vector3i::Zero().eval());
+  std::copy(mesh.triangles.begin(), mesh.triangles.end(), g.triangles.begin());
+  impl_->blocks = detail::build_triangle_blocks(g);
+  impl_->block_of.resize(g.size());
+  for (std::size_t b = 0; b < impl_->blocks.size(); ++b) {
+    for (const std::int32_t t : impl_->blocks[b].id) {
+      if (t >= 0) impl_->block_of[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(b);
+    }
   }
-  impl_->build(mesh);
+  impl_->build_point_scene();
 }
 
 MeshQuery::~MeshQuery() = default;
 MeshQuery::MeshQuery(MeshQuery&&) noexcept = default;
 MeshQuery& MeshQuery::operator=(MeshQuery&&) noexcept = default;
 
-std::size_t MeshQuery::triangle_count() const { return impl_->corners.size(); }
+std::size_t MeshQuery::triangle_count() const { return impl_->geometry.size(); }
 
-const std::array<Vector3d, 3>& MeshQuery::triangle_corners(int triangle) const {
-  return impl_->corners[static_cast<std::size_t>(triangle)];
+std::array<Vector3d, 3> MeshQuery::triangle_corners(int triangle) const {
+  return impl_->geometry.corners(static_cast<std::size_t>(triangle));
 }
 
 RayHit MeshQuery::cast_ray(const Vector3d& origin, const Vector3d& direction, double t_max) const {
@@ -592,7 +693,8 @@ std::vector<RayHit> MeshQuery::cast_rays(const std::vector<Vector3d>& origins,
 ClosestPoint MeshQuery::closest_point(const Vector3d& p, double max_distance) const {
   require_valid_point(p, "closest_point", "query point");
   if (!(max_distance >= 0)) throw InputError("closest_point", "max_distance is negative or NaN");
-  return impl_->closest(p, max_distance);
+  std::vector<ClosestPointCandidate> candidates;
+  return impl_->closest(p, max_distance, -1, candidates);
 }
 
 std::vector<ClosestPoint> MeshQuery::closest_points(const std::vector<Vector3d>& points,
@@ -611,7 +713,7 @@ std::vector<ClosestPoint> MeshQuery::closest_points(const std::vector<Vector3d>&
   arena.execute([&] {
     std::vector<std::uint32_t> order;
     if (query_order == QueryOrder::Morton) {
-      order = morton_order(points);
+      order = detail::morton_order(points);
     } else {
       order.resize(points.size());
       std::iota(order.begin(), order.end(), 0u);
@@ -619,6 +721,7 @@ std::vector<ClosestPoint> MeshQuery::closest_points(const std::vector<Vector3d>&
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1024),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         int seed = -1;  // answer for the previous, nearby point
+                        std::vector<ClosestPointCandidate> candidates;  // reused buffer
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
                           // The Morton order scatters the accesses to points and results:
                           // fetch a few iterations ahead.
@@ -628,7 +731,7 @@ std::vector<ClosestPoint> MeshQuery::closest_points(const std::vector<Vector3d>&
                             __builtin_prefetch(&results[ahead], 1);
                           }
                           const std::uint32_t i = order[k];
-                          results[i] = impl_->closest(points[i], max_distance, seed);
+                          results[i] = impl_->closest(points[i], max_distance, seed, candidates);
                           if (results[i].triangle >= 0) seed = results[i].triangle;
                         }
                       });

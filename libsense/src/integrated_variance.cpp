@@ -1,6 +1,9 @@
 // Expected reduction of integrated variance for active probing (integrated_variance.hpp).
 #include "tactile/sense/integrated_variance.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <utility>
@@ -41,13 +44,17 @@ IntegratedVarianceReduction::IntegratedVarianceReduction(const geom::GpHyperpara
   const auto rows = static_cast<Index>(m);
   const auto cols = static_cast<Index>(integration_.size());
   for (Eigen::MatrixXd& c : covariance_) c.resize(rows, cols);
-  for (Index i = 0; i < cols; ++i) {
-    const Eigen::Vector3d& x = points_[integration_[static_cast<std::size_t>(i)]];
-    for (Index j = 0; j < rows; ++j) {
-      const Eigen::Vector4d k = prior_with_value(kernel, points_[static_cast<std::size_t>(j)], x);
-      for (int c = 0; c < 4; ++c) covariance_[static_cast<std::size_t>(c)](j, i) = k[c];
-    }
-  }
+  tbb::parallel_for(
+      tbb::blocked_range<Index>(0, cols, 16), [&](const tbb::blocked_range<Index>& r) {
+        for (Index i = r.begin(); i != r.end(); ++i) {
+          const Eigen::Vector3d& x = points_[integration_[static_cast<std::size_t>(i)]];
+          for (Index j = 0; j < rows; ++j) {
+            const Eigen::Vector4d k =
+                prior_with_value(kernel, points_[static_cast<std::size_t>(j)], x);
+            for (int c = 0; c < 4; ++c) covariance_[static_cast<std::size_t>(c)](j, i) = k[c];
+          }
+        }
+      });
   // cov((f, grad f)(p), (f, grad f)(p)) = diag(phi(0), g(0), g(0), g(0)).
   Eigen::Matrix4d prior = Eigen::Matrix4d::Identity() * kernel.g(0.0);
   prior(0, 0) = kernel.value(0.0);
@@ -67,7 +74,10 @@ void IntegratedVarianceReduction::add(const Eigen::Vector3d& p) {
     const Eigen::Matrix4d k = model_.contact_block(contact, points_[static_cast<std::size_t>(j)]);
     for (int c = 0; c < 4; ++c) rows[static_cast<std::size_t>(c)].col(j) = k.col(c);
   }
-  for (std::size_t c = 0; c < 4; ++c) {
+  Eigen::MatrixXd at_integration(4, static_cast<Index>(integration_.size()));
+  // The four components are independent: one task each (the rank-4 updates of the m x m_int
+  // covariances dominate a contact's cost).
+  const auto update = [&](std::size_t c) {
     Eigen::MatrixXd& projected = projected_[c];
     if (projected.rows() < n + 4) {
       Eigen::MatrixXd grown(std::max<Index>(16, 2 * (n + 4)), m);
@@ -78,13 +88,15 @@ void IntegratedVarianceReduction::add(const Eigen::Vector3d& p) {
     if (n > 0) rows[c].noalias() -= factor.leftCols(n) * projected.topRows(n);
     factor.rightCols<4>().triangularView<Eigen::Lower>().solveInPlace(rows[c]);
     projected.middleRows(n, 4) = rows[c];
-  }
-  Eigen::MatrixXd at_integration(4, static_cast<Index>(integration_.size()));
+  };
+  update(0);  // the value component first: its rows at the integration points enter all four
   for (std::size_t i = 0; i < integration_.size(); ++i) {
     at_integration.col(static_cast<Index>(i)) = rows[0].col(static_cast<Index>(integration_[i]));
   }
-  for (std::size_t c = 0; c < 4; ++c)
+  tbb::parallel_for(std::size_t{0}, std::size_t{4}, [&](std::size_t c) {
+    if (c > 0) update(c);
     covariance_[c].noalias() -= rows[c].transpose() * at_integration;
+  });
   for (Index j = 0; j < m; ++j) {
     Eigen::Matrix4d q;  // column c: the new rows of component c at point j
     for (int c = 0; c < 4; ++c) q.col(c) = rows[static_cast<std::size_t>(c)].col(j);

@@ -71,13 +71,17 @@ assert 0 < a["reachable_candidates"] < a["candidates"] / 2, a
 ap = json.load(open(d + "/approaches.json"))["approaches"]
 assert len(ap) == 15 and all(p["exact_pitch"] and p["contact"] for p in ap), ap
 PY
-# The largest-variance criterion chooses other points from the same seed.
+# The largest-variance criterion and the value-only integrated score (stop 22's) choose
+# other points from the same seed than the default (a touch's value and normal).
 "$tactile" probe --surface 1 --active --budget 14 --criterion variance -o "$tmp/var" >/dev/null
-/usr/bin/python3 - "$tmp/probe/active.json" "$tmp/var/active.json" <<'PY'
+"$tactile" probe --surface 1 --active --budget 14 --criterion integrated-value -o "$tmp/val" \
+  >/dev/null
+/usr/bin/python3 - "$tmp/probe/active.json" "$tmp/var/active.json" "$tmp/val/active.json" <<'PY'
 import json, sys
-a, b = (json.load(open(f)) for f in sys.argv[1:])
-assert a["criterion"] == "integrated" and b["criterion"] == "variance", (a["criterion"], b["criterion"])
-assert [c["xy_mm"] for c in a["chosen"]] != [c["xy_mm"] for c in b["chosen"]], a["chosen"]
+a, b, c = (json.load(open(f)) for f in sys.argv[1:])
+assert (a["criterion"], b["criterion"], c["criterion"]) == ("integrated", "variance", "integrated-value")
+chosen = [[p["xy_mm"] for p in x["chosen"]] for x in (a, b, c)]
+assert chosen[0] != chosen[1] and chosen[0] != chosen[2], chosen
 PY
 "$tactile" reconstruct --contacts "$tmp/probe/contacts.csv" --method gpis -o "$tmp/probe.stl" \
   >/dev/null

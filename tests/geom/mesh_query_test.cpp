@@ -220,6 +220,41 @@ TEST(MeshQueryClosestPoint, ParallelResultsEqualSerialBitForBit) {
   }
 }
 
+// The float screen of the closest-point index (triangle_block.hpp) on the triangles where
+// float arithmetic is weakest: far from the origin, needles, a zero-area and a
+// micrometre-sized triangle, duplicates (ties), beside an ordinary wavy grid; the batch
+// (seeded by each previous answer) and single queries must both equal brute force.
+TEST(MeshQueryClosestPoint, FloatScreenNeverLosesTheExactAnswer) {
+  for (const double offset : {0.0, 1e5}) {
+    Mesh mesh =
+        plane_grid(24, [](double x, double y) { return 2 * std::sin(x / 3) * std::cos(y / 4); });
+    const auto add = [&](Vector3d a, Vector3d b, Vector3d c) {
+      const int base = static_cast<int>(mesh.vertices.size());
+      mesh.vertices.insert(mesh.vertices.end(), {a, b, c});
+      mesh.triangles.emplace_back(base, base + 1, base + 2);
+    };
+    add({-5, -5, 3}, {5, -5, 3}, {0, -5 + 1e-4, 3});   // needle, sine ~ 1e-5
+    add({-5, 5, 3}, {5, 5, 3}, {0, 5 + 1e-9, 3});      // needle below the trust limit
+    add({1, 1, 4}, {2, 2, 4}, {3, 3, 4});              // zero area
+    add({0, 0, 2.5}, {1e-6, 0, 2.5}, {0, 1e-6, 2.5});  // a micrometre across
+    mesh.triangles.push_back(mesh.triangles[100]);     // exact duplicates: ties
+    mesh.triangles.push_back(mesh.triangles[7]);
+    for (Vector3d& v : mesh.vertices) v += Vector3d::Constant(offset);
+    const MeshQuery query(mesh);
+    std::vector<Vector3d> points = random_points(3000, -11.0, 11.0, 21);
+    for (Vector3d& p : points) {
+      p.z() *= 0.4;
+      p += Vector3d::Constant(offset);
+    }
+    const std::vector<ClosestPoint> batch = query.closest_points(points);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const ClosestPoint expected = brute_force_closest(mesh, points[i]);
+      expect_identical(batch[i], expected);
+      expect_identical(query.closest_point(points[i]), expected);
+    }
+  }
+}
+
 TEST(MeshQueryClosestPoint, InvalidQueriesThrowInputError) {
   const MeshQuery query(unit_cube());
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -37,9 +37,12 @@ struct ClosestPoint {
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
-// Spatial index over one mesh. Builds an Embree BVH (RTC_BUILD_QUALITY_HIGH, robust, compact)
-// over a float copy of the vertices and keeps its own double copy of the geometry, so the
-// Mesh passed in may be destroyed or changed afterwards.
+// Spatial index over one mesh. Keeps its own double copy of the vertices and triangles, so
+// the Mesh passed in may be destroyed or changed afterwards. Closest points: the triangles
+// in blocks of eight with a float copy for a first pass, under an Embree BVH over the
+// blocks; rays: an Embree BVH (RTC_BUILD_QUALITY_HIGH, robust, compact) over a float copy
+// of the vertices, built on the first ray query (which throws tactile::Error("embree", ...)
+// if Embree fails there). See doc/mesh_query.md.
 //
 // Thread safety: all const member functions may be called from any number of threads at
 // once. Ties: among triangles at exactly the same double distance (or hit at exactly the
@@ -94,8 +97,8 @@ class MeshQuery {
 
   // closest_point for every point, in parallel on `threads` TBB threads (0 = all);
   // result i equals closest_point(points[i], max_distance) bit for bit whatever the
-  // thread count. The points are visited in Morton (Z-curve) order, each query seeded with
-  // its predecessor's triangle: this only speeds the search up. Throws
+  // thread count. The points are visited in Morton (Z-curve) order, each query starting
+  // from the block of its predecessor's triangle: this only speeds the search up. Throws
   // InputError("closest_points", ...) for invalid input or threads < 0.
   std::vector<ClosestPoint> closest_points(
       const std::vector<Eigen::Vector3d>& points,
@@ -114,7 +117,7 @@ class MeshQuery {
   // The corners of `triangle` in its winding order: the mesh's vertex positions, exactly.
   // For callers that need a triangle's geometry (its normal, say) without keeping a copy
   // of the mesh beside the index. Unchecked: 0 <= triangle < triangle_count().
-  const std::array<Eigen::Vector3d, 3>& triangle_corners(int triangle) const;
+  std::array<Eigen::Vector3d, 3> triangle_corners(int triangle) const;
 
  private:
   struct Impl;

@@ -27,12 +27,14 @@ namespace tactile::sense {
 class IntegratedVarianceReduction {
  public:
   // `points`: where candidates are scored; every k-th of them (k = ceil(m /
-  // max_integration_points)) is an integration point. Throws InputError("GP", ...) for no
+  // max_integration_points)) is an integration point. 256 by default: a rebuild after new
+  // hyperparameters costs O(4 n m m_int), 156 ms with 1,024 (m_int = 677 of 1,353
+  // candidates, 100 contacts) against the planner's budget of 100 ms a touch. Throws InputError("GP", ...) for no
   // points, a non-finite point, max_integration_points == 0, and what
   // IncrementalGpVariance throws.
   IntegratedVarianceReduction(const geom::GpHyperparameters& hyper,
                               std::vector<Eigen::Vector3d> points,
-                              std::size_t max_integration_points = 1024);
+                              std::size_t max_integration_points = 256);
 
   // A contact at p (value + gradient observation).
   void add(const Eigen::Vector3d& p);
