@@ -53,7 +53,7 @@ void fill_lane(const std::array<Vector3d, 3>& c, const Vector3d& origin, bool us
   block.always_exact[k] = used && !trusted ? 1 : 0;
   block.weight[k] = trusted ? 1.0f : 0.0f;
   // Untrusted lanes get a harmless right triangle, so that the float code never divides
-  // by zero (their bound is multiplied by 0).
+  // by zero (their bound is ignored: screen_block keeps them for the exact test).
   const Vector3d e0_safe = trusted ? e0 : Vector3d::UnitX();
   const Vector3d e1_safe = trusted ? e1 : Vector3d::UnitY();
   put(block.ax, block.ay, block.az, k, c[0] - origin);

@@ -4,7 +4,6 @@
 // (MeshQuery's closest-point index, doc/mesh_query.md "Closest points"). The bound only decides
 // which triangles get the exact double test; it never becomes an answer.
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -24,7 +23,7 @@ struct alignas(32) TriangleBlock {
   float e0x[kBlockLanes], e0y[kBlockLanes], e0z[kBlockLanes];
   float e1x[kBlockLanes], e1y[kBlockLanes], e1z[kBlockLanes];
   float nx[kBlockLanes], ny[kBlockLanes], nz[kBlockLanes];
-  float weight[kBlockLanes];     // 1, or 0 for the empty and always_exact lanes
+  float weight[kBlockLanes];     // 1 for a trusted lane, 0 for the empty and always_exact ones
   std::uint8_t used_mask;        // bit k: lane k holds a triangle
   std::int32_t id[kBlockLanes];  // the mesh's triangle index; -1: empty lane
   // Lanes whose float bound is not trusted (zero-area or needle triangles, where the
