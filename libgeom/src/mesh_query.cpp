@@ -9,15 +9,14 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <cfloat>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <mutex>
 #include <numeric>
 #include <string>
 #include <utility>
 
+#include "float_rounding.hpp"
 #include "indexed_triangles.hpp"
 #include "spatial_order.hpp"
 #include "tactile/geom/error.hpp"
@@ -99,30 +98,11 @@ RTCDevice shared_device() {
 // ---------------------------------------------------------------------------------------
 // Float conversions that never lose a double answer
 
-// Smallest float >= x (inf beyond the float range).
-float round_up_to_float(double x) {
-  if (!(x < static_cast<double>(FLT_MAX))) return std::numeric_limits<float>::infinity();
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) < x) {
-    // The next float up: for f >= 0, its bit pattern plus one (no libm call on this path,
-    // which every shrink of a query sphere takes).
-    if (f >= 0.0f) {
-      std::uint32_t bits;
-      std::memcpy(&bits, &f, sizeof bits);
-      ++bits;
-      std::memcpy(&f, &bits, sizeof f);
-    } else {
-      f = std::nextafter(f, std::numeric_limits<float>::infinity());
-    }
-  }
-  return f;
-}
-
 // Float radius that keeps every triangle within double distance d of the query in reach
 // of Embree's float culling; `scale` is the largest coordinate magnitude involved.
 float conservative_radius(double d, double scale) {
   if (std::isinf(d)) return std::numeric_limits<float>::infinity();
-  return round_up_to_float((d + kFloatSlack * scale) * (1 + kFloatSlack));
+  return detail::round_up_to_float((d + kFloatSlack * scale) * (1 + kFloatSlack));
 }
 
 double max_abs(const Vector3d& v) { return v.cwiseAbs().maxCoeff(); }
@@ -263,8 +243,7 @@ class ClosestPointSearch {
       keep &= keep - 1;
       candidates_->push_back({static_cast<double>(lower2[k]), block.id[k]});
     }
-    const bool shrank = upper2_ < upper_before;
-    return shrank;
+    return upper2_ < upper_before;
   }
 
   void screen_seed_block(unsigned b) {
@@ -392,8 +371,7 @@ void require_valid_ray(const Vector3d& origin, const Vector3d& direction, const 
 // ---------------------------------------------------------------------------------------
 
 struct MeshQuery::Impl {
-  // The double geometry, per triangle (for cache locality; no indexed copy of the mesh,
-  // which would cost another 24 bytes a triangle).
+  // The double geometry, indexed as the mesh was (indexed_triangles.hpp).
   detail::IndexedTriangles geometry;
   double scale = 0;  // largest vertex coordinate magnitude
   // Closest points: the triangles in blocks of eight (triangle_block.hpp), one Embree user

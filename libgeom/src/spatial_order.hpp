@@ -1,6 +1,6 @@
 #pragma once
 // A Morton (Z-order) curve over a set of points: MeshQuery visits its query points along
-// it, and groups triangles into blocks along it (triangle_block.hpp).
+// it (closest_points), so that consecutive queries start from each other's answers.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>

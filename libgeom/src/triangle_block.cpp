@@ -10,6 +10,8 @@
 #include <cstring>
 #include <limits>
 
+#include "float_rounding.hpp"
+
 namespace tactile::geom::detail {
 namespace {
 
@@ -18,18 +20,6 @@ using Eigen::Vector3d;
 // Below this squared sine of the angle at the first vertex, or outside float's comfortable
 // range, a triangle's float bound is not trusted: such lanes always get the exact test.
 constexpr double kNeedleSine2 = 1e-12;
-
-float round_down(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-
-float round_up(double x) {
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
 
 bool float_bound_trusted(const Vector3d& e0, const Vector3d& e1, const Vector3d& n) {
   const double e00 = e0.squaredNorm(), e11 = e1.squaredNorm(), nn = n.squaredNorm();
@@ -75,8 +65,8 @@ void fill_block(const IndexedTriangles& geometry, const std::uint32_t* ids, int 
   const Vector3d origin = 0.5 * (lo + hi);
   for (int i = 0; i < 3; ++i) {
     block.origin[i] = origin[i];
-    block.lo[i] = round_down(lo[i]);
-    block.hi[i] = round_up(hi[i]);
+    block.lo[i] = round_down_to_float(lo[i]);
+    block.hi[i] = round_up_to_float(hi[i]);
   }
   block.extent = (hi - origin).cwiseMax(origin - lo).maxCoeff();
   block.used_mask = static_cast<std::uint8_t>((1u << count) - 1u);
@@ -241,13 +231,6 @@ static_assert(kBlockLanes == 8, "the shuffles below are written for eight lanes"
       min2(min2(dot(d0x, d0y, d0z, d0x, d0y, d0z), dot(d1x, d1y, d1z, d1x, d1y, d1z)),
            dot(d2x, d2y, d2z, d2x, d2y, d2z));
   return inside ? s * s : edge;
-}
-
-float round_up_to_float(double x) {
-  if (!(x < static_cast<double>(std::numeric_limits<float>::max()))) {
-    return std::numeric_limits<float>::infinity();
-  }
-  return round_up(x);
 }
 
 }  // namespace
