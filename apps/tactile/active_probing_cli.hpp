@@ -74,6 +74,12 @@ std::vector<Eigen::Vector2d> area_lattice(const ProbingArea& area, double step_m
 // probing", ...) for any other name.
 sense::TouchCriterion touch_criterion(const std::string& name);
 
+// The criteria as `--criterion` offers them, for the help of every command that has it.
+inline constexpr const char* kCriterionHelp =
+    "integrated (largest expected reduction of the GPIS variance over the footprint by a "
+    "touch's value and normal), integrated-value (the same for its value alone) or variance "
+    "(largest variance)";
+
 // Probes `truth` (base frame) with `budget` approaches in all (the seed's included).
 // Throws InputError("active probing", ...) for a budget below the seed's size, an area of
 // zero width, an order other than active/random, a criterion other than

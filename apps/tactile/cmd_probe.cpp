@@ -239,9 +239,7 @@ Command add_probe_command(CLI::App& parent) {
       ->check(CLI::IsMember({"active", "random"}))
       ->capture_default_str();
   app->add_option("--criterion", o->probing.criterion,
-                  "with --active: the active order's choice, integrated (largest expected "
-                  "reduction of the variance over the footprint by a touch's value and normal), "
-                  "integrated-value (the same for its value alone) or variance (largest variance)")
+                  std::string("with --active: the active order's choice, ") + kCriterionHelp)
       ->capture_default_str();
   app->add_option("--seed-grid", o->probing.seed_grid, "with --active: seed N x N")
       ->check(CLI::Range(2, 10))

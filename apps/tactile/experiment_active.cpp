@@ -516,9 +516,7 @@ Command add_active_experiment(CLI::App& parent) {
                   "checkpoints as fractions of the grid's contact count (the seed is one too)")
       ->capture_default_str();
   app->add_option("--criterion", o->probing.criterion,
-                  "the active order's choice: integrated (largest expected reduction of the "
-                  "GPIS variance over the footprint by a touch's value and normal), "
-                  "integrated-value (the same for its value alone) or variance (largest variance)")
+                  std::string("the active order's choice: ") + kCriterionHelp)
       ->capture_default_str();
   app->add_option("--seed-grid", o->probing.seed_grid, "seed: N x N over the grid's footprint")
       ->check(CLI::Range(2, 10))
