@@ -11,10 +11,6 @@ set_target_properties(tactile_geom PROPERTIES EXPORT_NAME geom POSITION_INDEPEND
 target_include_directories(tactile_geom PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 tactile_warnings(tactile_geom)
-# The SIMD lower bound of the closest-point index passes 32-byte vectors only between
-# always-inlined helpers: GCC's ABI note about passing them without AVX cannot apply.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/triangle_block.cpp
-                            PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 # Public headers expose Eigen only; Embree, assimp, libpng and AGG stay in src/.
 # Raster figures: PNG files through libpng (src/png_io.cpp), drawing through Anti-Grain
 # Geometry, a static library (src/raster_draw.cpp); both private.

@@ -4,8 +4,11 @@
 
 // GCC reports AGG's vertex loop (agg_rasterizer_scanline_aa.h, add_path) as possibly using
 // uninitialised coordinates after a stop command, which it never reads; AGG's headers only.
+// Clang has no such warning (and warns about the unknown name), so GCC only.
 #pragma GCC diagnostic push
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <agg_basics.h>
 #include <agg_conv_stroke.h>
 #include <agg_ellipse.h>

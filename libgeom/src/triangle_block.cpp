@@ -150,9 +150,9 @@ std::vector<TriangleBlock> build_triangle_blocks(const IndexedTriangles& geometr
 namespace {
 
 // These helpers take and return 32-byte vectors; they are always inlined into the clones
-// of screen_block below, so no call ever passes one, and GCC's note that such a call
-// would pass them differently with and without AVX (-Wpsabi) does not apply: the file is
-// compiled without that note (libgeom/CMakeLists.txt).
+// of screen_block below, so no call ever passes one, and the compilers' note that such a
+// call would pass them differently with and without AVX (-Wpsabi) does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 // Eight floats as one value (GCC / Clang vector extension): the arithmetic below runs on all
 // lanes at once, in one AVX register or two SSE registers.
 using Lanes = float __attribute__((vector_size(4 * kBlockLanes)));
@@ -171,21 +171,23 @@ using Lanes = float __attribute__((vector_size(4 * kBlockLanes)));
 
 [[gnu::always_inline]] inline Lanes min2(Lanes a, Lanes b) { return b < a ? b : a; }
 
-// The least of the eight lanes, and the OR of eight lane masks, by halving shuffles.
+// The least of the eight lanes, and the OR of eight lane masks, by halving shuffles
+// (__builtin_shufflevector: GCC >= 12 and Clang both have it; GCC's __builtin_shuffle is
+// GCC's alone, and the fuzz build uses Clang).
 using LaneBits = std::int32_t __attribute__((vector_size(4 * kBlockLanes)));
 static_assert(kBlockLanes == 8, "the shuffles below are written for eight lanes");
 
 [[gnu::always_inline]] inline float horizontal_min(Lanes v) {
-  v = min2(v, __builtin_shuffle(v, LaneBits{4, 5, 6, 7, 0, 1, 2, 3}));
-  v = min2(v, __builtin_shuffle(v, LaneBits{2, 3, 0, 1, 6, 7, 4, 5}));
-  v = min2(v, __builtin_shuffle(v, LaneBits{1, 0, 3, 2, 5, 4, 7, 6}));
+  v = min2(v, __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+  v = min2(v, __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+  v = min2(v, __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6));
   return v[0];
 }
 
 [[gnu::always_inline]] inline unsigned horizontal_or(LaneBits v) {
-  v |= __builtin_shuffle(v, LaneBits{4, 5, 6, 7, 0, 1, 2, 3});
-  v |= __builtin_shuffle(v, LaneBits{2, 3, 0, 1, 6, 7, 4, 5});
-  v |= __builtin_shuffle(v, LaneBits{1, 0, 3, 2, 5, 4, 7, 6});
+  v |= __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3);
+  v |= __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+  v |= __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6);
   return static_cast<unsigned>(v[0]);
 }
 
@@ -236,11 +238,17 @@ static_assert(kBlockLanes == 8, "the shuffles below are written for eight lanes"
 }  // namespace
 
 // Compiled for AVX2 too (picked at run time), so that the eight lanes are one register.
-__attribute__((target_clones("avx2", "default"))) unsigned screen_block(const TriangleBlock& b,
-                                                                        const Eigen::Vector3d& p,
-                                                                        double cull2,
-                                                                        double* upper2,
-                                                                        float lower2[kBlockLanes]) {
+// GCC only: Clang (the fuzz build's compiler) rejects the 32-byte vectors the inlined
+// helpers above take once the clones' targets differ from theirs, so under Clang the one
+// default (SSE) version is built; the results are the same, only slower.
+#if defined(__GNUC__) && !defined(__clang__)
+#define TACTILE_SCREEN_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TACTILE_SCREEN_CLONES
+#endif
+TACTILE_SCREEN_CLONES unsigned screen_block(const TriangleBlock& b, const Eigen::Vector3d& p,
+                                            double cull2, double* upper2,
+                                            float lower2[kBlockLanes]) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const Lanes zero = {};
   const Lanes d2 = distances2(b, p);
