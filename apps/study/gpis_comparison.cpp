@@ -41,6 +41,8 @@ struct Figures {
   double sigma = 0.0;
   double within_2sigma = 0.0;
   double seconds = 0.0;
+  double normal_noise_deg = 0.0;  // GPIS: the GP's normal noise (angle std, degrees)
+  double value_noise = 0.0;       // GPIS: the GP's value noise (mm)
 };
 
 Figures patch_error(const ContactGrid& grid, const AnalyticSurface& truth, PatchMethod m) {
@@ -50,14 +52,21 @@ Figures patch_error(const ContactGrid& grid, const AnalyticSurface& truth, Patch
   return {e.mean, e.max, 0.0, 0.0, 0.0};
 }
 
-Figures gpis_error(const ContactGrid& grid, const AnalyticSurface& truth, double noise_rad) {
+// The GP's noise: matched to the normals' noise (>= 1°), or (fit_noise) fitted by marginal
+// likelihood from the library's defaults, as a user who does not know it gets.
+Figures gpis_error(const ContactGrid& grid, const AnalyticSurface& truth, double noise_rad,
+                   bool fit_noise = false) {
   const auto start = std::chrono::steady_clock::now();
-  GpImplicitSurfaceOptions options;  // noise model matched to the normals' noise, >= 1°
-  options.gradient_noise = std::max(1.0 * kPi / 180.0, noise_rad) / std::sqrt(2.0);
+  GpImplicitSurfaceOptions options;
+  options.fit_noise = fit_noise;
+  if (!fit_noise) options.gradient_noise = std::max(1.0 * kPi / 180.0, noise_rad) / std::sqrt(2.0);
   const GpImplicitSurface surface(grid.contacts(), options);
   const GpisReconstruction r = reconstruct_gpis(surface);
   Figures f;
   f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const GpHyperparameters& h = surface.gp().hyperparameters();
+  f.normal_noise_deg = std::sqrt(2.0) * h.gradient_noise * 180.0 / kPi;
+  f.value_noise = h.value_noise;
   const double n = static_cast<double>(r.mesh.vertices.size());
   for (std::size_t i = 0; i < r.mesh.vertices.size(); ++i) {
     const double d = truth.distance(r.mesh.vertices[i]);
@@ -79,6 +88,8 @@ Figures averaged(const Case& c, double noise, const std::function<Figures(const 
     sum.sigma += e.sigma / seeds;
     sum.within_2sigma += e.within_2sigma / seeds;
     sum.seconds += e.seconds / seeds;
+    sum.normal_noise_deg += e.normal_noise_deg / seeds;
+    sum.value_noise += e.value_noise / seeds;
   }
   return sum;
 }
@@ -123,11 +134,37 @@ void scaling_table() {
 
 }  // namespace
 
+// GPIS with the noise matched to the truth against the noise fitted by marginal likelihood
+// (doc/results.md, "GPIS noise by marginal likelihood"), on the main table's contacts.
+void noise_fit_table(const std::vector<Case>& cases) {
+  std::printf(
+      "### GPIS noise given (matched to the truth) or fitted: mean / max distance (mm)\n\n");
+  std::printf(
+      "| surface | normals | gpis, noise matched | gpis, noise fitted | fitted normal noise (°) "
+      "| fitted value noise (mm) | s matched | s fitted |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const Case& c : cases) {
+    for (double noise : {0.0, 1.0 * kPi / 180.0, 3.0 * kPi / 180.0}) {
+      const Figures given = averaged(
+          c, noise, [&](const ContactGrid& grid) { return gpis_error(grid, *c.truth, noise); });
+      const Figures fitted = averaged(c, noise, [&](const ContactGrid& grid) {
+        return gpis_error(grid, *c.truth, noise, true);
+      });
+      std::printf("| %s | %s | %.4f / %.4f | %.4f / %.4f | %.2f | %.3f | %.1f | %.1f |\n",
+                  c.name.c_str(), noise == 0.0 ? "exact" : (noise < 0.03 ? "1°" : "3°"), given.mean,
+                  given.max, fitted.mean, fitted.max, fitted.normal_noise_deg, fitted.value_noise,
+                  given.seconds, fitted.seconds);
+      std::fflush(stdout);
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
     scaling_table();
     return 0;
   }
+  const bool noise_fit = argc > 1 && std::string(argv[1]) == "--noise-fit";
   const SphereSurface sphere({0, 0, 0}, 60.0);
   const CylinderSurface cylinder(0.0, 0.0, 30.0);
   std::vector<Case> cases = {
@@ -156,6 +193,10 @@ int main(int argc, char** argv) {
                        return sample_contact_grid(truth, first.position.x(), first.position.y(),
                                                   step, exact.rows(), exact.cols(), noise, seed);
                      }});
+  }
+  if (noise_fit) {
+    noise_fit_table(cases);
+    return 0;
   }
   std::printf("### GPIS against the patch methods at 20 mm spacing: mean / max distance (mm)\n\n");
   std::printf(

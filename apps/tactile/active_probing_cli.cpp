@@ -56,11 +56,17 @@ std::vector<geom::Contact> usable_contacts(const std::vector<geom::Contact>& con
 }
 
 geom::GpImplicitSurface fit_gpis(const std::vector<geom::Contact>& contacts,
-                                 const std::optional<geom::GpHyperparameters>& warm) {
+                                 const std::optional<geom::GpHyperparameters>& warm,
+                                 bool fit_noise) {
   geom::GpImplicitSurfaceOptions options;
+  options.fit_noise = fit_noise;
   if (warm) {
     options.initial_length_scale = warm->length_scale;
     options.initial_signal_std = warm->signal_std;
+    if (fit_noise) {  // the noise the last fit found is where this one starts
+      options.value_noise = warm->value_noise;
+      options.gradient_noise = warm->gradient_noise;
+    }
     options.fit.sweeps = 0;
     options.fit.nelder_mead_steps = 15;
   }
@@ -175,7 +181,7 @@ ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& 
     const auto t = std::chrono::steady_clock::now();
     std::optional<geom::GpHyperparameters> warm;
     if (surface) warm = surface->gp().hyperparameters();
-    surface.emplace(fit_gpis(usable(), warm));
+    surface.emplace(fit_gpis(usable(), warm, o.fit_noise));
     run.hyper = surface->gp().hyperparameters();
     if (active) {
       planner.set_hyperparameters(run.hyper);

@@ -40,6 +40,9 @@ struct ActiveProbingOptions {
   // vertical descent only, and the two settings gave the same contacts and the same
   // active.json on the default experiment (doc/probing.md, "Flags").
   bool strict_flags = false;
+  // The GP's noise levels: fitted by marginal likelihood (true) or the library's fixed
+  // defaults (geom::GpImplicitSurfaceOptions::fit_noise).
+  bool fit_noise = geom::GpImplicitSurfaceOptions{}.fit_noise;
 };
 
 // The rectangle probed (base frame xy, mm).
@@ -91,11 +94,12 @@ ActiveProbingRun run_active_probing(const geom::Mesh& truth, const ProbingArea& 
                                     const ActiveProbingOptions& options,
                                     const CheckpointFn& on_checkpoint = {});
 
-// The GPIS of the experiments and of the active loop: the given contacts, default noise
-// model, hyperparameters by marginal likelihood (from `warm`, when given, by Nelder-Mead
-// only).
+// The GPIS of the experiments and of the active loop: the given contacts, the default
+// noise levels, fixed or (fit_noise) fitted with the other hyperparameters by marginal
+// likelihood (from `warm`, when given, by Nelder-Mead only).
 geom::GpImplicitSurface fit_gpis(const std::vector<geom::Contact>& contacts,
-                                 const std::optional<geom::GpHyperparameters>& warm);
+                                 const std::optional<geom::GpHyperparameters>& warm,
+                                 bool fit_noise);
 
 // The contacts the GP uses (ActiveProbingOptions::strict_flags).
 bool usable_contact(const geom::Contact& contact, bool strict_flags);

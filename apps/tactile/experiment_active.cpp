@@ -192,7 +192,7 @@ SeedResult run_seed(const ActiveCase& c, std::uint64_t seed, const ActiveOptions
     first = usable_contacts(first, o.probing.strict_flags);
     if (first.size() >= 3) {
       try {
-        const geom::GpImplicitSurface surface = fit_gpis(first, warm);
+        const geom::GpImplicitSurface surface = fit_gpis(first, warm, o.probing.fit_noise);
         warm = surface.gp().hyperparameters();
         cm = evaluate_gpis(surface);
       } catch (const InputError& e) {
@@ -444,6 +444,7 @@ ExperimentFiles run_active(const ActiveOptions& o) {
   timing["run_s"] = run_s;
   nlohmann::json settings = settings_json(o.settings);
   settings["criterion"] = o.probing.criterion;
+  settings["gpis_noise"] = o.probing.fit_noise ? "fit" : "given";
   settings["seed_grid"] = o.probing.seed_grid;
   settings["candidate_step_mm"] = o.probing.candidate_step_mm;
   settings["max_tilt_deg"] = o.probing.max_tilt_deg;
@@ -532,13 +533,20 @@ Command add_active_experiment(CLI::App& parent) {
   app->add_option("--gpis-step", o->gpis_step_mm, "GPIS lattice step of the reconstructions (mm)")
       ->check(CLI::Range(0.25, 10.0))
       ->capture_default_str();
+  auto noise = std::make_shared<std::string>(o->probing.fit_noise ? "fit" : "given");
+  app->add_option("--gpis-noise", *noise,
+                  "the GP's two noise levels: fitted by marginal likelihood or the defaults, "
+                  "as given (doc/probing.md \"Active probing\")")
+      ->check(CLI::IsMember({"given", "fit"}))
+      ->capture_default_str();
   app->add_flag("--strict-flags", o->probing.strict_flags,
                 "GPIS drops every flagged contact (default: arm-touched-first is ignored, "
                 "doc/probing.md \"Active probing\")");
   app->add_flag("--quick", o->quick,
                 "CI size: surface 1, 1 seed, checkpoints 0.6 and 1, 2000 evaluation samples");
-  return {app, [o, fractions] {
+  return {app, [o, fractions, noise] {
             o->fractions = parse_fractions(*fractions);
+            o->probing.fit_noise = *noise == "fit";
             touch_criterion(o->probing.criterion);  // refused before any probing
             if (o->quick) {
               o->surfaces = "1";

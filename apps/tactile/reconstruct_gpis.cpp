@@ -43,6 +43,11 @@ void add_gpis_options(CLI::App& app, GpisCliOptions& o) {
   app.add_option("--gpis-normal-noise", o.normal_noise_deg,
                  "gpis: std of the contact normals' tilt (degrees)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--gpis-noise", o.noise,
+                 "gpis: the two noise levels as given (--gpis-value-noise, --gpis-normal-noise) "
+                 "or fitted by marginal likelihood from them")
+      ->check(CLI::IsMember({"given", "fit"}))
+      ->capture_default_str();
   app.add_option("--gpis-length-scale", o.length_scale,
                  "gpis: kernel length scale (mm); default: by marginal likelihood")
       ->check(CLI::PositiveNumber);
@@ -64,6 +69,7 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
   gp_options.gradient_noise =
       std::max(kMinGradientNoise, options.normal_noise_deg * kPi / 180.0 / std::sqrt(2.0));
   gp_options.length_scale = options.length_scale;
+  gp_options.fit_noise = options.noise == "fit";
   std::vector<geom::Contact> good;
   for (const geom::Contact& c : contacts) {
     if (c.flags == 0) good.push_back(c);
@@ -88,6 +94,7 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
         {"signal_std_mm", h.signal_std},
         {"value_noise_mm", h.value_noise},
         {"gradient_noise", h.gradient_noise},
+        {"noise", options.noise},
         {"log_marginal_likelihood", surface.gp().log_marginal_likelihood()},
         {"jitter", surface.gp().jitter()},
         {"seconds", fit_seconds}}},

@@ -18,6 +18,7 @@ struct GpisCliOptions {
   double value_noise = 0.05;      // --gpis-value-noise (mm)
   double normal_noise_deg = 1.0;  // --gpis-normal-noise (degrees)
   double length_scale = 0.0;      // --gpis-length-scale (mm; 0: marginal likelihood)
+  std::string noise = "given";    // --gpis-noise: given | fit (marginal likelihood)
   std::string sigma_png;          // --sigma-png
 };
 

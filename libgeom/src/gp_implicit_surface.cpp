@@ -74,6 +74,7 @@ GpHyperparameters hyperparameters(const GpObservations& o, const GpImplicitSurfa
                      : (opt.initial_signal_std > 0.0 ? opt.initial_signal_std : 10.0);
   if (opt.length_scale > 0.0 && opt.signal_std > 0.0) return h;
   GpFitOptions fit = opt.fit;
+  fit.fit_noise = opt.fit_noise;
   if (opt.length_scale > 0.0) fit.min_length_scale = fit.max_length_scale = opt.length_scale;
   if (opt.signal_std > 0.0) fit.min_signal_std = fit.max_signal_std = opt.signal_std;
   return fit_hyperparameters(o, h, fit);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "tactile/geom/error.hpp"
 
@@ -192,133 +193,180 @@ std::vector<double> GpRegression::variances(const std::vector<Eigen::Vector3d>& 
   return out;
 }
 
+namespace {
+
+// Maximises t -> f(t) on [lo, hi]: a 9-point scan, then golden sections in the best bracket.
+template <class F>
+double golden_section_maximum(double lo, double hi, int golden_steps, const F& f) {
+  constexpr int kScan = 9;
+  double best_t = lo;
+  double best_f = -std::numeric_limits<double>::infinity();
+  int best_i = 0;
+  for (int i = 0; i < kScan; ++i) {
+    const double t = lo + (hi - lo) * i / (kScan - 1);
+    const double v = f(t);
+    if (v > best_f) {
+      best_f = v;
+      best_t = t;
+      best_i = i;
+    }
+  }
+  const double step = (hi - lo) / (kScan - 1);
+  double a = lo + step * std::max(0, best_i - 1);
+  double b = lo + step * std::min(kScan - 1, best_i + 1);
+  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c = b - ratio * (b - a);
+  double d = a + ratio * (b - a);
+  double fc = f(c);
+  double fd = f(d);
+  for (int k = 0; k < golden_steps; ++k) {
+    if (fc > fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - ratio * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + ratio * (b - a);
+      fd = f(d);
+    }
+  }
+  const double t = fc > fd ? c : d;
+  return std::max(fc, fd) >= best_f ? t : best_t;
+}
+
+// Nelder-Mead minimisation of cost from x (simplex steps of 0.2), each coordinate clamped
+// to [lo, hi]; returns the best vertex.
+template <class F>
+Eigen::VectorXd nelder_mead_minimum(const Eigen::VectorXd& x, const Eigen::VectorXd& lo,
+                                    const Eigen::VectorXd& hi, int steps, double tolerance,
+                                    const F& cost) {
+  const int n = static_cast<int>(x.size());
+  const auto clamped = [&](Eigen::VectorXd y) { return y.cwiseMax(lo).cwiseMin(hi).eval(); };
+  std::vector<Eigen::VectorXd> simplex(n + 1, x);
+  for (int i = 0; i < n; ++i) {
+    simplex[i + 1][i] += 0.2;
+    simplex[i + 1] = clamped(simplex[i + 1]);
+  }
+  std::vector<double> value(n + 1);
+  for (int i = 0; i <= n; ++i) value[i] = cost(simplex[i]);
+  std::vector<int> order(n + 1);
+  for (int iteration = 0; iteration < steps; ++iteration) {
+    for (int i = 0; i <= n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return value[a] < value[b]; });
+    const int best_i = order[0];
+    const int next_worst_i = order[n - 1];
+    const int worst_i = order[n];
+    if ((simplex[worst_i] - simplex[best_i]).norm() < tolerance &&
+        std::abs(value[worst_i] - value[best_i]) < tolerance) {
+      break;
+    }
+    Eigen::VectorXd centre = simplex[order[0]];
+    for (int k = 1; k < n; ++k) centre += simplex[order[k]];
+    centre /= static_cast<double>(n);
+    const Eigen::VectorXd reflected = clamped(centre + (centre - simplex[worst_i]));
+    const double fr = cost(reflected);
+    if (fr < value[best_i]) {
+      const Eigen::VectorXd expanded = clamped(centre + 2.0 * (centre - simplex[worst_i]));
+      const double fe = cost(expanded);
+      simplex[worst_i] = fe < fr ? expanded : reflected;
+      value[worst_i] = std::min(fe, fr);
+    } else if (fr < value[next_worst_i]) {
+      simplex[worst_i] = reflected;
+      value[worst_i] = fr;
+    } else {
+      const Eigen::VectorXd contracted = (centre + simplex[worst_i]) / 2.0;
+      const double fc = cost(contracted);
+      if (fc < value[worst_i]) {
+        simplex[worst_i] = contracted;
+        value[worst_i] = fc;
+      } else {
+        for (int k = 1; k <= n; ++k) {
+          const int i = order[k];
+          simplex[i] = (simplex[i] + simplex[best_i]) / 2.0;
+          value[i] = cost(simplex[i]);
+        }
+      }
+    }
+  }
+  return simplex[static_cast<std::size_t>(std::min_element(value.begin(), value.end()) -
+                                          value.begin())];
+}
+
+// The hyperparameters as the log-vector the searches move in: (l, s) and, when the noise is
+// fitted too, (value noise, gradient noise).
+Eigen::VectorXd to_log(const GpHyperparameters& h, bool with_noise) {
+  Eigen::VectorXd x(with_noise ? 4 : 2);
+  x[0] = std::log(h.length_scale);
+  x[1] = std::log(h.signal_std);
+  if (with_noise) {
+    x[2] = std::log(h.value_noise);
+    x[3] = std::log(h.gradient_noise);
+  }
+  return x;
+}
+
+GpHyperparameters from_log(const Eigen::VectorXd& x, GpHyperparameters h) {
+  h.length_scale = std::exp(x[0]);
+  h.signal_std = std::exp(x[1]);
+  if (x.size() == 4) {
+    h.value_noise = std::exp(x[2]);
+    h.gradient_noise = std::exp(x[3]);
+  }
+  return h;
+}
+
+}  // namespace
+
 GpHyperparameters fit_hyperparameters(const GpObservations& observations,
                                       const GpHyperparameters& initial,
                                       const GpFitOptions& options) {
-  GpHyperparameters best = initial;
-  const auto lml = [&](double log_l, double log_s) {
-    GpHyperparameters h = best;
-    h.length_scale = std::exp(log_l);
-    h.signal_std = std::exp(log_s);
+  const bool with_noise = options.fit_noise;
+  if (with_noise && (!(initial.value_noise > 0.0) || !(initial.gradient_noise > 0.0))) {
+    throw InputError("GP", "fitting the noise needs positive initial noise levels");
+  }
+  GpHyperparameters range_lo, range_hi;
+  range_lo.length_scale = options.min_length_scale;
+  range_hi.length_scale = options.max_length_scale;
+  range_lo.signal_std = options.min_signal_std;
+  range_hi.signal_std = options.max_signal_std;
+  range_lo.value_noise = options.min_value_noise;
+  range_hi.value_noise = options.max_value_noise;
+  range_lo.gradient_noise = options.min_gradient_noise;
+  range_hi.gradient_noise = options.max_gradient_noise;
+  const Eigen::VectorXd lo = to_log(range_lo, with_noise);
+  const Eigen::VectorXd hi = to_log(range_hi, with_noise);
+  const auto lml = [&](const Eigen::VectorXd& x) {
     try {
-      return GpRegression(observations, h).log_marginal_likelihood();
+      return GpRegression(observations, from_log(x, initial)).log_marginal_likelihood();
     } catch (const InputError&) {
       throw;
     } catch (const Error&) {
       return -std::numeric_limits<double>::infinity();
     }
   };
-  // Maximises t -> f(t) on [lo, hi]: a 9-point scan, then golden sections in the best
-  // bracket.
-  const auto search = [&](double lo, double hi, const auto& f) {
-    constexpr int kScan = 9;
-    double best_t = lo;
-    double best_f = -std::numeric_limits<double>::infinity();
-    int best_i = 0;
-    for (int i = 0; i < kScan; ++i) {
-      const double t = lo + (hi - lo) * i / (kScan - 1);
-      const double v = f(t);
-      if (v > best_f) {
-        best_f = v;
-        best_t = t;
-        best_i = i;
-      }
-    }
-    const double step = (hi - lo) / (kScan - 1);
-    double a = lo + step * std::max(0, best_i - 1);
-    double b = lo + step * std::min(kScan - 1, best_i + 1);
-    const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
-    double c = b - ratio * (b - a);
-    double d = a + ratio * (b - a);
-    double fc = f(c);
-    double fd = f(d);
-    for (int k = 0; k < options.golden_steps; ++k) {
-      if (fc > fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - ratio * (b - a);
-        fc = f(c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + ratio * (b - a);
-        fd = f(d);
-      }
-    }
-    const double t = fc > fd ? c : d;
-    return std::max(fc, fd) >= best_f ? t : best_t;
-  };
-  double log_l = std::log(initial.length_scale);
-  double log_s = std::log(initial.signal_std);
-  const double lo_l = std::log(options.min_length_scale);
-  const double hi_l = std::log(options.max_length_scale);
-  const double lo_s = std::log(options.min_signal_std);
-  const double hi_s = std::log(options.max_signal_std);
+  Eigen::VectorXd x = to_log(initial, with_noise);
+  if (with_noise) x = x.cwiseMax(lo).cwiseMin(hi);  // a given noise outside the range
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
-    log_l = search(lo_l, hi_l, [&](double t) { return lml(t, log_s); });
-    log_s = search(lo_s, hi_s, [&](double t) { return lml(log_l, t); });
-  }
-  // Then Nelder-Mead in (log l, log s), which follows the valley along which l and s trade
-  // off (the coordinate searches alone zig-zag in it), clamped to the ranges.
-  if (hi_l > lo_l && hi_s > lo_s) {
-    const auto clamped = [&](Eigen::Vector2d x) {
-      x[0] = std::clamp(x[0], lo_l, hi_l);
-      x[1] = std::clamp(x[1], lo_s, hi_s);
-      return x;
-    };
-    const auto cost = [&](const Eigen::Vector2d& x) { return -lml(x[0], x[1]); };
-    std::array<Eigen::Vector2d, 3> simplex = {Eigen::Vector2d(log_l, log_s),
-                                              clamped(Eigen::Vector2d(log_l + 0.2, log_s)),
-                                              clamped(Eigen::Vector2d(log_l, log_s + 0.2))};
-    std::array<double, 3> value;
-    for (int i = 0; i < 3; ++i) value[i] = cost(simplex[i]);
-    for (int iteration = 0; iteration < options.nelder_mead_steps; ++iteration) {
-      std::array<int, 3> order = {0, 1, 2};
-      std::sort(order.begin(), order.end(), [&](int a, int b) { return value[a] < value[b]; });
-      const int best_i = order[0];
-      const int mid_i = order[1];
-      const int worst_i = order[2];
-      if ((simplex[worst_i] - simplex[best_i]).norm() < options.tolerance &&
-          std::abs(value[worst_i] - value[best_i]) < options.tolerance) {
-        break;
-      }
-      const Eigen::Vector2d centre = (simplex[best_i] + simplex[mid_i]) / 2.0;
-      const Eigen::Vector2d reflected = clamped(centre + (centre - simplex[worst_i]));
-      const double fr = cost(reflected);
-      if (fr < value[best_i]) {
-        const Eigen::Vector2d expanded = clamped(centre + 2.0 * (centre - simplex[worst_i]));
-        const double fe = cost(expanded);
-        simplex[worst_i] = fe < fr ? expanded : reflected;
-        value[worst_i] = std::min(fe, fr);
-      } else if (fr < value[mid_i]) {
-        simplex[worst_i] = reflected;
-        value[worst_i] = fr;
-      } else {
-        const Eigen::Vector2d contracted = (centre + simplex[worst_i]) / 2.0;
-        const double fc = cost(contracted);
-        if (fc < value[worst_i]) {
-          simplex[worst_i] = contracted;
-          value[worst_i] = fc;
-        } else {
-          for (int i : {mid_i, worst_i}) {
-            simplex[i] = (simplex[i] + simplex[best_i]) / 2.0;
-            value[i] = cost(simplex[i]);
-          }
-        }
-      }
+    for (Eigen::Index d = 0; d < x.size(); ++d) {
+      x[d] = golden_section_maximum(lo[d], hi[d], options.golden_steps, [&](double t) {
+        Eigen::VectorXd y = x;
+        y[d] = t;
+        return lml(y);
+      });
     }
-    int best_i = 0;
-    for (int i = 1; i < 3; ++i) {
-      if (value[i] < value[best_i]) best_i = i;
-    }
-    log_l = simplex[best_i][0];
-    log_s = simplex[best_i][1];
   }
-  best.length_scale = std::exp(log_l);
-  best.signal_std = std::exp(log_s);
-  return best;
+  // Then Nelder-Mead, which follows the valleys along which the parameters trade off (l
+  // against s above all; the coordinate searches alone zig-zag in them).
+  if ((hi - lo).minCoeff() > 0.0) {
+    const int steps = with_noise ? 2 * options.nelder_mead_steps : options.nelder_mead_steps;
+    x = nelder_mead_minimum(x, lo, hi, steps, options.tolerance,
+                            [&](const Eigen::VectorXd& y) { return -lml(y); });
+  }
+  return from_log(x, initial);
 }
 
 }  // namespace tactile::geom

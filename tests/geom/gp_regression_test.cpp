@@ -235,5 +235,43 @@ TEST(GpRegression, FittedHyperparametersMaximiseTheMarginalLikelihood) {
   }
 }
 
+// Observations of a smooth field with known noise (value std 0.2, gradient std 0.05 per
+// component): the fitted noise levels come back near the truth, and the fit is a local
+// maximum of log p(y) in all four parameters.
+TEST(GpRegression, FittedNoiseLevelsRecoverTheTrueNoise) {
+  GpObservations o;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  std::normal_distribution<double> value_noise(0.0, 0.2), gradient_noise(0.0, 0.05);
+  for (int i = 0; i < 80; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 0.0);
+    o.value_points.push_back(p);
+    o.values.push_back(3.0 * std::sin(p.x() / 11.0) * std::cos(p.y() / 13.0) + value_noise(rng));
+    o.gradient_points.push_back(p);
+    o.gradients.emplace_back(
+        3.0 / 11.0 * std::cos(p.x() / 11.0) * std::cos(p.y() / 13.0) + gradient_noise(rng),
+        -3.0 / 13.0 * std::sin(p.x() / 11.0) * std::sin(p.y() / 13.0) + gradient_noise(rng),
+        gradient_noise(rng));
+  }
+  GpFitOptions options;
+  options.fit_noise = true;
+  const GpHyperparameters fit = fit_hyperparameters(o, hyper(20.0, 1.0, 0.05, 0.02), options);
+  EXPECT_NEAR(fit.value_noise, 0.2, 0.07);
+  EXPECT_NEAR(fit.gradient_noise, 0.05, 0.01);
+  const double best = GpRegression(o, fit).log_marginal_likelihood();
+  for (double f : {0.9, 1.1}) {
+    for (int k = 0; k < 4; ++k) {
+      GpHyperparameters h = fit;
+      double* x[] = {&h.length_scale, &h.signal_std, &h.value_noise, &h.gradient_noise};
+      *x[k] *= f;
+      EXPECT_LE(GpRegression(o, h).log_marginal_likelihood(), best + 1e-6) << "parameter " << k;
+    }
+  }
+  // Without fit_noise the noise stays as given.
+  const GpHyperparameters fixed = fit_hyperparameters(o, hyper(20.0, 1.0, 0.05, 0.02));
+  EXPECT_EQ(fixed.value_noise, 0.05);
+  EXPECT_EQ(fixed.gradient_noise, 0.02);
+}
+
 }  // namespace
 }  // namespace tactile::geom

@@ -29,8 +29,11 @@ struct GpImplicitSurfaceOptions {
   GpisPrior prior = GpisPrior::Auto;
   double value_noise = 0.05;     // mm, std of a contact position along its normal
   double gradient_noise = 0.02;  // std of each normal component (0.02 ~ 1.1 degrees)
-  double length_scale = 0.0;     // mm; 0: by marginal likelihood
-  double signal_std = 0.0;       // mm; 0: by marginal likelihood
+  // The two noise levels by marginal likelihood too (within fit's noise ranges), from the
+  // values above; false: as given (doc/reconstruction.md, "GPIS").
+  bool fit_noise = false;
+  double length_scale = 0.0;  // mm; 0: by marginal likelihood
+  double signal_std = 0.0;    // mm; 0: by marginal likelihood
   // Where the marginal-likelihood search starts (0: 20 mm and 10 mm); with fit.sweeps = 0
   // only the Nelder-Mead steps run from here (a warm start from an earlier fit).
   double initial_length_scale = 0.0;

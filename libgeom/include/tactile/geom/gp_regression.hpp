@@ -97,17 +97,26 @@ struct GpFitOptions {
   double max_length_scale = 200.0;
   double min_signal_std = 0.01;
   double max_signal_std = 1000.0;
-  int sweeps = 1;  // alternating golden-section searches over log l and log s
+  // The noise levels too (value_noise, gradient_noise), within these ranges; otherwise
+  // they stay as given in `initial`.
+  bool fit_noise = false;
+  double min_value_noise = 0.005;  // units of f (mm for GPIS)
+  double max_value_noise = 2.0;
+  double min_gradient_noise = 1e-3;  // per component; 1e-3 ~ 0.08 degrees, 0.25 ~ 20
+  double max_gradient_noise = 0.25;
+  int sweeps = 1;  // alternating golden-section searches over each log parameter
   int golden_steps = 8;
-  int nelder_mead_steps = 40;  // then Nelder-Mead in (log l, log s)
+  int nelder_mead_steps = 40;  // then Nelder-Mead in the log parameters (twice as many with
+                               // the noise)
   double tolerance = 1e-3;     // of the simplex (log units) and of log p(y)
 };
 
-// Maximises log p(y) over length_scale and signal_std (noise fixed as given in
-// `initial`): alternating golden-section searches on log l and log s, each started from a
-// scan of 9 values over its range, then Nelder-Mead in (log l, log s) from there (about
-// 60-100 factorisations in all). Returns the best hyperparameters; the regression
-// built from them is GpRegression(observations, result).
+// Maximises log p(y) over length_scale and signal_std (and, with fit_noise, the two noise
+// levels; otherwise noise fixed as given in `initial`): golden-section searches on each log
+// parameter in turn, each started from a scan of 9 values over its range, then Nelder-Mead
+// in the log parameters from there (about 60-100 factorisations for two parameters, about
+// twice that for four). Returns the best hyperparameters; the regression built from them
+// is GpRegression(observations, result).
 GpHyperparameters fit_hyperparameters(const GpObservations& observations,
                                       const GpHyperparameters& initial,
                                       const GpFitOptions& options = {});
