@@ -25,6 +25,17 @@ assert s["deviation"]["mean"] < 0.1, s["deviation"]
 assert 0 < s["sigma"]["mean"] < s["sigma"]["max"]
 assert s["nurbs"]["fit_max_error_mm"] < 0.05, s["nurbs"]
 assert s["gp"]["length_scale_mm"] > 0
+assert s["gp"]["noise"] == "given" and s["gp"]["value_noise_mm"] == 0.05, s["gp"]
+PY
+# --gpis-noise fit: the two noise levels by marginal likelihood, recorded in the summary
+# (the exact contacts' noise is fitted below the given levels).
+"$tactile" reconstruct --contacts "$data/contacts/surface1.csv" --method gpis -o "$tmp/fit.stl" \
+  --gpis-noise fit --summary "$tmp/fit.json" >/dev/null
+/usr/bin/python3 - "$tmp/fit.json" <<'PY'
+import json, sys
+gp = json.load(open(sys.argv[1]))["gp"]
+assert gp["noise"] == "fit", gp
+assert gp["value_noise_mm"] < 0.05 and gp["value_noise_mm"] >= 0.005, gp
 PY
 # The CAD file reads back as one B-spline surface: the STEP round trip is checked by cad_export.
 
