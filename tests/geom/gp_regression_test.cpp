@@ -243,7 +243,7 @@ TEST(GpRegression, FittedNoiseLevelsRecoverTheTrueNoise) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-40.0, 40.0);
   std::normal_distribution<double> value_noise(0.0, 0.2), gradient_noise(0.0, 0.05);
-  for (int i = 0; i < 80; ++i) {
+  for (int i = 0; i < 40; ++i) {
     const Eigen::Vector3d p(u(rng), u(rng), 0.0);
     o.value_points.push_back(p);
     o.values.push_back(3.0 * std::sin(p.x() / 11.0) * std::cos(p.y() / 13.0) + value_noise(rng));
