@@ -64,6 +64,10 @@ int run_reconstruct_gpis(const std::vector<geom::Contact>& contacts, const std::
     throw InputError(out.mesh,
                      "unknown mesh format '" + extension + "' (write .stl, .ply or .obj)");
   }
+  if (options.noise == "fit" && !(options.value_noise > 0.0)) {
+    throw InputError("--gpis-value-noise",
+                     "must be > 0 with --gpis-noise fit (the fit starts there)");
+  }
   geom::GpImplicitSurfaceOptions gp_options;
   gp_options.value_noise = options.value_noise;
   gp_options.gradient_noise =

@@ -65,6 +65,8 @@ expect_error "at least 3 contacts" "$tmp/out.stl" \
   reconstruct --contacts "$tmp/two.csv" --method gpis -o "$tmp/out.stl"
 expect_error "not available with --method gpis" "$tmp/out.stl" \
   reconstruct --contacts "$data/contacts/surface1.csv" --method gpis --solid -o "$tmp/out.stl"
+expect_error "must be > 0 with --gpis-noise fit" "$tmp/out.stl" reconstruct --method gpis \
+  --contacts "$data/contacts/surface1.csv" --gpis-noise fit --gpis-value-noise 0 -o "$tmp/out.stl"
 expect_error "unknown mesh format" "$tmp/out.xyz" \
   reconstruct --contacts "$data/contacts/surface1.csv" --method gpis -o "$tmp/out.xyz"
 expect_error "cannot create output file" "$tmp/out.stl" reconstruct --method gpis \
