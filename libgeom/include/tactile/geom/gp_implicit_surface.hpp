@@ -11,9 +11,9 @@
 //    centroid of the contacts and n their normalised mean normal (a probed patch);
 //  - Sphere: m(x) = |x - c| - r with r the mean distance of the contacts from c (contacts
 //    all around an object, whose normals cancel);
-//  - Auto (default): Sphere when |mean of the unit normals| < 0.3, else Plane. Hyperparameters
-//  (length scale,
-// signal std) by maximum marginal likelihood unless given; noise levels from the options.
+//  - Auto (default): Sphere when |mean of the unit normals| < 0.3, else Plane.
+// Hyperparameters (length scale, signal std) by maximum marginal likelihood unless given;
+// noise levels from the options, fixed, or with fit_noise fitted with the others.
 // Cost: 4 n observations for n contacts, O((4n)^3) to build.
 #include <Eigen/Core>
 #include <vector>
